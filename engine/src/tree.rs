@@ -327,32 +327,61 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
         set_status(me, Status::Idle, None, env);
     }
     me.ticks += 1;
-    let mut cx = NodeCx {
-        prev: me.status,
-        id: &me.id,
-        ports: &me.ports,
-        offsets: &me.offsets,
-        children: rest,
-        env,
-        reason: None,
-    };
-    let mut status = match &mut me.behavior {
-        Kind::Builtin(behavior) => behavior.tick(&mut cx),
+    let prev = me.status;
+    // Only the common outcome (a status other than Idle, no failure reason) is settled here;
+    // the rest goes through `finish`, out of line.
+    let status = match &mut me.behavior {
+        Kind::Builtin(behavior) => {
+            let mut cx = NodeCx {
+                prev,
+                ports: &me.ports,
+                offsets: &me.offsets,
+                children: rest,
+                env,
+                reason: None,
+            };
+            let status = behavior.tick(&mut cx);
+            if cx.reason.is_some() || status == Status::Idle {
+                let reason = cx.reason.take();
+                return finish(me, rest, status, reason, env);
+            }
+            status
+        }
         Kind::Action { action, condition } => {
-            let call = if cx.prev == Status::Idle {
+            let call = if prev == Status::Idle {
                 ActionCall::Start
             } else {
                 ActionCall::Running
             };
-            let status = cx.run_action(&mut **action, call);
+            let mut reason = None;
+            let status = run_action(&mut **action, call, &me.id, &me.ports, env, &mut reason);
             if *condition && status == Status::Running {
-                cx.fail("a condition returned running; conditions must answer at once")
-            } else {
-                status
+                let reason = "a condition returned running; conditions must answer at once";
+                return finish(me, rest, Status::Failure, Some(reason.into()), env);
             }
+            if reason.is_some() || status == Status::Idle {
+                return finish(me, rest, status, reason, env);
+            }
+            status
         }
     };
-    let mut reason = cx.reason.take();
+    if status != Status::Running {
+        reset_children(me, rest, env);
+    }
+    set_status(me, status, None, env);
+    status
+}
+
+/// The end of a tick that gave a failure reason or returned Idle (which fails the node).
+#[cold]
+#[inline(never)]
+fn finish<W>(
+    me: &mut Slot<W>,
+    rest: &mut [Slot<W>],
+    mut status: Status,
+    mut reason: Option<String>,
+    env: &mut Env<'_, W>,
+) -> Status {
     if status == Status::Idle {
         reason = Some(format!("node `{}` returned idle from a tick", me.id));
         status = Status::Failure;
@@ -365,38 +394,41 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
 }
 
 /// Halts the node at `nodes[0]` if it is Running (children first), or resets it to Idle if it
-/// completed. Idle nodes are left alone, which makes halting idempotent.
+/// completed. Idle nodes are left alone, which makes halting idempotent. Most halts (a
+/// reactive composite resetting its other children) find an Idle node or a completed leaf,
+/// so those two are settled inline.
+#[inline]
 fn halt_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    let Some((me, rest)) = nodes.split_first_mut() else {
-        return;
-    };
-    match me.status {
-        Status::Idle => {}
-        Status::Running => {
-            reset_children(me, rest, env);
-            let mut cx = NodeCx {
+    if let Some((me, rest)) = nodes.split_first_mut() {
+        match me.status {
+            Status::Idle => {}
+            Status::Running => halt_active(me, rest, env),
+            _ if rest.is_empty() => set_status(me, Status::Idle, None, env),
+            _ => halt_active(me, rest, env),
+        }
+    }
+}
+
+fn halt_active<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    reset_children(me, rest, env);
+    if me.status == Status::Running {
+        match &mut me.behavior {
+            Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
                 prev: Status::Running,
-                id: &me.id,
                 ports: &me.ports,
                 offsets: &me.offsets,
                 children: rest,
                 env,
                 reason: None,
-            };
-            match &mut me.behavior {
-                Kind::Builtin(behavior) => behavior.halt(&mut cx),
-                Kind::Action { action, .. } => {
-                    cx.run_action(&mut **action, ActionCall::Halted);
-                }
+            }),
+            Kind::Action { action, .. } => {
+                let call = ActionCall::Halted;
+                run_action(&mut **action, call, &me.id, &me.ports, env, &mut None);
             }
-            me.halts += 1;
-            set_status(me, Status::Idle, None, env);
         }
-        _ => {
-            reset_children(me, rest, env);
-            set_status(me, Status::Idle, None, env);
-        }
+        me.halts += 1;
     }
+    set_status(me, Status::Idle, None, env);
 }
 
 fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
@@ -598,7 +630,6 @@ impl PortIo for PortsView<'_> {
 pub(crate) struct NodeCx<'a, 'e, W> {
     /// The node's status before this tick: Idle on the first tick of an activation.
     pub(crate) prev: Status,
-    id: &'a str,
     ports: &'a [PortBinding],
     offsets: &'a [u32],
     children: &'a mut [Slot<W>],
@@ -685,49 +716,75 @@ impl<W> NodeCx<'_, '_, W> {
             value,
         )
     }
+}
 
-    /// Runs one lifecycle call of a user action with a `TickContext` over this node's ports.
-    /// A port write that failed fails the node (halting it if it said Running).
-    pub(crate) fn run_action(&mut self, action: &mut dyn Action<W>, call: ActionCall) -> Status {
-        let Env {
-            world,
-            time,
-            blackboard,
-            observers,
-            ..
-        } = &mut *self.env;
-        let mut view = PortsView {
-            ports: self.ports,
-            blackboard,
-            observers,
-            time: *time,
-            write_error: None,
-        };
-        let mut ctx = TickContext::new(&mut **world, *time, self.id, &mut view);
-        let status = match call {
-            ActionCall::Start => action.on_start(&mut ctx),
-            ActionCall::Running => action.on_running(&mut ctx),
-            ActionCall::Halted => {
-                action.on_halted(&mut ctx);
-                Status::Idle
-            }
-        };
-        let reason = ctx.take_failure_reason();
-        drop(ctx);
-        if let Some(error) = view.write_error.take() {
-            if status == Status::Running {
-                let mut ctx = TickContext::new(&mut **world, *time, self.id, &mut view);
-                action.on_halted(&mut ctx);
-            }
-            if call != ActionCall::Halted {
-                return self.fail(error.to_string());
-            }
+/// Runs one lifecycle call of a user action with a `TickContext` over its ports, leaving the
+/// reason of a failure in `reason`. A port write that failed fails the node (halting it if it
+/// said Running). Always inlined: it is most of a leaf's tick, and a call of its own would
+/// cost as much as the rest of it.
+#[inline(always)]
+fn run_action<W>(
+    action: &mut dyn Action<W>,
+    call: ActionCall,
+    id: &str,
+    ports: &[PortBinding],
+    env: &mut Env<'_, W>,
+    reason: &mut Option<String>,
+) -> Status {
+    let mut view = PortsView {
+        ports,
+        blackboard: env.blackboard,
+        observers: env.observers,
+        time: env.time,
+        write_error: None,
+    };
+    let mut ctx = TickContext::new(&mut *env.world, env.time, id, &mut view);
+    let status = match call {
+        ActionCall::Start => action.on_start(&mut ctx),
+        ActionCall::Running => action.on_running(&mut ctx),
+        ActionCall::Halted => {
+            action.on_halted(&mut ctx);
+            Status::Idle
         }
-        if status == Status::Failure {
-            self.reason = reason;
-        }
-        status
+    };
+    let given = ctx.take_failure_reason();
+    drop(ctx);
+    if given.is_none() && view.write_error.is_none() {
+        return status;
     }
+    action_failed(
+        action, call, status, given, &mut view, env.world, id, reason,
+    )
+}
+
+/// What follows an action that gave a failure reason or whose port write failed.
+#[cold]
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn action_failed<W>(
+    action: &mut dyn Action<W>,
+    call: ActionCall,
+    status: Status,
+    given: Option<String>,
+    view: &mut PortsView<'_>,
+    world: &mut W,
+    id: &str,
+    reason: &mut Option<String>,
+) -> Status {
+    if let Some(error) = view.write_error.take() {
+        if status == Status::Running {
+            let time = view.time;
+            action.on_halted(&mut TickContext::new(world, time, id, view));
+        }
+        if call != ActionCall::Halted {
+            *reason = Some(error.to_string());
+            return Status::Failure;
+        }
+    }
+    if status == Status::Failure {
+        *reason = given;
+    }
+    status
 }
 
 /// Which lifecycle method of an action to call.
