@@ -316,15 +316,16 @@ impl<W> Tree<W> {
     }
 }
 
-/// Ticks the node at `nodes[0]`, whose descendants are `nodes[1..len]`.
+/// Ticks the node at `nodes[0]`, whose descendants follow it (the slice may go on past them:
+/// children are reached through the node's offsets). Inlined into the composites' loops, so
+/// that a leaf's tick costs no call of its own besides the action's.
+#[inline(always)]
 fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
     let Some((me, rest)) = nodes.split_first_mut() else {
         return Status::Failure;
     };
     if me.status != Status::Idle && me.status != Status::Running {
-        // Ticked again after completing without a reset by a parent: a new activation.
-        reset_children(me, rest, env);
-        set_status(me, Status::Idle, None, env);
+        restart(me, rest, env);
     }
     me.ticks += 1;
     let prev = me.status;
@@ -345,8 +346,12 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
                 let reason = cx.reason.take();
                 return finish(me, rest, status, reason, env);
             }
+            if status != Status::Running {
+                reset_children(me, rest, env);
+            }
             status
         }
+        // An action is a leaf (the builder gives it no children): nothing to reset.
         Kind::Action { action, condition } => {
             let call = if prev == Status::Idle {
                 ActionCall::Start
@@ -356,8 +361,7 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
             let mut reason = None;
             let status = run_action(&mut **action, call, &me.id, &me.ports, env, &mut reason);
             if *condition && status == Status::Running {
-                let reason = "a condition returned running; conditions must answer at once";
-                return finish(me, rest, Status::Failure, Some(reason.into()), env);
+                return condition_running(me, env);
             }
             if reason.is_some() || status == Status::Idle {
                 return finish(me, rest, status, reason, env);
@@ -365,11 +369,16 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
             status
         }
     };
-    if status != Status::Running {
-        reset_children(me, rest, env);
-    }
     set_status(me, status, None, env);
     status
+}
+
+/// A node ticked again after completing without a reset by its parent: a new activation.
+#[cold]
+#[inline(never)]
+fn restart<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    reset_children(me, rest, env);
+    set_status(me, Status::Idle, None, env);
 }
 
 /// The end of a tick that gave a failure reason or returned Idle (which fails the node).
@@ -393,17 +402,25 @@ fn finish<W>(
     status
 }
 
-/// Halts the node at `nodes[0]` if it is Running (children first), or resets it to Idle if it
-/// completed. Idle nodes are left alone, which makes halting idempotent. Most halts (a
-/// reactive composite resetting its other children) find an Idle node or a completed leaf,
-/// so those two are settled inline.
+#[cold]
+#[inline(never)]
+fn condition_running<W>(me: &mut Slot<W>, env: &mut Env<'_, W>) -> Status {
+    let reason = "a condition returned running; conditions must answer at once";
+    set_status(me, Status::Failure, Some(reason.into()), env);
+    Status::Failure
+}
+
+/// Halts the node at `nodes[0]` (laid out as for [`tick_at`]) if it is Running, children
+/// first, or resets it to Idle if it completed. Idle nodes are left alone, which makes
+/// halting idempotent. Most halts (a reactive composite resetting its other children) find
+/// an Idle node or a completed leaf, so those two are settled inline.
 #[inline]
 fn halt_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
     if let Some((me, rest)) = nodes.split_first_mut() {
         match me.status {
             Status::Idle => {}
             Status::Running => halt_active(me, rest, env),
-            _ if rest.is_empty() => set_status(me, Status::Idle, None, env),
+            _ if me.offsets.is_empty() => set_status(me, Status::Idle, None, env),
             _ => halt_active(me, rest, env),
         }
     }
@@ -433,9 +450,7 @@ fn halt_active<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) 
 
 fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
     for &offset in me.offsets.iter() {
-        let start = offset as usize - 1;
-        let end = start + rest[start].len as usize;
-        halt_at(&mut rest[start..end], env);
+        halt_at(&mut rest[offset as usize - 1..], env);
     }
 }
 
@@ -642,19 +657,21 @@ impl<W> NodeCx<'_, '_, W> {
         self.offsets.len()
     }
 
-    fn child_range(&self, index: usize) -> std::ops::Range<usize> {
-        let start = self.offsets[index] as usize - 1;
-        start..start + self.children[start].len as usize
+    /// Where child `index` starts in `children`; its descendants follow it.
+    fn child_start(&self, index: usize) -> usize {
+        self.offsets[index] as usize - 1
     }
 
+    #[inline(always)]
     pub(crate) fn tick_child(&mut self, index: usize) -> Status {
-        let range = self.child_range(index);
-        tick_at(&mut self.children[range], self.env)
+        let start = self.child_start(index);
+        tick_at(&mut self.children[start..], self.env)
     }
 
+    #[inline(always)]
     pub(crate) fn halt_child(&mut self, index: usize) {
-        let range = self.child_range(index);
-        halt_at(&mut self.children[range], self.env);
+        let start = self.child_start(index);
+        halt_at(&mut self.children[start..], self.env);
     }
 
     /// Halts (or resets) every child but `keep`.
@@ -667,7 +684,7 @@ impl<W> NodeCx<'_, '_, W> {
     }
 
     pub(crate) fn child_status(&self, index: usize) -> Status {
-        self.children[self.offsets[index] as usize - 1].status
+        self.children[self.child_start(index)].status
     }
 
     /// Simulation time in seconds.
