@@ -124,6 +124,12 @@ pub struct NodeView<'a> {
 /// Everything a tick needs besides the arena.
 pub(crate) struct Env<'e, W> {
     world: &'e mut W,
+    board: Board<'e>,
+}
+
+/// The part of [`Env`] a leaf's ports reach, kept together so that a leaf's [`PortsView`]
+/// borrows it with one pointer.
+struct Board<'e> {
     time: f64,
     blackboard: &'e mut Blackboard,
     observers: &'e mut [Box<dyn Observer>],
@@ -210,10 +216,12 @@ impl<W> Tree<W> {
         }
         let mut env = Env {
             world,
-            time,
-            blackboard: &mut self.blackboard,
-            observers: &mut self.observers,
-            failure: &mut self.failure,
+            board: Board {
+                time,
+                blackboard: &mut self.blackboard,
+                observers: &mut self.observers,
+                failure: &mut self.failure,
+            },
         };
         tick_at(&mut self.nodes, &mut env)
     }
@@ -222,10 +230,12 @@ impl<W> Tree<W> {
     pub fn halt(&mut self, world: &mut W, time: f64) {
         let mut env = Env {
             world,
-            time,
-            blackboard: &mut self.blackboard,
-            observers: &mut self.observers,
-            failure: &mut self.failure,
+            board: Board {
+                time,
+                blackboard: &mut self.blackboard,
+                observers: &mut self.observers,
+                failure: &mut self.failure,
+            },
         };
         halt_at(&mut self.nodes, &mut env);
     }
@@ -463,7 +473,7 @@ fn set_status<W>(me: &mut Slot<W>, status: Status, reason: Option<String>, env: 
         return;
     }
     me.status = status;
-    if !env.observers.is_empty() || reason.is_some() {
+    if !env.board.observers.is_empty() || reason.is_some() {
         report_transition(me, previous, reason, env);
     }
 }
@@ -477,7 +487,7 @@ fn report_transition<W>(
     env: &mut Env<'_, W>,
 ) {
     let transition = Transition {
-        time: env.time,
+        time: env.board.time,
         index: me.index as usize,
         node: &me.id,
         kind: &me.meta.kind,
@@ -485,11 +495,11 @@ fn report_transition<W>(
         status: me.status,
         reason: reason.as_deref(),
     };
-    for observer in env.observers.iter_mut() {
+    for observer in env.board.observers.iter_mut() {
         observer.on_transition(&transition);
     }
     if let (Status::Failure, Some(reason)) = (me.status, reason) {
-        *env.failure = Some(Failure {
+        *env.board.failure = Some(Failure {
             node: me.id.to_string(),
             reason,
         });
@@ -611,25 +621,24 @@ fn write_port(
 
 /// A leaf's view of its ports during one call; remembers the first failed write so the
 /// tree fails the node even if the action ignored the error.
-struct PortsView<'a> {
+struct PortsView<'a, 'e> {
     ports: &'a [PortBinding],
-    blackboard: &'a mut Blackboard,
-    observers: &'a mut [Box<dyn Observer>],
-    time: f64,
+    board: &'a mut Board<'e>,
     write_error: Option<PortError>,
 }
 
-impl PortIo for PortsView<'_> {
+impl PortIo for PortsView<'_, '_> {
     fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
-        read_port(self.ports, self.blackboard, port)
+        read_port(self.ports, self.board.blackboard, port)
     }
 
     fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
+        let board = &mut *self.board;
         let result = write_port(
             self.ports,
-            self.blackboard,
-            self.observers,
-            self.time,
+            board.blackboard,
+            board.observers,
+            board.time,
             port,
             value,
         );
@@ -676,9 +685,9 @@ impl<W> NodeCx<'_, '_, W> {
 
     /// Halts (or resets) every child but `keep`.
     pub(crate) fn halt_children_except(&mut self, keep: usize) {
-        for index in 0..self.child_count() {
+        for (index, &offset) in self.offsets.iter().enumerate() {
             if index != keep {
-                self.halt_child(index);
+                halt_at(&mut self.children[offset as usize - 1..], self.env);
             }
         }
     }
@@ -689,12 +698,12 @@ impl<W> NodeCx<'_, '_, W> {
 
     /// Simulation time in seconds.
     pub(crate) fn time(&self) -> f64 {
-        self.env.time
+        self.env.board.time
     }
 
     /// Reads a port of this node as `T`; `None` when unset.
     pub(crate) fn input<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
-        match read_port(self.ports, self.env.blackboard, port)? {
+        match read_port(self.ports, self.env.board.blackboard, port)? {
             None => Ok(None),
             Some(v) => T::from_value(&v)
                 .map(Some)
@@ -713,11 +722,11 @@ impl<W> NodeCx<'_, '_, W> {
     }
 
     pub(crate) fn entry(&self, slot: EntrySlot) -> Option<&Value> {
-        self.env.blackboard.value(slot)
+        self.env.board.blackboard.value(slot)
     }
 
     pub(crate) fn entry_name(&self, slot: EntrySlot) -> &str {
-        self.env.blackboard.describe(slot).1
+        self.env.board.blackboard.describe(slot).1
     }
 
     pub(crate) fn write_entry(
@@ -726,9 +735,9 @@ impl<W> NodeCx<'_, '_, W> {
         value: Value,
     ) -> Result<(), TypeMismatch> {
         write_entry(
-            self.env.blackboard,
-            self.env.observers,
-            self.env.time,
+            self.env.board.blackboard,
+            self.env.board.observers,
+            self.env.board.time,
             slot,
             value,
         )
@@ -748,14 +757,13 @@ fn run_action<W>(
     env: &mut Env<'_, W>,
     reason: &mut Option<String>,
 ) -> Status {
+    let time = env.board.time;
     let mut view = PortsView {
         ports,
-        blackboard: env.blackboard,
-        observers: env.observers,
-        time: env.time,
+        board: &mut env.board,
         write_error: None,
     };
-    let mut ctx = TickContext::new(&mut *env.world, env.time, id, &mut view);
+    let mut ctx = TickContext::new(&mut *env.world, time, id, &mut view);
     let status = match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
@@ -783,14 +791,14 @@ fn action_failed<W>(
     call: ActionCall,
     status: Status,
     given: Option<String>,
-    view: &mut PortsView<'_>,
+    view: &mut PortsView<'_, '_>,
     world: &mut W,
     id: &str,
     reason: &mut Option<String>,
 ) -> Status {
     if let Some(error) = view.write_error.take() {
         if status == Status::Running {
-            let time = view.time;
+            let time = view.board.time;
             action.on_halted(&mut TickContext::new(world, time, id, view));
         }
         if call != ActionCall::Halted {
