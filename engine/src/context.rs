@@ -109,4 +109,10 @@ impl<'a, W> TickContext<'a, W> {
     pub fn take_failure_reason(&mut self) -> Option<String> {
         self.failure_reason.take()
     }
+
+    /// The reason given to [`TickContext::fail`], once the call is over (nothing is left to
+    /// reset, unlike with `take_failure_reason`).
+    pub(crate) fn into_failure_reason(self) -> Option<String> {
+        self.failure_reason
+    }
 }

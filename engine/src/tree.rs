@@ -368,13 +368,12 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
             } else {
                 ActionCall::Running
             };
-            let mut reason = None;
-            let status = run_action(&mut **action, call, &me.id, &me.ports, env, &mut reason);
-            if *condition && status == Status::Running {
-                return condition_running(me, env);
-            }
-            if reason.is_some() || status == Status::Idle {
-                return finish(me, rest, status, reason, env);
+            let (status, mishap) = call_action(&mut **action, call, &me.id, &me.ports, env);
+            if mishap.is_some()
+                || status == Status::Idle
+                || (*condition && status == Status::Running)
+            {
+                return settle_action(me, status, mishap, env);
             }
             status
         }
@@ -412,12 +411,44 @@ fn finish<W>(
     status
 }
 
+/// The end of an action's tick that did not simply succeed, fail or run: it gave a failure
+/// reason, a port write failed, it returned Idle, or it is a condition that returned Running.
+/// Only `me` and `env` are needed here, so that the tick path keeps nothing else alive across
+/// the action's call.
 #[cold]
 #[inline(never)]
-fn condition_running<W>(me: &mut Slot<W>, env: &mut Env<'_, W>) -> Status {
-    let reason = "a condition returned running; conditions must answer at once";
-    set_status(me, Status::Failure, Some(reason.into()), env);
-    Status::Failure
+fn settle_action<W>(
+    me: &mut Slot<W>,
+    mut status: Status,
+    mishap: Option<Box<Mishap>>,
+    env: &mut Env<'_, W>,
+) -> Status {
+    let Kind::Action { action, condition } = &mut me.behavior else {
+        unreachable!("only actions are settled here")
+    };
+    let mishap = mishap.map_or(Mishap::default(), |m| *m);
+    let mut reason = None;
+    if let Some(error) = mishap.write_error {
+        // The write failed the node: it must stop whatever it set going.
+        if status == Status::Running {
+            call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
+        }
+        reason = Some(error.to_string());
+        status = Status::Failure;
+    } else if status == Status::Failure {
+        reason = mishap.reason;
+    }
+    if *condition && status == Status::Running {
+        let why = "a condition returned running; conditions must answer at once";
+        reason = Some(why.into());
+        status = Status::Failure;
+    }
+    if status == Status::Idle {
+        reason = Some(format!("node `{}` returned idle from a tick", me.id));
+        status = Status::Failure;
+    }
+    set_status(me, status, reason, env);
+    status
 }
 
 /// Halts the node at `nodes[0]` (laid out as for [`tick_at`]) if it is Running, children
@@ -448,9 +479,9 @@ fn halt_active<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) 
                 env,
                 reason: None,
             }),
+            // A halted action goes Idle whatever its call reports.
             Kind::Action { action, .. } => {
-                let call = ActionCall::Halted;
-                run_action(&mut **action, call, &me.id, &me.ports, env, &mut None);
+                call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
             }
         }
         me.halts += 1;
@@ -744,19 +775,35 @@ impl<W> NodeCx<'_, '_, W> {
     }
 }
 
-/// Runs one lifecycle call of a user action with a `TickContext` over its ports, leaving the
-/// reason of a failure in `reason`. A port write that failed fails the node (halting it if it
-/// said Running). Always inlined: it is most of a leaf's tick, and a call of its own would
+/// What an action's call left besides its status, when it left anything: the reason it gave
+/// with [`TickContext::fail`] and the first of its port writes that failed. Boxed, so that the
+/// common call that left nothing costs one null check.
+#[derive(Default)]
+struct Mishap {
+    reason: Option<String>,
+    write_error: Option<PortError>,
+}
+
+#[cold]
+#[inline(never)]
+fn mishap(reason: Option<String>, write_error: Option<PortError>) -> Option<Box<Mishap>> {
+    Some(Box::new(Mishap {
+        reason,
+        write_error,
+    }))
+}
+
+/// Runs one lifecycle call of a user action with a `TickContext` over its ports, giving its
+/// status (`Idle` for `on_halted`) and what else it left. Always inlined: it is most of a leaf's tick, and a call of its own would
 /// cost as much as the rest of it.
 #[inline(always)]
-fn run_action<W>(
+fn call_action<W>(
     action: &mut dyn Action<W>,
     call: ActionCall,
     id: &str,
     ports: &[PortBinding],
     env: &mut Env<'_, W>,
-    reason: &mut Option<String>,
-) -> Status {
+) -> (Status, Option<Box<Mishap>>) {
     let time = env.board.time;
     let mut view = PortsView {
         ports,
@@ -772,44 +819,11 @@ fn run_action<W>(
             Status::Idle
         }
     };
-    let given = ctx.take_failure_reason();
-    drop(ctx);
-    if given.is_none() && view.write_error.is_none() {
-        return status;
+    let reason = ctx.into_failure_reason();
+    if reason.is_none() && view.write_error.is_none() {
+        return (status, None);
     }
-    action_failed(
-        action, call, status, given, &mut view, env.world, id, reason,
-    )
-}
-
-/// What follows an action that gave a failure reason or whose port write failed.
-#[cold]
-#[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn action_failed<W>(
-    action: &mut dyn Action<W>,
-    call: ActionCall,
-    status: Status,
-    given: Option<String>,
-    view: &mut PortsView<'_, '_>,
-    world: &mut W,
-    id: &str,
-    reason: &mut Option<String>,
-) -> Status {
-    if let Some(error) = view.write_error.take() {
-        if status == Status::Running {
-            let time = view.board.time;
-            action.on_halted(&mut TickContext::new(world, time, id, view));
-        }
-        if call != ActionCall::Halted {
-            *reason = Some(error.to_string());
-            return Status::Failure;
-        }
-    }
-    if status == Status::Failure {
-        *reason = given;
-    }
-    status
+    (status, mishap(reason, view.write_error))
 }
 
 /// Which lifecycle method of an action to call.
