@@ -102,20 +102,30 @@ impl<W> Behavior<W> for Parallel {
         }
         let n = cx.child_count();
         let mut skipped = 0;
+        // The thresholds are checked after each child, but only a child that completed or
+        // was skipped changes the counts: checking after those and after the first child
+        // (the counts carry over from earlier ticks) decides the same.
         for index in 0..n {
-            if !self.completed[index] {
-                match cx.tick_child(index) {
-                    Status::Skipped => skipped += 1,
+            let counted = !self.completed[index]
+                && match cx.tick_child(index) {
+                    Status::Skipped => {
+                        skipped += 1;
+                        true
+                    }
                     Status::Success => {
                         self.completed[index] = true;
                         self.successes += 1;
+                        true
                     }
                     Status::Failure | Status::Idle => {
                         self.completed[index] = true;
                         self.failures += 1;
+                        true
                     }
-                    Status::Running => {}
-                }
+                    Status::Running => false,
+                };
+            if !counted && index > 0 {
+                continue;
             }
             if self.successes >= self.success_threshold
                 || (self.all_required && self.successes + skipped >= self.success_threshold)
