@@ -368,14 +368,14 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
             } else {
                 ActionCall::Running
             };
-            let (status, mishap) = call_action(&mut **action, call, &me.id, &me.ports, env);
-            if mishap.is_some()
-                || status == Status::Idle
-                || (*condition && status == Status::Running)
-            {
-                return settle_action(me, status, mishap, env);
+            match call_action(&mut **action, call, &me.id, &me.ports, env) {
+                Ok(status)
+                    if status != Status::Idle && !(*condition && status == Status::Running) =>
+                {
+                    status
+                }
+                called => return settle_action(me, called, env),
             }
-            status
         }
     };
     set_status(me, status, None, env);
@@ -419,24 +419,26 @@ fn finish<W>(
 #[inline(never)]
 fn settle_action<W>(
     me: &mut Slot<W>,
-    mut status: Status,
-    mishap: Option<Box<Mishap>>,
+    called: Result<Status, Box<Mishap>>,
     env: &mut Env<'_, W>,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
     };
-    let mishap = mishap.map_or(Mishap::default(), |m| *m);
+    let (mut status, given, write_error) = match called {
+        Ok(status) => (status, None, None),
+        Err(mishap) => (mishap.status, mishap.reason, mishap.write_error),
+    };
     let mut reason = None;
-    if let Some(error) = mishap.write_error {
+    if let Some(error) = write_error {
         // The write failed the node: it must stop whatever it set going.
         if status == Status::Running {
-            call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
+            let _ = call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
         }
         reason = Some(error.to_string());
         status = Status::Failure;
     } else if status == Status::Failure {
-        reason = mishap.reason;
+        reason = given;
     }
     if *condition && status == Status::Running {
         let why = "a condition returned running; conditions must answer at once";
@@ -481,7 +483,7 @@ fn halt_active<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) 
             }),
             // A halted action goes Idle whatever its call reports.
             Kind::Action { action, .. } => {
-                call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
+                let _ = call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
             }
         }
         me.halts += 1;
@@ -714,7 +716,9 @@ impl<W> NodeCx<'_, '_, W> {
         halt_at(&mut self.children[start..], self.env);
     }
 
-    /// Halts (or resets) every child but `keep`.
+    /// Halts (or resets) every child but `keep`. Always inlined: a reactive composite does this
+    /// on every tick, and LLVM does not always take the hint.
+    #[inline(always)]
     pub(crate) fn halt_children_except(&mut self, keep: usize) {
         for (index, &offset) in self.offsets.iter().enumerate() {
             if index != keep {
@@ -775,27 +779,28 @@ impl<W> NodeCx<'_, '_, W> {
     }
 }
 
-/// What an action's call left besides its status, when it left anything: the reason it gave
-/// with [`TickContext::fail`] and the first of its port writes that failed. Boxed, so that the
-/// common call that left nothing costs one null check.
-#[derive(Default)]
+/// An action's call that left more than a status: the reason it gave with
+/// [`TickContext::fail`] or a port write that failed (the first). Boxed, so that the common
+/// call, which left nothing, returns its status in a register.
 struct Mishap {
+    status: Status,
     reason: Option<String>,
     write_error: Option<PortError>,
 }
 
 #[cold]
 #[inline(never)]
-fn mishap(reason: Option<String>, write_error: Option<PortError>) -> Option<Box<Mishap>> {
-    Some(Box::new(Mishap {
+fn mishap(status: Status, reason: Option<String>, write_error: Option<PortError>) -> Box<Mishap> {
+    Box::new(Mishap {
+        status,
         reason,
         write_error,
-    }))
+    })
 }
 
 /// Runs one lifecycle call of a user action with a `TickContext` over its ports, giving its
-/// status (`Idle` for `on_halted`) and what else it left. Always inlined: it is most of a leaf's tick, and a call of its own would
-/// cost as much as the rest of it.
+/// status (`Idle` for `on_halted`) or, if it left more, a [`Mishap`]. Always inlined: it is
+/// most of a leaf's tick, and a call of its own would cost as much as the rest of it.
 #[inline(always)]
 fn call_action<W>(
     action: &mut dyn Action<W>,
@@ -803,7 +808,7 @@ fn call_action<W>(
     id: &str,
     ports: &[PortBinding],
     env: &mut Env<'_, W>,
-) -> (Status, Option<Box<Mishap>>) {
+) -> Result<Status, Box<Mishap>> {
     let time = env.board.time;
     let mut view = PortsView {
         ports,
@@ -821,9 +826,9 @@ fn call_action<W>(
     };
     let reason = ctx.into_failure_reason();
     if reason.is_none() && view.write_error.is_none() {
-        return (status, None);
+        return Ok(status);
     }
-    (status, mishap(reason, view.write_error))
+    Err(mishap(status, reason, view.write_error))
 }
 
 /// Which lifecycle method of an action to call.
