@@ -331,12 +331,17 @@ impl<W> Tree<W> {
 /// that a leaf's tick costs no call of its own besides the action's.
 #[inline(always)]
 fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
+    let Some(me) = nodes.first() else {
+        return Status::Failure;
+    };
+    // The descendants are split off only where they are needed, so that a leaf's tick does
+    // not compute them.
+    if me.status != Status::Idle && me.status != Status::Running {
+        restart(nodes, env);
+    }
     let Some((me, rest)) = nodes.split_first_mut() else {
         return Status::Failure;
     };
-    if me.status != Status::Idle && me.status != Status::Running {
-        restart(me, rest, env);
-    }
     me.ticks += 1;
     let prev = me.status;
     // Only the common outcome (a status other than Idle, no failure reason) is settled here;
@@ -385,9 +390,11 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
 /// A node ticked again after completing without a reset by its parent: a new activation.
 #[cold]
 #[inline(never)]
-fn restart<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    reset_children(me, rest, env);
-    set_status(me, Status::Idle, None, env);
+fn restart<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    if let Some((me, rest)) = nodes.split_first_mut() {
+        reset_children(me, rest, env);
+        set_status(me, Status::Idle, None, env);
+    }
 }
 
 /// The end of a tick that gave a failure reason or returned Idle (which fails the node).
@@ -459,17 +466,23 @@ fn settle_action<W>(
 /// an Idle node or a completed leaf, so those two are settled inline.
 #[inline]
 fn halt_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    if let Some((me, rest)) = nodes.split_first_mut() {
-        match me.status {
-            Status::Idle => {}
-            Status::Running => halt_active(me, rest, env),
-            _ if me.offsets.is_empty() => set_status(me, Status::Idle, None, env),
-            _ => halt_active(me, rest, env),
-        }
+    let Some(me) = nodes.first_mut() else {
+        return;
+    };
+    match me.status {
+        Status::Idle => {}
+        Status::Running => halt_active(nodes, env),
+        _ if me.offsets.is_empty() => set_status(me, Status::Idle, None, env),
+        _ => halt_active(nodes, env),
     }
 }
 
-fn halt_active<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+/// Halts or resets the node at `nodes[0]` and its descendants (all but the common cases of
+/// [`halt_at`]).
+fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    let Some((me, rest)) = nodes.split_first_mut() else {
+        return;
+    };
     reset_children(me, rest, env);
     if me.status == Status::Running {
         match &mut me.behavior {

@@ -102,9 +102,7 @@ impl<W> Behavior<W> for Reactive {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
         let mut all_skipped = true;
         for index in 0..cx.child_count() {
-            let status = child_status(cx, index);
-            all_skipped &= status == Status::Skipped;
-            match status {
+            match child_status(cx, index) {
                 Status::Running => {
                     // As BT.CPP: every other child goes back to Idle, so a later child that
                     // was running is halted and earlier ones start afresh next tick.
@@ -113,7 +111,7 @@ impl<W> Behavior<W> for Reactive {
                 }
                 Status::Skipped => cx.halt_child(index),
                 s if self.0.stops_at(s) => return s,
-                _ => {}
+                _ => all_skipped = false,
             }
         }
         if all_skipped {
