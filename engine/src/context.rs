@@ -39,7 +39,9 @@ pub struct TickContext<'a, W> {
     time: f64,
     node_name: &'a str,
     ports: &'a mut dyn PortIo,
-    failure_reason: Option<String>,
+    /// A `Box<str>` rather than a `String`: its None is a null pointer, cheaper to set and
+    /// test on every tick than a `String`'s.
+    failure_reason: Option<Box<str>>,
 }
 
 impl<'a, W> TickContext<'a, W> {
@@ -101,18 +103,18 @@ impl<'a, W> TickContext<'a, W> {
     /// Records why the node fails and returns `Status::Failure`, so that the reason reaches
     /// the trace and the report: `return ctx.fail("force_limit: 31.2 N > 30 N")`.
     pub fn fail(&mut self, reason: impl Into<String>) -> crate::Status {
-        self.failure_reason = Some(reason.into());
+        self.failure_reason = Some(reason.into().into_boxed_str());
         crate::Status::Failure
     }
 
     /// The reason given to [`TickContext::fail`] during this call, taken by the tree.
     pub fn take_failure_reason(&mut self) -> Option<String> {
-        self.failure_reason.take()
+        self.failure_reason.take().map(String::from)
     }
 
     /// The reason given to [`TickContext::fail`], once the call is over (nothing is left to
     /// reset, unlike with `take_failure_reason`).
-    pub(crate) fn into_failure_reason(self) -> Option<String> {
+    pub(crate) fn into_failure_reason(self) -> Option<Box<str>> {
         self.failure_reason
     }
 }

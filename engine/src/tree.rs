@@ -670,7 +670,8 @@ fn write_port(
 struct PortsView<'a, 'e> {
     ports: &'a [PortBinding],
     board: &'a mut Board<'e>,
-    write_error: Option<PortError>,
+    /// Boxed, so that its None is a null pointer, cheap to set and test on every tick.
+    write_error: Option<Box<PortError>>,
 }
 
 impl PortIo for PortsView<'_, '_> {
@@ -689,7 +690,7 @@ impl PortIo for PortsView<'_, '_> {
             value,
         );
         if let Err(e) = &result {
-            self.write_error.get_or_insert_with(|| e.clone());
+            self.write_error.get_or_insert_with(|| Box::new(e.clone()));
         }
         result
     }
@@ -798,15 +799,19 @@ impl<W> NodeCx<'_, '_, W> {
 struct Mishap {
     status: Status,
     reason: Option<String>,
-    write_error: Option<PortError>,
+    write_error: Option<Box<PortError>>,
 }
 
 #[cold]
 #[inline(never)]
-fn mishap(status: Status, reason: Option<String>, write_error: Option<PortError>) -> Box<Mishap> {
+fn mishap(
+    status: Status,
+    reason: Option<Box<str>>,
+    write_error: Option<Box<PortError>>,
+) -> Box<Mishap> {
     Box::new(Mishap {
         status,
-        reason,
+        reason: reason.map(String::from),
         write_error,
     })
 }
