@@ -345,7 +345,7 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
     me.ticks += 1;
     let prev = me.status;
     // Only the common outcome (a status other than Idle, no failure reason) is settled here;
-    // the rest goes through `finish`, out of line.
+    // the rest goes through `finish` or `settle_action`, out of line.
     let status = match &mut me.behavior {
         Kind::Builtin(behavior) => {
             let mut cx = NodeCx {
@@ -802,6 +802,7 @@ struct Mishap {
     write_error: Option<Box<PortError>>,
 }
 
+/// Out of line: only a call that left more than a status gets here.
 #[cold]
 #[inline(never)]
 fn mishap(
