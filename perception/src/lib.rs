@@ -21,7 +21,7 @@ pub use deviation::DoughDeviation;
 pub use error::VisionError;
 pub use layout::{MarkerPlacement, WorkspaceLayout};
 pub use markers::{DetectedMarker, MarkerDetector};
-pub use measure::{AxisExtent, DoughMeasurement};
+pub use measure::{AxisExtent, DoughMeasurement, MEASURING_AXES};
 pub use nodes::register;
 pub use pipeline::{DoughObservation, VisionPipeline};
 pub use rectify::TopViewGeometry;

@@ -100,6 +100,11 @@ fn edge_distance(
     crossing.unwrap_or(last_inside + STEP / 2.0)
 }
 
+/// The measuring axes a mission judges the dough's shape along: every 10°, since coarser
+/// fans miss the lobes a rolled sheet grows between the directions it was rolled in. The
+/// simulator's ground truth measures along the same fan, so the two judge the same thing.
+pub const MEASURING_AXES: usize = 18;
+
 /// Measures the segmented dough with `axis_count` measuring axes (at least 1).
 pub fn measure_dough(
     seg: &DoughSegmentation,

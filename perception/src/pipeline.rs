@@ -9,7 +9,7 @@ use crate::camera::Intrinsics;
 use crate::error::VisionError;
 use crate::layout::WorkspaceLayout;
 use crate::markers::{DetectedMarker, MarkerDetector};
-use crate::measure::{measure_dough, DoughMeasurement};
+use crate::measure::{measure_dough, DoughMeasurement, MEASURING_AXES};
 use crate::pose::marker_in_world;
 use crate::rectify::{rectify, workspace_homography, TopViewGeometry};
 use crate::segment::{segment_dough, SegmentationConfig};
@@ -34,14 +34,13 @@ pub struct VisionPipeline {
 }
 
 impl VisionPipeline {
-    /// 1000 px/m top view, default segmentation, 18 measuring axes (every 10°: coarser fans
-    /// miss the lobes a rolled sheet grows between the directions it was rolled in).
+    /// 1000 px/m top view, default segmentation, [`MEASURING_AXES`] measuring axes.
     pub fn new() -> Result<Self, VisionError> {
         Ok(VisionPipeline {
             detector: MarkerDetector::new()?,
             px_per_m: 1000.0,
             segmentation: SegmentationConfig::default(),
-            axis_count: 18,
+            axis_count: MEASURING_AXES,
         })
     }
 
