@@ -1,7 +1,8 @@
-//! Holding a height against a push: an integral term on the z tracking error, fed forward as a
-//! downward force. An impedance-held rolling pin rides up on the dough by F/k (≈ 9 N at
-//! 2500 N/m is 3.6 mm, more than the sheet's target thickness); the integral presses just as
-//! hard as the dough pushes back, so the pin's underside stays at the planned gap.
+//! Holding a height against a push: the inner motion moves the tool in the plane, its height
+//! is the held one, and an integral term on the z tracking error is fed forward as a downward
+//! force. An impedance-held rolling pin rides up on the dough by F/k (≈ 9 N at 2500 N/m is
+//! 3.6 mm, more than the sheet's target thickness); the integral presses just as hard as the
+//! dough pushes back, so the pin's underside stays at the planned gap.
 
 use crate::motion::{MotionGenerator, MotionStatus, Setpoint};
 use crate::robot::RobotState;
@@ -40,15 +41,21 @@ impl Default for HeightHoldConfig {
 
 pub struct HeightHold<G> {
     inner: G,
+    /// The TCP height held, m (world z).
+    height: f64,
     config: HeightHoldConfig,
     /// The extra downward force now, N.
     press: f64,
 }
 
 impl<G: MotionGenerator> HeightHold<G> {
-    pub fn new(inner: G, config: HeightHoldConfig) -> Self {
+    /// Holds the TCP at `height` (m, world z) while `inner` moves it. A demonstration's own
+    /// heights are the surface its demonstrator rode on: replayed, a rolling demo lifted the
+    /// pin ≈ 1.6 mm mid-stroke, and that bump, not the planned gap, set the sheet's thickness.
+    pub fn new(inner: G, height: f64, config: HeightHoldConfig) -> Self {
         HeightHold {
             inner,
+            height,
             config,
             press: 0.0,
         }
@@ -58,6 +65,8 @@ impl<G: MotionGenerator> HeightHold<G> {
 impl<G: MotionGenerator> MotionGenerator for HeightHold<G> {
     fn step(&mut self, state: &RobotState, dt: f64) -> Setpoint {
         let mut sp = self.inner.step(state, dt);
+        sp.pose.translation.z = self.height;
+        sp.twist[2] = 0.0;
         let force = state.wrench.fixed_rows::<3>(0).norm();
         let above = state.tcp.translation.z - sp.pose.translation.z;
         let rate = if force > self.config.budget || state.wrench[2] <= self.config.contact {
@@ -86,7 +95,7 @@ impl<G: MotionGenerator> MotionGenerator for HeightHold<G> {
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::{Isometry3, Vector6};
+    use nalgebra::{Isometry3, Vector3, Vector6};
 
     use super::*;
     use crate::motion::Gains;
@@ -94,7 +103,10 @@ mod tests {
     struct Hold;
     impl MotionGenerator for Hold {
         fn step(&mut self, _: &RobotState, _: f64) -> Setpoint {
-            Setpoint::hold(Isometry3::translation(0.5, 0.0, 0.03), Gains::default())
+            // A demonstration's own height profile, descending.
+            let mut sp = Setpoint::hold(Isometry3::translation(0.5, 0.1, 0.036), Gains::default());
+            sp.twist[2] = -0.01;
+            sp
         }
         fn status(&self) -> MotionStatus {
             MotionStatus::Running { progress: 0.0 }
@@ -117,9 +129,12 @@ mod tests {
 
     #[test]
     fn presses_harder_while_pushed_up_and_never_beyond_its_cap() {
-        let mut g = HeightHold::new(Hold, HeightHoldConfig::default());
+        let mut g = HeightHold::new(Hold, 0.03, HeightHoldConfig::default());
         // 3 mm high on the dough for 0.5 s: 6000 · 0.003 · 0.5 = 9 N.
         let mut sp = g.step(&state(0.033, 8.0), 1e-3);
+        // The inner motion's plane, the held height.
+        assert_eq!(sp.pose.translation.vector, Vector3::new(0.5, 0.1, 0.03));
+        assert_eq!(sp.twist[2], 0.0);
         for _ in 1..500 {
             sp = g.step(&state(0.033, 8.0), 1e-3);
         }

@@ -165,8 +165,9 @@ impl<W: Robot> Action<W> for Roll {
                 config,
             )
             .map_err(|e| format!("invalid_input: {e}"))?;
-            // Held at the stroke's height against the dough's push, not just sprung toward it.
-            let held = HeightHold::new(motion, HeightHoldConfig::default());
+            // Held at the stroke's height against the dough's push, not just sprung toward it;
+            // the demonstration gives the motion along the stroke, not its heights.
+            let held = HeightHold::new(motion, goal.z, HeightHoldConfig::default());
             Ok(start_motion(ctx, Box::new(Turned::new(held, yaw))))
         })
     }
