@@ -1,15 +1,17 @@
-//! Next-stroke planning: roll across the whole dough through its centroid toward the direction
-//! that falls furthest short of the target radius, from beyond the near edge to beyond the far
-//! one, with the pin's underside at a planned gap above the table.
+//! Next-stroke planning: roll across the whole dough through its centroid along the axis that
+//! falls furthest short of the target diameter, toward the edge further inside the target
+//! circle, from beyond one edge to beyond the other, with the pin's underside at a planned gap
+//! above the table.
 
 use crate::error::VisionError;
 use crate::measure::DoughMeasurement;
 
-/// The circle of dough a mission rolls towards (m).
+/// The circle of dough a mission rolls towards (m; `centre` on the table plane, world frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoughTarget {
     pub diameter: f64,
     pub thickness: f64,
+    pub centre: [f64; 2],
 }
 
 impl DoughTarget {
@@ -32,7 +34,8 @@ pub struct Stroke {
     pub end: [f64; 3],
     pub direction: f64,
     pub length: f64,
-    /// Target radius minus the dough's reach in that direction (m).
+    /// Half the axis's shortfall from the target diameter (m): what each of its two halves
+    /// has to grow.
     pub deficit: f64,
     /// Planned height of the pin's underside above the table (m): the thickness the stroke
     /// rolls the dough to.
@@ -43,15 +46,20 @@ pub struct Stroke {
 /// rather than a dough law: the half of the dough ahead of the pin, `reach` long at mean
 /// thickness t, rolled down to gap g spreads to `reach · t/g`, so closing a fraction
 /// `closing` of the deficit δ wants g = t · reach / (reach + closing·δ). The vision loop
-/// corrects what the model gets wrong; `closing` < 1 keeps a stroke from overshooting.
+/// corrects what the model gets wrong; `closing` < 1 keeps a stroke from overshooting: the
+/// thick middle of a sheet spreads more than the mean thickness t predicts, and measured on
+/// the default scene, 0.4 and 0.5 grew some axes past 104 % of the target (a dough cannot be
+/// rolled smaller again) where 0.3 converged in 20 strokes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrokePlanner {
     pub closing: f64,
     /// How far past the current edges the stroke starts and ends (m), so the dough carried
     /// ahead of the pin is laid down beyond the old rim instead of piling up inside it.
     pub overrun: f64,
-    /// The lowest gap, as a fraction of the target thickness: well below it, since the arm's
-    /// compliance lets the pin ride ≈ 1 mm up on the dough (a few newtons at 2500 N/m).
+    /// The lowest gap, as a fraction of the target thickness: a little below it, since the
+    /// pin held at its height still rides a few tenths of a millimetre up on thick dough.
+    /// Measured (default scene): 0.6 thinned the rim to 2 mm around a 3.3 mm middle
+    /// (spread 0.46 mm), 0.8 kept it within 0.2 mm; 0.9 converged more slowly again.
     pub min_gap: f64,
     /// The largest gap step below the current mean thickness, as a fraction of it: a thick
     /// lump is brought down over several strokes rather than squashed in one.
@@ -59,7 +67,8 @@ pub struct StrokePlanner {
     /// A stroke within this angle (rad) of an earlier one rolls over dough that one already
     /// brought down to its gap: it goes lower by `repeat_step`, or it would change nothing
     /// (the mean thickness the rule starts from says nothing about one side). Measured: a
-    /// rule that lowers only after a stroke made no progress converges far slower.
+    /// rule that lowers only after a stroke made no progress converges far slower, and 15 %
+    /// steps overshot the target now that the pin holds its gap.
     pub repeat_angle: f64,
     pub repeat_step: f64,
 }
@@ -67,21 +76,21 @@ pub struct StrokePlanner {
 impl Default for StrokePlanner {
     fn default() -> Self {
         StrokePlanner {
-            closing: 0.5,
+            closing: 0.3,
             overrun: 0.01,
-            min_gap: 0.6,
+            min_gap: 0.8,
             max_reduction: 0.3,
             repeat_angle: std::f64::consts::FRAC_PI_6,
-            repeat_step: 0.85,
+            repeat_step: 0.95,
         }
     }
 }
 
 impl StrokePlanner {
-    /// Plans the next stroke toward the largest radial deficit over both ends of every
-    /// measuring axis; `table_z` is the table's height, `earlier` the strokes planned before
-    /// on this dough. Fails `no_deficit` when the dough reaches the target radius in every
-    /// measured direction.
+    /// Plans the next stroke along the measuring axis that falls furthest short of the target
+    /// diameter, toward the end of it further inside the target circle; `table_z` is the
+    /// table's height, `earlier` the strokes planned before on this dough. Fails `no_deficit`
+    /// when every axis reaches the target diameter.
     pub fn plan(
         &self,
         m: &DoughMeasurement,
@@ -91,32 +100,45 @@ impl StrokePlanner {
     ) -> Result<Stroke, VisionError> {
         if !(target.diameter > 0.0 && target.thickness > 0.0) {
             return Err(VisionError::InvalidInput(format!(
-                "the target needs a positive diameter and thickness, got {} m and {} m",
+                "target diameter {} m and thickness {} m must be positive",
                 target.diameter, target.thickness
             )));
         }
-        let radius = target.diameter / 2.0;
-        // (deficit, angle, reach, reach the other way)
-        let mut best: Option<(f64, f64, f64, f64)> = None;
-        for axis in &m.axes {
-            for (angle, reach, back) in [
-                (axis.angle, axis.plus, axis.minus),
-                (axis.angle + std::f64::consts::PI, axis.minus, axis.plus),
-            ] {
-                let deficit = radius - reach;
-                if best.is_none_or(|(d, ..)| deficit > d) {
-                    best = Some((deficit, angle, reach, back));
-                }
-            }
-        }
-        let (deficit, angle, reach, back) = best.ok_or_else(|| {
-            VisionError::InvalidInput("the measurement has no axes to plan along".into())
-        })?;
-        if deficit <= 0.0 {
+        // The shape error is judged on each axis's whole extent (seed 003), so the stroke
+        // lengthens the shortest axis. Choosing by radius instead kept rolling a dough already
+        // longer than the target on every axis.
+        let shortest = m
+            .axes
+            .iter()
+            .min_by(|a, b| (a.plus + a.minus).total_cmp(&(b.plus + b.minus)))
+            .ok_or_else(|| {
+                VisionError::InvalidInput("the measurement has no axes to plan along".into())
+            })?;
+        let extent_deficit = target.diameter - (shortest.plus + shortest.minus);
+        if extent_deficit <= 0.0 {
             return Err(VisionError::NoDeficit(format!(
-                "the dough reaches the target radius {radius:.3} m in every direction"
+                "the dough reaches the target diameter {:.3} m along every axis",
+                target.diameter
             )));
         }
+        // The pin pushes the dough ahead of it, so rolling toward an end moves the dough that
+        // way: toward the end that reaches less far from the target's centre, the dough is
+        // steered back over it (on a dough centred there, the nearer edge). Rolled toward its
+        // nearer edge instead, an off-centre dough drifted off the camera's workspace.
+        let offset = (m.centroid[0] - target.centre[0]) * shortest.angle.cos()
+            + (m.centroid[1] - target.centre[1]) * shortest.angle.sin();
+        let (angle, reach, back) = if shortest.plus + offset <= shortest.minus - offset {
+            (shortest.angle, shortest.plus, shortest.minus)
+        } else {
+            (
+                shortest.angle + std::f64::consts::PI,
+                shortest.minus,
+                shortest.plus,
+            )
+        };
+        // The balance below grows the half ahead of the pin: it closes the axis's deficit
+        // shared over its two halves.
+        let deficit = extent_deficit / 2.0;
         let t = target.mean_thickness(m.area);
         let balanced = t * reach / (reach + self.closing * deficit);
         let (sin, cos) = angle.sin_cos();
@@ -170,6 +192,7 @@ mod tests {
     const TARGET: DoughTarget = DoughTarget {
         diameter: 0.24,
         thickness: 0.003,
+        centre: [0.5, 0.1],
     };
 
     #[test]
@@ -190,24 +213,25 @@ mod tests {
         let s = StrokePlanner::default()
             .plan(&m, &TARGET, 0.02, &[])
             .unwrap();
-        // Largest deficit: −y side, reach 0.08 of 0.12; the stroke starts 10 mm beyond the
-        // +y edge (0.11) and ends 10 mm beyond the −y one.
-        assert!((s.deficit - 0.04).abs() < 1e-12);
+        // Shortest axis: y, 0.19 of 0.24, so each half grows 0.025; toward its nearer edge
+        // (−y, 0.08): the stroke starts 10 mm beyond the +y edge (0.11) and ends 10 mm beyond
+        // the −y one.
+        assert!((s.deficit - 0.025).abs() < 1e-12);
         assert!((s.length - 0.21).abs() < 1e-12, "{}", s.length);
         assert!((s.direction + FRAC_PI_2).abs() < 1e-12);
         // Mean thickness 3 mm · (π 0.12²)/0.03 = 4.52 mm; the balance over 0.08 m closing
-        // half of 0.04 m: 4.52 · 0.08/0.1 = 3.62 mm.
+        // half of 0.025 m: 4.52 · 0.08/0.0925 = 3.91 mm.
         let t = 0.003 * std::f64::consts::PI * 0.12 * 0.12 / 0.03;
-        assert!((s.gap - t * 0.08 / 0.1).abs() < 1e-12, "{}", s.gap);
+        assert!((s.gap - t * 0.08 / 0.0925).abs() < 1e-12, "{}", s.gap);
         assert!((s.start[1] - (0.1 + 0.12)).abs() < 1e-12 && (s.start[0] - 0.5).abs() < 1e-12);
         assert_eq!(s.start[2], 0.02 + s.gap);
         assert!((s.end[1] - (0.1 - 0.09)).abs() < 1e-12 && (s.end[0] - 0.5).abs() < 1e-12);
         assert_eq!(s.end[2], s.start[2]);
-        // The same side again goes 15 % lower than last time; the other side does not.
+        // The same side again goes 5 % lower than last time; the other side does not.
         let again = StrokePlanner::default()
             .plan(&m, &TARGET, 0.02, &[s])
             .unwrap();
-        assert!((again.gap - 0.85 * s.gap).abs() < 1e-12, "{}", again.gap);
+        assert!((again.gap - 0.95 * s.gap).abs() < 1e-12, "{}", again.gap);
         let opposite = Stroke {
             direction: FRAC_PI_2,
             ..s
@@ -216,6 +240,27 @@ mod tests {
             .plan(&m, &TARGET, 0.02, &[opposite])
             .unwrap();
         assert_eq!(other.gap, s.gap);
+    }
+
+    #[test]
+    fn an_off_centre_dough_is_rolled_back_toward_the_target_centre() {
+        let m = dough(vec![AxisExtent {
+            angle: 0.0,
+            plus: 0.10,
+            minus: 0.11,
+        }]);
+        // Centred on the target, the nearer (+x) edge; 4 cm +x of it, the −x end reaches
+        // 0.07 from the target's centre against the +x end's 0.14.
+        let planner = StrokePlanner::default();
+        let centred = planner.plan(&m, &TARGET, 0.0, &[]).unwrap();
+        assert!(centred.direction.abs() < 1e-12);
+        let beside = DoughTarget {
+            centre: [0.46, 0.1],
+            ..TARGET
+        };
+        let steered = planner.plan(&m, &beside, 0.0, &[]).unwrap();
+        assert!((steered.direction.abs() - std::f64::consts::PI).abs() < 1e-12);
+        assert!((steered.end[0] - (0.5 - 0.12)).abs() < 1e-12);
     }
 
     #[test]
@@ -231,17 +276,17 @@ mod tests {
             .plan(&lump, &TARGET, 0.0, &[])
             .unwrap();
         assert!((s.gap - 0.7 * TARGET.mean_thickness(0.005)).abs() < 1e-12);
-        // Nearly there: the gap never goes below 60 % of the target thickness.
+        // Nearly there: the gap never goes below 80 % of the target thickness.
         let mut wide = dough(vec![AxisExtent {
             angle: 0.0,
-            plus: 0.118,
+            plus: 0.110,
             minus: 0.125,
         }]);
         wide.area = 0.08;
         let s = StrokePlanner::default()
             .plan(&wide, &TARGET, 0.0, &[])
             .unwrap();
-        assert!((s.gap - 0.0018).abs() < 1e-12, "{}", s.gap);
+        assert!((s.gap - 0.0024).abs() < 1e-12, "{}", s.gap);
         assert!(s.direction.abs() < 1e-12);
     }
 
@@ -257,8 +302,8 @@ mod tests {
             Err(VisionError::NoDeficit(_))
         ));
         let flat = DoughTarget {
-            diameter: 0.24,
             thickness: 0.0,
+            ..TARGET
         };
         assert!(matches!(
             StrokePlanner::default().plan(&round, &flat, 0.0, &[]),

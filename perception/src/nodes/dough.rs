@@ -128,6 +128,7 @@ fn measure_now<W: Camera>(
                 let goal = DoughTarget {
                     diameter: target,
                     thickness,
+                    centre: layout.centre,
                 };
                 Some(p.plan(&obs.measurement, &goal, layout.table_z, earlier)?)
             }
@@ -255,11 +256,12 @@ impl PlanStroke {
         NodeSpec::new(
             "plan_stroke",
             Category::Action,
-            "Plans the next rolling stroke: across the dough through its centroid toward the \
-             direction furthest short of the target radius, from beyond one edge to beyond \
-             the other, its points at the gap the pin's underside should roll at (from the \
-             area seen and the target's volume). Uses `deviation` when given, else measures \
-             a fresh frame.",
+            "Plans the next rolling stroke: across the dough through its centroid along the \
+             axis furthest short of the target diameter, toward its end further inside the \
+             target circle (centred on the workspace), from beyond one edge to beyond the \
+             other, its points at the gap the pin's underside should roll at (from the area \
+             seen and the target's volume). Uses `deviation` when given, else measures a \
+             fresh frame.",
         )
         .port(
             PortDecl::input(
@@ -292,7 +294,7 @@ impl PlanStroke {
                 "fraction of the deficit one stroke aims to close (0…1]: lower overshoots less, \
                  takes more strokes",
             )
-            .default(0.5),
+            .default(StrokePlanner::default().closing),
         )
         .port(PortDecl::output(
             "stroke",
@@ -330,6 +332,7 @@ impl PlanStroke {
             let goal = DoughTarget {
                 diameter,
                 thickness,
+                centre: ctx.world().workspace().centre,
             };
             return planner
                 .plan(&m, &goal, table_z, earlier)
@@ -407,9 +410,10 @@ mod tests {
         let goal = DoughTarget {
             diameter: target,
             thickness: 0.003,
+            centre: [0.5, 0.0],
         };
         let s = StrokePlanner::default().plan(&back, &goal, z, &[]).unwrap();
-        // Largest deficit: the −x side (0.09 of 0.12).
+        // Shortest axis: x (0.19 of 0.24), toward its nearer end (−x, 0.09).
         assert!((s.direction.abs() - std::f64::consts::PI).abs() < 1e-9);
         let Value::Map(sv) = stroke_value(&s) else {
             panic!("not a map")

@@ -168,6 +168,7 @@ pub fn run_vision_bench(config: &VisionBenchConfig) -> Result<VisionBenchReport,
     let target = DoughTarget {
         diameter: 0.24,
         thickness: 0.003,
+        centre: layout.centre,
     };
     let whole = |image: &Mat| -> Result<(), sous_perception::VisionError> {
         let markers = pipeline.detect(image)?;
