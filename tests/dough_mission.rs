@@ -177,11 +177,11 @@ fn the_default_ball_is_rolled_into_the_target_circle() {
     assert!(metric(&r, "volume_drift").abs() < 0.01);
     assert!(metric(&r, "max_force_n") < 30.0);
     let strokes = metric(&r, "strokes");
-    assert!((20.0..=80.0).contains(&strokes), "{strokes} strokes");
+    assert!((10.0..=60.0).contains(&strokes), "{strokes} strokes");
 }
 
-/// The other starts: the mission succeeds (the camera says within 5 %); the truth is looser
-/// on the off-centre start (6.1 % measured), so 7 % is asserted for all three.
+/// The other starts: the mission succeeds (the camera says within 4 %) and the truth agrees
+/// within seed 003's 5 % bound (measured 3.2–4.4 %), the spread within 0.3 mm (0.08–0.11).
 #[test]
 fn an_ellipse_an_off_centre_ball_and_a_blob_are_rolled_round_too() {
     for (scene, name) in [
@@ -192,8 +192,8 @@ fn an_ellipse_an_off_centre_ball_and_a_blob_are_rolled_round_too() {
         let r = mission(scene, name);
         assert_eq!(r["status"], "success", "{scene}");
         let shape = metric(&r, "shape_error");
-        assert!(shape <= 0.07, "{scene}: shape error {shape}");
-        assert!(metric(&r, "thickness_std_m") <= 0.0004, "{scene}");
+        assert!(shape <= 0.05, "{scene}: shape error {shape}");
+        assert!(metric(&r, "thickness_std_m") <= 0.0003, "{scene}");
         assert!(metric(&r, "strokes") > 10.0, "{scene}");
     }
 }

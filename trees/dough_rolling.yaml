@@ -1,21 +1,25 @@
 # Dough rolling (seed 003): roll a lump of dough into a circle of `target_diameter`, closing
-# the loop through the camera: measure → done? → plan a stroke toward the largest deficit (off
-# that edge, at a gap that closes part of the deficit) → approach, roll forward, roll back,
-# retract → park out of the camera's view → measure again.
+# the loop through the camera: measure → done? → plan a stroke along the shortest axis (toward
+# its end further inside the target circle, at a gap that closes part of the deficit) →
+# approach, roll forward, roll back, retract → park out of the camera's view → measure again.
 # At the end, probe the thickness at the centre and across it with the hybrid
 # force/position probe. Units: metres, newtons, seconds; world frame, z up.
 name: dough_rolling
 scene: scenes/pizza_ball.yaml
 blackboard:
   target_diameter: 0.24
-  tolerance: 0.05          # largest relative axis deviation accepted (seed 003: < 5 %)
+  # Largest relative axis deviation accepted: seed 003's bound is 5 %; the camera stops at 4 %
+  # so that its own error (≈ 0.5 % on an axis) cannot carry the sheet past the bound.
+  tolerance: 0.04
   target_thickness: 0.003  # m (seed 003: 3 mm)
   # The stroke's points are where the pin's underside rolls: its axis is one radius above.
   pin_radius: 0.025
   # The return pass rides 1.5 mm higher: it smooths, without pushing back toward the start
   # what the forward pass left above the gap.
   back_height: 0.0265
-  roll_tau: 2.0            # rolls at half the demonstrated speed push a smaller wave of dough ahead
+  # A quarter of the demonstrated speed: the dough's viscous push on the pin grows with speed,
+  # and at half speed it lifted the pin 2 mm above its gap on the thick middle of the sheet.
+  roll_tau: 4.0
   # Out of the camera's view, so the pin never hides the dough from it; tool pointing down.
   park: { position: [0.45, 0.42, 0.30], orientation: [0.0, 1.0, 0.0, 0.0] }
   # The probe reads the pin's axis height: the surface it rests on is the table + one radius.
