@@ -741,6 +741,31 @@ impl<W> NodeCx<'_, '_, W> {
         }
     }
 
+    /// Halts (or resets) the children after `index`.
+    #[inline(always)]
+    pub(crate) fn halt_children_after(&mut self, index: usize) {
+        for &offset in &self.offsets[index + 1..] {
+            halt_at(&mut self.children[offset as usize - 1..], self.env);
+        }
+    }
+
+    /// Whether no observer hears transitions: then only where the children's statuses end
+    /// up is seen, not the order in which they changed within the tick.
+    pub(crate) fn unobserved(&self) -> bool {
+        self.env.board.observers.is_empty()
+    }
+
+    /// Puts child `index`, which has just completed, back to Idle, as resetting it would: its
+    /// descendants are already Idle and a completed node is not halted, so only its own status
+    /// changes. Reports no transition, so only for an [`NodeCx::unobserved`] tick.
+    #[inline(always)]
+    pub(crate) fn forget_completed_child(&mut self, index: usize) {
+        let start = self.child_start(index);
+        let child = &mut self.children[start];
+        debug_assert!(child.status != Status::Idle && child.status != Status::Running);
+        child.status = Status::Idle;
+    }
+
     pub(crate) fn child_status(&self, index: usize) -> Status {
         self.children[self.child_start(index)].status
     }

@@ -329,3 +329,51 @@ fn control_nodes_check_their_number_of_children() {
         errors[0].message
     );
 }
+
+/// Watches transitions without acting on them, to make a tree observed.
+struct Listen;
+
+impl sous_engine::Observer for Listen {}
+
+#[test]
+fn reactive_composites_leave_the_same_states_observed_or_not() {
+    // An observed reactive composite resets its completed children in BT.CPP's order, once a
+    // later child runs; an unobserved one may reset them sooner. After every tick, both must
+    // agree on every node's status, ticks and halts.
+    let (reg, _) = registry();
+    let def = tree(
+        node("parallel").children([
+            node("reactive_sequence").children([
+                probe("a"),
+                node("sequence").children([probe("b"), probe("c")]),
+                node("precondition")
+                    .param("if", "false")
+                    .param("else", "skipped")
+                    .child(probe("skipped")),
+                node("reactive_fallback").children([
+                    probe("d").param("result", "failure"),
+                    probe("e").param("running", 2i64),
+                ]),
+                probe("f").param("running", 3i64),
+            ]),
+            node("reactive_fallback").children([
+                probe("g").param("result", "failure"),
+                node("inverter").child(probe("h")),
+                probe("i").param("running", 1i64),
+            ]),
+        ]),
+    )
+    .build();
+    let mut quiet: Tree<Clock> = Tree::build(&def, &reg).unwrap();
+    let mut watched: Tree<Clock> = Tree::build(&def, &reg).unwrap();
+    watched.add_observer(Box::new(Listen));
+    let state =
+        |t: &Tree<Clock>| -> Vec<_> { t.nodes().map(|n| (n.status, n.ticks, n.halts)).collect() };
+    let (mut c1, mut c2) = (Clock::new(), Clock::new());
+    for step in 0..12 {
+        let time = step as f64 * 0.01;
+        assert_eq!(quiet.tick(&mut c1, time), watched.tick(&mut c2, time));
+        assert_eq!(state(&quiet), state(&watched), "after tick {step}");
+    }
+    assert!(quiet.nodes().any(|n| n.halts > 0));
+}

@@ -100,18 +100,31 @@ pub(crate) struct Reactive(pub(crate) Order);
 
 impl<W> Behavior<W> for Reactive {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
+        // Unobserved, a child that lets the composite go on is put back to Idle at once
+        // instead of once a later child runs: the statuses end up the same, nobody hears the
+        // order, and the earlier children need no second visit.
+        let eager = cx.unobserved();
         let mut all_skipped = true;
         for index in 0..cx.child_count() {
             match child_status(cx, index) {
                 Status::Running => {
                     // As BT.CPP: every other child goes back to Idle, so a later child that
                     // was running is halted and earlier ones start afresh next tick.
-                    cx.halt_children_except(index);
+                    if eager {
+                        cx.halt_children_after(index);
+                    } else {
+                        cx.halt_children_except(index);
+                    }
                     return Status::Running;
                 }
                 Status::Skipped => cx.halt_child(index),
                 s if self.0.stops_at(s) => return s,
-                _ => all_skipped = false,
+                _ => {
+                    all_skipped = false;
+                    if eager {
+                        cx.forget_completed_child(index);
+                    }
+                }
             }
         }
         if all_skipped {
