@@ -755,15 +755,21 @@ impl<W> NodeCx<'_, '_, W> {
         self.env.board.observers.is_empty()
     }
 
-    /// Puts child `index`, which has just completed, back to Idle, as resetting it would: its
-    /// descendants are already Idle and a completed node is not halted, so only its own status
-    /// changes. Reports no transition, so only for an [`NodeCx::unobserved`] tick.
+    /// Ticks child `index` and, if it returned `forget`, puts it back to Idle at once, as
+    /// resetting it would: a completed node's descendants are already Idle and a completed
+    /// node is not halted, so only its own status changes. Reports no transition, so `forget`
+    /// is only for an [`NodeCx::unobserved`] tick.
     #[inline(always)]
-    pub(crate) fn forget_completed_child(&mut self, index: usize) {
+    pub(crate) fn tick_child_forgetting(&mut self, index: usize, forget: Option<Status>) -> Status {
         let start = self.child_start(index);
-        let child = &mut self.children[start];
-        debug_assert!(child.status != Status::Idle && child.status != Status::Running);
-        child.status = Status::Idle;
+        let child = &mut self.children[start..];
+        let status = tick_at(child, self.env);
+        if Some(status) == forget {
+            if let Some(me) = child.first_mut() {
+                me.status = Status::Idle;
+            }
+        }
+        status
     }
 
     pub(crate) fn child_status(&self, index: usize) -> Status {

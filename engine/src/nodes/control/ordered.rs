@@ -100,17 +100,22 @@ pub(crate) struct Reactive(pub(crate) Order);
 
 impl<W> Behavior<W> for Reactive {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
-        // Unobserved, a child that lets the composite go on is put back to Idle at once
-        // instead of once a later child runs: the statuses end up the same, nobody hears the
-        // order, and the earlier children need no second visit.
-        let eager = cx.unobserved();
+        // Unobserved, a child that lets the composite go on (with the status the composite
+        // gives when every child went by) is put back to Idle at once instead of once a later
+        // child runs: the statuses end up the same, nobody hears the order, and the earlier
+        // children need no second visit.
+        let forget = cx.unobserved().then(|| self.0.exhausted());
         let mut all_skipped = true;
         for index in 0..cx.child_count() {
-            match child_status(cx, index) {
+            let status = match cx.tick_child_forgetting(index, forget) {
+                Status::Idle => Status::Failure,
+                s => s,
+            };
+            match status {
                 Status::Running => {
                     // As BT.CPP: every other child goes back to Idle, so a later child that
                     // was running is halted and earlier ones start afresh next tick.
-                    if eager {
+                    if forget.is_some() {
                         cx.halt_children_after(index);
                     } else {
                         cx.halt_children_except(index);
@@ -119,12 +124,7 @@ impl<W> Behavior<W> for Reactive {
                 }
                 Status::Skipped => cx.halt_child(index),
                 s if self.0.stops_at(s) => return s,
-                _ => {
-                    all_skipped = false;
-                    if eager {
-                        cx.forget_completed_child(index);
-                    }
-                }
+                _ => all_skipped = false,
             }
         }
         if all_skipped {
