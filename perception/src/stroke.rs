@@ -220,9 +220,9 @@ mod tests {
         assert!((s.length - 0.21).abs() < 1e-12, "{}", s.length);
         assert!((s.direction + FRAC_PI_2).abs() < 1e-12);
         // Mean thickness 3 mm · (π 0.12²)/0.03 = 4.52 mm; the balance over 0.08 m closing
-        // half of 0.025 m: 4.52 · 0.08/0.0925 = 3.91 mm.
+        // 30 % of 0.025 m: 4.52 · 0.08/0.0875 = 4.14 mm.
         let t = 0.003 * std::f64::consts::PI * 0.12 * 0.12 / 0.03;
-        assert!((s.gap - t * 0.08 / 0.0925).abs() < 1e-12, "{}", s.gap);
+        assert!((s.gap - t * 0.08 / 0.0875).abs() < 1e-12, "{}", s.gap);
         assert!((s.start[1] - (0.1 + 0.12)).abs() < 1e-12 && (s.start[0] - 0.5).abs() < 1e-12);
         assert_eq!(s.start[2], 0.02 + s.gap);
         assert!((s.end[1] - (0.1 - 0.09)).abs() < 1e-12 && (s.end[0] - 0.5).abs() < 1e-12);
