@@ -328,6 +328,15 @@ impl SkillDemo {
     pub fn script(self, scene: &DemoScene) -> DemoScript {
         let down = scene.home.rotation;
         let at = |p: Vector3<f64>| Isometry3::from_parts(Translation3::from(p), down);
+        // The knife's edge runs along the tool's x axis: strokes go along it, since a stroke
+        // across the blade would sweep its face through the item instead of slicing. (With
+        // the tool rotated π about world x, as on the kinematic test cell, this is world x.)
+        let edge = {
+            let e = down * Vector3::x();
+            Vector3::new(e.x, e.y, 0.0)
+                .try_normalize(1e-9)
+                .unwrap_or_else(Vector3::x)
+        };
         let item_top = scene.board_top + scene.item_height;
         let over_item = Vector3::new(scene.item.x, scene.item.y, item_top + 0.02);
         let pin_z = scene.dough_top - 0.004;
@@ -400,7 +409,7 @@ impl SkillDemo {
                         1.2,
                     ),
                     Segment::Saw {
-                        stroke: Vector3::new(0.03, 0.0, 0.0),
+                        stroke: edge * 0.03,
                         cycles: 4,
                         advance: Vector3::new(0.0, 0.0, -(scene.item_height + 0.002)),
                         press: 0.0,
@@ -439,15 +448,15 @@ impl SkillDemo {
                     Segment::Pause { duration: 0.3 },
                     // Touch the surface, dip 3 mm and slide along it.
                     seg(
-                        Vector3::new(scene.item.x - 0.02, scene.item.y, item_top - 0.003),
+                        Vector3::new(scene.item.x, scene.item.y, item_top - 0.003) - edge * 0.02,
                         1.2,
                     ),
                     seg(
-                        Vector3::new(scene.item.x + 0.02, scene.item.y, item_top - 0.003),
+                        Vector3::new(scene.item.x, scene.item.y, item_top - 0.003) + edge * 0.02,
                         2.0,
                     ),
                     seg(
-                        Vector3::new(scene.item.x + 0.03, scene.item.y, item_top + 0.01),
+                        Vector3::new(scene.item.x, scene.item.y, item_top + 0.01) + edge * 0.03,
                         0.8,
                     ),
                     Segment::Pause { duration: 0.3 },
@@ -460,7 +469,7 @@ impl SkillDemo {
                 vec![
                     Segment::Pause { duration: 0.2 },
                     Segment::Saw {
-                        stroke: Vector3::new(0.063, 0.0, 0.0),
+                        stroke: edge * 0.063,
                         cycles: 1,
                         advance: Vector3::new(0.0, 0.0, -0.015),
                         press: 0.0,
