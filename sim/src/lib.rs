@@ -7,6 +7,7 @@ pub mod camera;
 pub mod cell;
 pub mod cell_camera;
 pub mod contact;
+pub mod demo;
 pub mod dough;
 pub mod food;
 pub mod safety;

@@ -24,10 +24,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::{Args, Subcommand};
-use sous_sim::food::{CuttingBoard, ItemConfig};
-use sous_sim::{Cell, Scene};
-use sous_skills::demo::script::{DemoScene, DemoScript, Variability};
-use sous_skills::demo::{record, Demonstration, SkillDemo, Table};
+use sous_sim::demo::record_on_board;
+use sous_sim::Scene;
+use sous_skills::demo::{Demonstration, SkillDemo, Table};
 use sous_skills::dmp::model::quaternion;
 use sous_skills::dmp::{DmpModel, DmpState, FitOptions, Samples, WidthRule};
 
@@ -219,33 +218,9 @@ pub fn record_on_sim(
             skill.name()
         )));
     }
-    let mut scene = Scene::load(scene_path).map_err(err)?;
-    scene.disturbances.clear();
-    let mut cell = Cell::builder(scene).build().map_err(err)?;
-    let furniture = cell
-        .board()
-        .ok_or_else(|| DmpCliError(format!("{}: the scene has no board", scene_path.display())))?;
-    let board_pose = furniture.pose;
-    let board_size = [furniture.size.x, furniture.size.y];
-    let lemon = ItemConfig {
-        food: "lemon".into(),
-        position: LEMON_ON_BOARD,
-        yaw: 0.0,
-        size: None,
-        material: None,
-    };
-    let board = CuttingBoard::from_config(board_pose, board_size, &[lemon]).map_err(err)?;
-    let item_height = board.items().first().map_or(0.0, |i| i.shape.height());
-    cell.add_contact_model(board);
-    let start = cell.state().tcp;
-    let demo_scene = DemoScene::on_board(&board_pose, LEMON_ON_BOARD, item_height, start.rotation);
-    let script = skill
-        .script(&demo_scene)
-        .humanised(seed, Variability::default());
-    // Bring the arm to where the operator starts; this part is not recorded.
-    let to_start = DemoScript::move_to(start, &script.start, 3.0, script.gains);
-    record(&mut cell, &to_start, "to_start", 1000.0).map_err(err)?;
-    record(&mut cell, &script, skill.name(), 1000.0).map_err(err)
+    let scene = Scene::load(scene_path).map_err(err)?;
+    record_on_board(skill, scene, "lemon", LEMON_ON_BOARD, seed)
+        .map_err(|e| DmpCliError(format!("{}: {e}", scene_path.display())))
 }
 
 /// Fits the named columns of a demonstration CSV.

@@ -1,0 +1,78 @@
+//! Demonstrations recorded on the simulated arm: a skill's scripted operator motion played in
+//! a knife scene with one catalogue item on its board (seed 000 demonstrated on lemons).
+
+use nalgebra::{Isometry3, Vector3};
+use sous_skills::demo::script::{DemoScene, DemoScript, Variability};
+use sous_skills::demo::{record, Demonstration, SkillDemo};
+
+use crate::food::{CuttingBoard, ItemConfig};
+use crate::{Cell, ModelHandle, Scene};
+
+/// A knife-scene cell with one item on its board, ready to record or replay a knife skill.
+pub struct BoardCell {
+    pub cell: Cell,
+    pub board: ModelHandle<CuttingBoard>,
+    /// The board's top-face pose at the start (world frame).
+    pub board_pose: Isometry3<f64>,
+    /// The item's height (m).
+    pub item_height: f64,
+}
+
+impl BoardCell {
+    /// Builds the cell of `scene` (which must have a board) with a catalogue `food` at
+    /// `position` (board frame, m), its long axis across the blade of the knife as the arm
+    /// holds it at the start: the food model tells cuts apart by where they lie along that
+    /// axis, so a blade sawing along its edge stays in one kerf. The scene's disturbances
+    /// stay as they are; callers that move the board themselves clear them.
+    pub fn new(scene: Scene, food: &str, position: [f64; 2]) -> Result<BoardCell, String> {
+        let mut cell = Cell::builder(scene).build().map_err(|e| e.to_string())?;
+        let furniture = cell.board().ok_or("the scene has no board")?;
+        let board_pose = furniture.pose;
+        let size = [furniture.size.x, furniture.size.y];
+        let edge = board_pose.rotation.inverse() * (cell.state().tcp.rotation * Vector3::x());
+        let item = ItemConfig {
+            food: food.into(),
+            position,
+            yaw: edge.y.atan2(edge.x) + std::f64::consts::FRAC_PI_2,
+            size: None,
+            material: None,
+        };
+        let board =
+            CuttingBoard::from_config(board_pose, size, &[item]).map_err(|e| e.to_string())?;
+        let item_height = board.items().first().map_or(0.0, |i| i.shape.height());
+        let board = cell.add_contact_model(board);
+        Ok(BoardCell {
+            cell,
+            board,
+            board_pose,
+            item_height,
+        })
+    }
+}
+
+/// Plays `skill`'s script, humanised with `seed`, in `scene` with a catalogue `food` at
+/// `position` on the board (as [`BoardCell::new`] lays it), and returns what the arm measured
+/// at 1 kHz. The move to the script's start is not recorded.
+pub fn record_on_board(
+    skill: SkillDemo,
+    mut scene: Scene,
+    food: &str,
+    position: [f64; 2],
+    seed: u64,
+) -> Result<Demonstration, String> {
+    scene.disturbances.clear();
+    let BoardCell {
+        mut cell,
+        board_pose,
+        item_height,
+        ..
+    } = BoardCell::new(scene, food, position)?;
+    let start = cell.state().tcp;
+    let demo_scene = DemoScene::on_board(&board_pose, position, item_height, start.rotation);
+    let script = skill
+        .script(&demo_scene)
+        .humanised(seed, Variability::default());
+    let to_start = DemoScript::move_to(start, &script.start, 3.0, script.gains);
+    record(&mut cell, &to_start, "to_start", 1000.0).map_err(|e| e.to_string())?;
+    record(&mut cell, &script, skill.name(), 1000.0).map_err(|e| e.to_string())
+}
