@@ -1,0 +1,277 @@
+//! Seed 000's cutting comparison on the simulated Panda arm with the food model: a cut_off
+//! demonstrated on a lemon, replayed by p-, f- and cr-DMP on a soft and a stiff item (Table I's
+//! z-force cosine similarity), and a board moved 3 cm mid-cut (§IV).
+
+use std::path::Path;
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Translation3, Vector3};
+use sous_sim::demo::{record_on_board, BoardCell};
+use sous_sim::Scene;
+use sous_skills::control::admittance::Admittance;
+use sous_skills::demo::script::DemoScript;
+use sous_skills::demo::{Demonstration, ScriptedMotion, SkillDemo};
+use sous_skills::dmp::{FitOptions, ReplanParams};
+use sous_skills::generators::{DmpMotion, DmpMotionConfig, FittedSkill, Method, TargetHandle};
+use sous_skills::{Gains, MotionStatus, Robot};
+
+/// Where the items lie on the board (board frame, m): where `sous dmp record` puts its lemon.
+const ITEM_ON_BOARD: [f64; 2] = [0.05, 0.0];
+/// `sous dmp record`'s default seed for the operator's variability.
+const DEMO_SEED: u64 = 2026;
+/// Time shifts tried when aligning a run's z to the demonstration's, s (±, 1 ms steps).
+const MAX_SHIFT: f64 = 1.5;
+
+const METHODS: [Method; 3] = [
+    Method::Position,
+    Method::ForceCompensated,
+    Method::CompensatedReplanning,
+];
+
+fn knife_scene() -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/arm_knife.yaml");
+    let mut scene = Scene::load(&path).expect("knife scene");
+    // The board move is applied by the test itself, to the food model's board.
+    scene.disturbances.clear();
+    scene
+}
+
+/// The cut_off demonstration on a catalogue lemon, recorded on the simulated arm as
+/// `sous dmp record cut_off` does, and the skill fitted to it.
+fn lemon_demo() -> (Demonstration, Arc<FittedSkill>) {
+    let demo = record_on_board(
+        SkillDemo::CutOff,
+        knife_scene(),
+        "lemon",
+        ITEM_ON_BOARD,
+        DEMO_SEED,
+    )
+    .expect("cut_off records on the simulated lemon");
+    let skill =
+        Arc::new(FittedSkill::fit("cut_off", &demo, &FitOptions::for_skills()).expect("fit"));
+    (demo, skill)
+}
+
+/// The blade's edge direction in the horizontal plane at `pose` (the knife's edge is TCP x).
+fn edge_direction(pose: &Isometry3<f64>) -> Vector3<f64> {
+    let e = pose.rotation * Vector3::x();
+    Vector3::new(e.x, e.y, 0.0).normalize()
+}
+
+/// One run's outcome.
+struct CutRun {
+    status: MotionStatus,
+    /// Measured TCP z and z force from the start of the DMP motion, m and N (1 kHz).
+    z: Vec<f64>,
+    fz: Vec<f64>,
+    /// TCP position when the motion ended, m.
+    end: Vector3<f64>,
+    /// The item's centre then (board surface), m.
+    target: Vector3<f64>,
+    through: bool,
+}
+
+/// Runs cut_off by `method` on a catalogue `food` where the demo's lemon lay, configured as
+/// the `cut` node configures it; `board_move` = (seconds into the cut, shift in m) slides the
+/// board and item. Records for the demonstration's duration plus `MAX_SHIFT`.
+fn run_cut(
+    demo: &Demonstration,
+    skill: &Arc<FittedSkill>,
+    food: &str,
+    method: Method,
+    board_move: Option<(f64, Vector3<f64>)>,
+) -> CutRun {
+    let BoardCell {
+        mut cell, board, ..
+    } = BoardCell::new(knife_scene(), food, ITEM_ON_BOARD).expect("cell");
+    let item_centre = |cell: &sous_sim::Cell| {
+        let b = cell.contact_model(board).expect("board model");
+        b.item_pose(0).expect("item").translation.vector
+    };
+
+    // Bring the arm to the demonstration's start (not part of the comparison).
+    let start = demo.pose(0);
+    let tcp = cell.state().tcp;
+    let to_start = DemoScript::move_to(tcp, &start, 2.5, Gains::default());
+    cell.execute(Box::new(ScriptedMotion::new(to_start, "to_start")))
+        .expect("execute");
+    while cell.motion_status().is_running() {
+        cell.step();
+    }
+    assert_eq!(cell.motion_status(), MotionStatus::Succeeded, "{food}");
+
+    let goal = demo.position(demo.len() - 1);
+    let initial = item_centre(&cell);
+    let target = TargetHandle::default();
+    target.set(initial);
+    // skills/src/nodes/cut.rs: seed 000's admittance, stiff cutting gains, the cut ending on
+    // the board.
+    let config = DmpMotionConfig {
+        method,
+        admittance: Some(Admittance::seed000()),
+        keep_goal_depth: true,
+        max_force: 40.0,
+        tolerance: 0.004,
+        gains: Gains {
+            translational: Vector3::repeat(1500.0),
+            rotational: Vector3::repeat(60.0),
+            ..Gains::default()
+        },
+        ..DmpMotionConfig::default()
+    };
+    let from = cell.state().tcp;
+    let motion = DmpMotion::new(skill.clone(), &from, goal, None, config)
+        .expect("motion")
+        .with_target(target.clone(), initial);
+    cell.execute(Box::new(motion)).expect("execute");
+    let (mut z, mut fz) = (Vec::new(), Vec::new());
+    let mut end = None;
+    let steps = ((demo.duration() + MAX_SHIFT) / sous_sim::CONTROL_DT) as usize;
+    for k in 0..steps {
+        if let Some((at, shift)) = board_move {
+            if k == (at / sous_sim::CONTROL_DT) as usize {
+                let b = cell.contact_model_mut(board).expect("board model");
+                let pose = Translation3::from(shift) * *b.pose();
+                b.set_pose(pose);
+            }
+        }
+        cell.step();
+        target.set(item_centre(&cell));
+        z.push(cell.state().tcp.translation.z);
+        fz.push(cell.state().wrench[2]);
+        if end.is_none() && !cell.motion_status().is_running() {
+            end = Some((
+                cell.motion_status(),
+                cell.state().tcp.translation.vector,
+                item_centre(&cell),
+            ));
+        }
+    }
+    let (status, end, target) = end.unwrap_or((
+        cell.motion_status(),
+        cell.state().tcp.translation.vector,
+        item_centre(&cell),
+    ));
+    let through = cell.contact_model(board).expect("board model").items()[0].is_cut_through();
+    CutRun {
+        status,
+        z,
+        fz,
+        end,
+        target,
+        through,
+    }
+}
+
+/// Cosine similarity of the run's z force to the demonstration's over the demonstrated
+/// cutting phase (first contact, force above ε, to the end). Seed 000 corrects each run's
+/// temporal offset "based on the Z-axis position" (§IV-C): the run is shifted by the lag
+/// that best matches its TCP height to the demonstration's over that phase.
+fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
+    let eps = ReplanParams::default().contact_threshold;
+    let (dz, df) = (demo.column("z"), demo.column("fz"));
+    let first = df.iter().position(|f| f.abs() > eps).expect("demo touches");
+    // Run sample k is demo time (k + 1) ms: the DMP starts at the demo's first sample.
+    let at = |v: &[f64], k: usize, lag: isize| v[(k as isize - 1 + lag).max(0) as usize];
+    let max = (MAX_SHIFT / sous_sim::CONTROL_DT) as isize;
+    let lag = (-max..=max)
+        .min_by(|&a, &b| {
+            let cost = |lag: isize| -> f64 {
+                (first..dz.len())
+                    .step_by(10)
+                    .map(|k| (at(&run.z, k, lag) - dz[k]).powi(2))
+                    .sum()
+            };
+            cost(a).total_cmp(&cost(b))
+        })
+        .expect("lags");
+    let (mut dot, mut nd, mut nr) = (0.0, 0.0, 0.0);
+    for k in first..df.len() {
+        let r = at(&run.fz, k, lag);
+        dot += df[k] * r;
+        nd += df[k] * df[k];
+        nr += r * r;
+    }
+    (dot / (nd * nr).sqrt(), lag as f64 * sous_sim::CONTROL_DT)
+}
+
+/// The two materials: a soft tomato (E = 0.3 MPa) and a stiff cucumber (2.5 MPa), neither
+/// taller than the demonstrated lemon (the arm's move to the demo start, 2 cm above the lemon,
+/// touches a taller apple).
+const FOODS: [&str; 2] = ["tomato", "cucumber"];
+
+#[test]
+#[ignore = "not met on the simulated arm yet: cr-DMP trips the 30 N predictive force limit \
+            after cutting through the tomato (16.5 N, ending 27 mm off the item centre)"]
+fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_better() {
+    let (demo, skill) = lemon_demo();
+    eprintln!("z-force cosine similarity to the lemon demonstration (cut_off):");
+    for food in FOODS {
+        let runs: Vec<CutRun> = METHODS
+            .iter()
+            .map(|&m| run_cut(&demo, &skill, food, m, None))
+            .collect();
+        let cos: Vec<f64> = runs
+            .iter()
+            .zip(METHODS)
+            .map(|(r, m)| {
+                let (c, lag) = force_similarity(&demo, r);
+                eprintln!(
+                    "  {food} {:>2}: cos {c:.4} (lag {lag:+.3} s), {:?}, through {}, end {:.1} mm off",
+                    m.as_str(),
+                    r.status,
+                    r.through,
+                    (r.end - r.target).xy().norm() * 1e3
+                );
+                c
+            })
+            .collect();
+        for (m, r) in METHODS.iter().zip(&runs) {
+            assert_eq!(r.status, MotionStatus::Succeeded, "{food} {}", m.as_str());
+        }
+        // Seed 000's Table I: f- and cr-DMP above p-DMP on every food; the margin is what
+        // the soft and the stiff item gave when this was written (≥ 0.0125).
+        assert!(
+            cos[1] > cos[0] + 0.01,
+            "{food}: f {} vs p {}",
+            cos[1],
+            cos[0]
+        );
+        assert!(
+            cos[2] > cos[0] + 0.01,
+            "{food}: cr {} vs p {}",
+            cos[2],
+            cos[0]
+        );
+    }
+}
+
+#[test]
+#[ignore = "not met on the simulated arm yet: after cutting through, cr-DMP's re-planned move \
+            along the board trips the 30 N predictive force limit 25 mm short; see the report"]
+fn cr_dmp_ends_its_cut_on_a_board_moved_3_cm_mid_cut_and_p_dmp_misses() {
+    let (demo, skill) = lemon_demo();
+    // Mid-cut: half-way through the demonstration; 3 cm along the blade, so the knife stays
+    // in its kerf while the item's centre moves away from the p-DMP's goal.
+    let shift = edge_direction(&demo.pose(0)) * 0.03;
+    let at = 0.5 * demo.duration();
+    let run = |m| run_cut(&demo, &skill, "tomato", m, Some((at, shift)));
+    let (cr, p) = (run(Method::CompensatedReplanning), run(Method::Position));
+    let cr_off = (cr.end - cr.target).xy().norm();
+    let p_off = (p.end - p.target).xy().norm();
+    eprintln!(
+        "board moved 3 cm at {at:.2} s: cr-DMP {:?}, {:.1} mm off, through {}; \
+         p-DMP {:?}, {:.1} mm off, through {}",
+        cr.status,
+        cr_off * 1e3,
+        cr.through,
+        p.status,
+        p_off * 1e3,
+        p.through
+    );
+    assert_eq!(cr.status, MotionStatus::Succeeded);
+    assert!(cr.through, "cr-DMP did not cut through");
+    assert!(cr_off < 0.005, "cr-DMP ends {:.1} mm off", cr_off * 1e3);
+    // p-DMP keeps its demonstrated goal: it ends about the 3 cm the board moved away.
+    assert!(p_off > 0.02, "p-DMP ends only {:.1} mm off", p_off * 1e3);
+}
