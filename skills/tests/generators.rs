@@ -93,8 +93,9 @@ fn the_recorded_demo_has_a_contact_and_a_cutting_force() {
     assert!(demo.len() > 6000, "{} samples", demo.len());
     let ts = skill.contact_time.expect("contact in the demo");
     // The knife reaches 2 mm above the lemon's skin after the 0.3 s pause and the ≈1.2 s
-    // reach, then the slow start of the sawing descent takes it onto the skin.
-    assert!(ts > 1.5 && ts < 3.0, "t_s = {ts}");
+    // reach, then the slow start of the 10 s sawing descent takes it onto the skin (the
+    // first 2 of its 62 mm take ≈ 1.6 s).
+    assert!(ts > 2.5 && ts < 4.0, "t_s = {ts}");
     assert!(skill.peak_force > 5.0, "peak {}", skill.peak_force);
 }
 

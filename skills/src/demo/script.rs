@@ -410,10 +410,13 @@ impl SkillDemo {
                     ),
                     Segment::Saw {
                         stroke: edge * 0.03,
-                        cycles: 4,
+                        cycles: 5,
                         advance: Vector3::new(0.0, 0.0, -(scene.item_height + 0.002)),
                         press: 0.0,
-                        duration: 5.0,
+                        // ≈ 6 mm/s: at 1.2 cm/s the simulated lemon's force, swinging with
+                        // every stroke, reached 27 N on replay, within a step of the knife
+                        // scene's 30 N predictive stop.
+                        duration: 10.0,
                     },
                     Segment::Pause { duration: 0.3 },
                 ],
