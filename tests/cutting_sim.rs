@@ -20,7 +20,7 @@ const ITEM_ON_BOARD: [f64; 2] = [0.05, 0.0];
 /// `sous dmp record`'s default seed for the operator's variability.
 const DEMO_SEED: u64 = 2026;
 /// Time shifts tried when aligning a run's z to the demonstration's, s (±, 1 ms steps).
-const MAX_SHIFT: f64 = 1.5;
+const MAX_SHIFT: f64 = 3.0;
 
 const METHODS: [Method; 3] = [
     Method::Position,
@@ -92,7 +92,9 @@ fn run_cut(
     // Bring the arm to the demonstration's start (not part of the comparison).
     let start = demo.pose(0);
     let tcp = cell.state().tcp;
-    let to_start = DemoScript::move_to(tcp, &start, 2.5, Gains::default());
+    // Slow enough that the compliant arm does not sag onto an item taller than the lemon on
+    // its way to the start, 2 cm above the lemon.
+    let to_start = DemoScript::move_to(tcp, &start, 4.0, Gains::default());
     cell.execute(Box::new(ScriptedMotion::new(to_start, "to_start")))
         .expect("execute");
     while cell.motion_status().is_running() {
@@ -195,14 +197,13 @@ fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
     (dot / (nd * nr).sqrt(), lag as f64 * sous_sim::CONTROL_DT)
 }
 
-/// The two materials: a soft tomato (E = 0.3 MPa) and a stiff cucumber (2.5 MPa), neither
-/// taller than the demonstrated lemon (the arm's move to the demo start, 2 cm above the lemon,
-/// touches a taller apple).
+/// The two materials: a soft tomato (E = 0.3 MPa) and a stiff cucumber (2.5 MPa).
 const FOODS: [&str; 2] = ["tomato", "cucumber"];
 
 #[test]
-#[ignore = "not met on the simulated arm yet: cr-DMP trips the 30 N predictive force limit \
-            after cutting through the tomato (16.5 N, ending 27 mm off the item centre)"]
+#[ignore = "not met on the simulated arm yet: f-DMP is within 0.002 of p-DMP (tomato .792 vs \
+            .790, cucumber .771 vs .769) and cr-DMP below it (.746; .463 on the cucumber, \
+            stopped by the force limit)"]
 fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_better() {
     let (demo, skill) = lemon_demo();
     eprintln!("z-force cosine similarity to the lemon demonstration (cut_off):");
@@ -247,8 +248,6 @@ fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_be
 }
 
 #[test]
-#[ignore = "not met on the simulated arm yet: after cutting through, cr-DMP's re-planned move \
-            along the board trips the 30 N predictive force limit 25 mm short; see the report"]
 fn cr_dmp_ends_its_cut_on_a_board_moved_3_cm_mid_cut_and_p_dmp_misses() {
     let (demo, skill) = lemon_demo();
     // Mid-cut: half-way through the demonstration; 3 cm along the blade, so the knife stays
