@@ -117,16 +117,23 @@ impl FoodItem {
             lowest = lowest.min(local.z);
         }
         if engaged == 0 {
+            self.in_kerf = None;
             return Wrench::zeros();
         }
         let dl = length / EDGE_SAMPLES as f64;
         let position = x_sum / engaged as f64;
         let tolerance = law.kerf_tolerance.max(thickness);
-        let index = match self
-            .cuts
-            .iter()
-            .position(|c| (c.position - position).abs() < tolerance)
-        {
+        // A blade in a crack stays in its kerf when it drifts sideways (a compliant arm
+        // sways a few mm while sawing): it presses the kerf wall, which the bending slices
+        // give way to (κ above), rather than starting a new crack at its depth, which would
+        // take the whole onset load of a fresh bite at once. A new cut needs the edge to
+        // come in from outside the item. (Assumption: no source.)
+        let kerf = self.in_kerf.filter(|&i| self.cuts[i].front.is_some());
+        let index = match kerf.or_else(|| {
+            self.cuts
+                .iter()
+                .position(|c| (c.position - position).abs() < tolerance)
+        }) {
             Some(i) => i,
             None => {
                 self.cuts.push(Cut {
@@ -138,6 +145,7 @@ impl FoodItem {
                 self.cuts.len() - 1
             }
         };
+        self.in_kerf = Some(index);
         let m = self.material;
         let stiffness = law.edge_stiffness_factor * m.plane_strain_modulus();
         let cut = &mut self.cuts[index];
@@ -304,6 +312,26 @@ mod tests {
             "{}",
             b.items()[0].cut_depth()
         );
+    }
+
+    #[test]
+    fn a_blade_swaying_sideways_in_its_kerf_stays_in_it() {
+        let mut b = block("apple");
+        let f = plunge(&mut b, 0.0, 0.045, 0.03, 0.01, 0.0);
+        let before = f.last().unwrap().1;
+        // The arm sways 3 mm across the blade, past the 2 mm that tells two kerfs apart,
+        // and keeps descending: still one cut, the force carries on from its plateau.
+        let after = plunge(&mut b, 0.003, 0.03, 0.029, 0.01, 0.0);
+        assert_eq!(b.items()[0].cuts().len(), 1);
+        let peak = after.iter().map(|p| p.1).fold(0.0, f64::max);
+        assert!(
+            peak < 1.1 * before,
+            "{before} N before, up to {peak} N after"
+        );
+        // Lifted out and brought down there again, it starts a second cut.
+        plunge(&mut b, 0.003, 0.029, 0.05, 0.05, 0.0);
+        plunge(&mut b, 0.003, 0.045, 0.035, 0.01, 0.0);
+        assert_eq!(b.items()[0].cuts().len(), 2);
     }
 
     #[test]

@@ -137,6 +137,8 @@ pub struct FoodItem {
     pub position: [f64; 2],
     pub yaw: f64,
     cuts: Vec<Cut>,
+    /// The cut whose crack the blade was in at the last knife step, while it stays in the item.
+    in_kerf: Option<usize>,
 }
 
 /// Cuts an item keeps without reallocating; more only allocate when a cut starts.
@@ -150,6 +152,7 @@ impl FoodItem {
             position,
             yaw,
             cuts: Vec::with_capacity(CUT_CAPACITY),
+            in_kerf: None,
         }
     }
 
