@@ -201,9 +201,9 @@ fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
 const FOODS: [&str; 2] = ["tomato", "cucumber"];
 
 #[test]
-#[ignore = "not met on the simulated arm yet: f-DMP is within 0.002 of p-DMP (tomato .792 vs \
-            .790, cucumber .771 vs .769) and cr-DMP below it (.746; .463 on the cucumber, \
-            stopped by the force limit)"]
+#[ignore = "not met on the simulated arm: f-DMP is within 0.002 of p-DMP (tomato .824 vs .823, \
+            cucumber .783 vs .784) and cr-DMP below it (tomato .807; cucumber .472, stopped by \
+            the force limit after probing 2 cm down to the thinner item)"]
 fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_better() {
     let (demo, skill) = lemon_demo();
     eprintln!("z-force cosine similarity to the lemon demonstration (cut_off):");
