@@ -230,16 +230,17 @@ fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_be
         for (m, r) in METHODS.iter().zip(&runs) {
             assert_eq!(r.status, MotionStatus::Succeeded, "{food} {}", m.as_str());
         }
-        // Seed 000's Table I: f- and cr-DMP above p-DMP on every food; the margin is what
-        // the soft and the stiff item gave when this was written (≥ 0.0125).
+        // Seed 000's Table I: f- and cr-DMP above p-DMP on every food. The margin is the
+        // sensitivity of one run: a 4 s instead of 2.5 s move to the start alone moved the
+        // tomato's p-DMP cosine by 0.03.
         assert!(
-            cos[1] > cos[0] + 0.01,
+            cos[1] > cos[0] + 0.03,
             "{food}: f {} vs p {}",
             cos[1],
             cos[0]
         );
         assert!(
-            cos[2] > cos[0] + 0.01,
+            cos[2] > cos[0] + 0.03,
             "{food}: cr {} vs p {}",
             cos[2],
             cos[0]
