@@ -188,10 +188,10 @@ fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
         })
         .expect("lags");
     let (mut dot, mut nd, mut nr) = (0.0, 0.0, 0.0);
-    for k in first..df.len() {
+    for (k, d) in df.iter().enumerate().skip(first) {
         let r = at(&run.fz, k, lag);
-        dot += df[k] * r;
-        nd += df[k] * df[k];
+        dot += d * r;
+        nd += d * d;
         nr += r * r;
     }
     (dot / (nd * nr).sqrt(), lag as f64 * sous_sim::CONTROL_DT)
