@@ -6,17 +6,15 @@ use std::path::Path;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, Vector3};
-use sous_sim::demo::{record_on_board, BoardCell};
+use sous_sim::demo::{record_on_board, BoardCell, DEMO_ITEM_ON_BOARD};
 use sous_sim::Scene;
-use sous_skills::control::admittance::Admittance;
 use sous_skills::demo::script::DemoScript;
 use sous_skills::demo::{Demonstration, ScriptedMotion, SkillDemo};
 use sous_skills::dmp::{FitOptions, ReplanParams};
 use sous_skills::generators::{DmpMotion, DmpMotionConfig, FittedSkill, Method, TargetHandle};
+use sous_skills::nodes::cut::in_food;
 use sous_skills::{Gains, MotionStatus, Robot};
 
-/// Where the items lie on the board (board frame, m): where `sous dmp record` puts its lemon.
-const ITEM_ON_BOARD: [f64; 2] = [0.05, 0.0];
 /// `sous dmp record`'s default seed for the operator's variability.
 const DEMO_SEED: u64 = 2026;
 /// Time shifts tried when aligning a run's z to the demonstration's, s (±, 1 ms steps).
@@ -43,7 +41,7 @@ fn lemon_demo() -> (Demonstration, Arc<FittedSkill>) {
         SkillDemo::CutOff,
         knife_scene(),
         "lemon",
-        ITEM_ON_BOARD,
+        DEMO_ITEM_ON_BOARD,
         DEMO_SEED,
     )
     .expect("cut_off records on the simulated lemon");
@@ -83,7 +81,7 @@ fn run_cut(
 ) -> CutRun {
     let BoardCell {
         mut cell, board, ..
-    } = BoardCell::new(knife_scene(), food, ITEM_ON_BOARD).expect("cell");
+    } = BoardCell::new(knife_scene(), food, DEMO_ITEM_ON_BOARD).expect("cell");
     let item_centre = |cell: &sous_sim::Cell| {
         let b = cell.contact_model(board).expect("board model");
         b.item_pose(0).expect("item").translation.vector
@@ -106,20 +104,12 @@ fn run_cut(
     let initial = item_centre(&cell);
     let target = TargetHandle::default();
     target.set(initial);
-    // skills/src/nodes/cut.rs: seed 000's admittance, stiff cutting gains, the cut ending on
-    // the board.
+    // The `cut` node's settings for a cut_off at its default force limit, ending within 4 mm.
     let config = DmpMotionConfig {
-        method,
-        admittance: Some(Admittance::seed000()),
         keep_goal_depth: true,
         max_force: 40.0,
         tolerance: 0.004,
-        gains: Gains {
-            translational: Vector3::repeat(1500.0),
-            rotational: Vector3::repeat(60.0),
-            ..Gains::default()
-        },
-        ..DmpMotionConfig::default()
+        ..in_food(&DmpMotionConfig::default(), method)
     };
     let from = cell.state().tcp;
     let motion = DmpMotion::new(skill.clone(), &from, goal, None, config)

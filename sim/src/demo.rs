@@ -8,6 +8,9 @@ use sous_skills::demo::{record, Demonstration, SkillDemo};
 use crate::food::{CuttingBoard, ItemConfig};
 use crate::{Cell, ModelHandle, Scene};
 
+/// Where a demonstration's item lies on the board (board frame, m).
+pub const DEMO_ITEM_ON_BOARD: [f64; 2] = [0.05, 0.0];
+
 /// A knife-scene cell with one item on its board, ready to record or replay a knife skill.
 pub struct BoardCell {
     pub cell: Cell,

@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::{Args, Subcommand};
-use sous_sim::demo::record_on_board;
+use sous_sim::demo::{record_on_board, DEMO_ITEM_ON_BOARD};
 use sous_sim::Scene;
 use sous_skills::demo::{Demonstration, SkillDemo, Table};
 use sous_skills::dmp::model::quaternion;
@@ -201,9 +201,6 @@ pub fn run_dmp(args: &DmpArgs) -> Result<String, DmpCliError> {
     }
 }
 
-/// The lemon's place on the board, board frame (m).
-const LEMON_ON_BOARD: [f64; 2] = [0.05, 0.0];
-
 /// Plays `skill`'s script on the simulated arm of `scene_path` (a knife scene) with a
 /// catalogue lemon on the board, and returns what the arm measured.
 pub fn record_on_sim(
@@ -219,7 +216,7 @@ pub fn record_on_sim(
         )));
     }
     let scene = Scene::load(scene_path).map_err(err)?;
-    record_on_board(skill, scene, "lemon", LEMON_ON_BOARD, seed)
+    record_on_board(skill, scene, "lemon", DEMO_ITEM_ON_BOARD, seed)
         .map_err(|e| DmpCliError(format!("{}: {e}", scene_path.display())))
 }
 

@@ -13,6 +13,22 @@ use crate::generators::{DmpMotion, DmpMotionConfig, Method, TargetHandle};
 use crate::motion::Gains;
 use crate::robot::Robot;
 
+/// Motion settings for a knife in food by `method`: seed 000's admittance between the DMP path
+/// and the commanded pose, and stiff gains, so the blade pushes through the item rather than
+/// riding on it.
+pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
+    DmpMotionConfig {
+        method,
+        admittance: Some(Admittance::seed000()),
+        gains: Gains {
+            translational: nalgebra::Vector3::repeat(1500.0),
+            rotational: nalgebra::Vector3::repeat(60.0),
+            ..Gains::default()
+        },
+        ..*base
+    }
+}
+
 pub fn spec() -> NodeSpec {
     NodeSpec::new("cut", Category::Action, "Cuts with a learned knife skill (cut_off | cut_in | shear) by p-, f- or cr-DMP (seed 000), ending at `target`; cr re-plans when the target moves.")
         .port(PortDecl::input("skill", ValueType::String, "`cut_off` (through to the board), `cut_in` (oblique, partway) or `shear` (along the surface)").default("cut_off"))
@@ -60,17 +76,10 @@ impl<W: Robot> Action<W> for Cut {
                 .get(&skill_name)
                 .map_err(|e| format!("no_demo: {e}"))?;
             let config = DmpMotionConfig {
-                method,
                 tau,
                 max_force,
-                admittance: Some(Admittance::seed000()),
                 keep_goal_depth: skill_name == "cut_off",
-                gains: Gains {
-                    translational: nalgebra::Vector3::repeat(1500.0),
-                    rotational: nalgebra::Vector3::repeat(60.0),
-                    ..Gains::default()
-                },
-                ..self.skills.base
+                ..in_food(&self.skills.base, method)
             };
             self.target = TargetHandle::default();
             self.target.set(target);
