@@ -397,6 +397,11 @@ fn restart<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
     }
 }
 
+/// Why a node that answered Idle from a tick failed.
+fn idle_reason(id: &str) -> String {
+    format!("node `{id}` returned idle from a tick")
+}
+
 /// The end of a tick that gave a failure reason or returned Idle (which fails the node).
 #[cold]
 #[inline(never)]
@@ -408,7 +413,7 @@ fn finish<W>(
     env: &mut Env<'_, W>,
 ) -> Status {
     if status == Status::Idle {
-        reason = Some(format!("node `{}` returned idle from a tick", me.id));
+        reason = Some(idle_reason(&me.id));
         status = Status::Failure;
     }
     if status != Status::Running {
@@ -453,7 +458,7 @@ fn settle_action<W>(
         status = Status::Failure;
     }
     if status == Status::Idle {
-        reason = Some(format!("node `{}` returned idle from a tick", me.id));
+        reason = Some(idle_reason(&me.id));
         status = Status::Failure;
     }
     set_status(me, status, reason, env);

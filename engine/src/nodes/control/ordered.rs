@@ -33,7 +33,12 @@ impl Order {
 }
 
 fn child_status<W>(cx: &mut NodeCx<'_, '_, W>, index: usize) -> Status {
-    match cx.tick_child(index) {
+    idle_fails(cx.tick_child(index))
+}
+
+/// A child that answers Idle from a tick has failed.
+fn idle_fails(status: Status) -> Status {
+    match status {
         Status::Idle => Status::Failure,
         s => s,
     }
@@ -107,10 +112,7 @@ impl<W> Behavior<W> for Reactive {
         let forget = cx.unobserved().then(|| self.0.exhausted());
         let mut all_skipped = true;
         for index in 0..cx.child_count() {
-            let status = match cx.tick_child_forgetting(index, forget) {
-                Status::Idle => Status::Failure,
-                s => s,
-            };
+            let status = idle_fails(cx.tick_child_forgetting(index, forget));
             match status {
                 Status::Running => {
                     // As BT.CPP: every other child goes back to Idle, so a later child that
