@@ -93,9 +93,9 @@ pub struct DmpMotionConfig {
     pub tolerance: f64,
     /// Time allowed after τ to get within tolerance before failing with `timeout`, s.
     pub settle_time: f64,
-    /// For a cut through to the board: CONDITION 2's shift e_k fades out along z over the
-    /// cutting phase so the cut still ends on the board (eq. 10 as such would stop it e_k
-    /// above it when the item is thicker than the demonstrated one).
+    /// For a cut through to the board: CONDITION 2's shift e_k fades out along z with the
+    /// planned depth left above the goal, so the cut still ends on the board (eq. 10 as
+    /// such would stop it e_k above it when the item is thicker than the demonstrated one).
     pub keep_goal_depth: bool,
     pub phase_stopping: Option<PhaseStopping>,
 }
@@ -131,8 +131,8 @@ pub struct DmpMotion {
     contact: ContactPhase,
     /// Demonstrated contact time scaled by τ, s.
     contact_time: Option<f64>,
-    /// DMP time at which the cutting phase began.
-    cut_start: f64,
+    /// Planned height (before the shift) at which the cutting phase began, m.
+    cut_start_z: f64,
     since_check: f64,
     elapsed: f64,
     status: MotionStatus,
@@ -189,7 +189,7 @@ impl DmpMotion {
             target: None,
             contact: ContactPhase::Reaching,
             contact_time,
-            cut_start: 0.0,
+            cut_start_z: 0.0,
             since_check: 0.0,
             elapsed: 0.0,
             status: MotionStatus::Running { progress: 0.0 },
@@ -254,16 +254,24 @@ impl DmpMotion {
         )
     }
 
-    /// The CONDITION 2 shift now: e_k, with its z part fading over the cutting phase when the
-    /// cut must end on the board.
+    /// The CONDITION 2 shift now: e_k, with its z part fading as the cut nears its goal depth
+    /// when the cut must end on the board.
     fn shift(&self) -> Vector3<f64> {
         match self.contact {
             ContactPhase::Reaching => Vector3::zeros(),
             ContactPhase::Probing { extended } => Vector3::new(0.0, 0.0, -extended),
             ContactPhase::Cutting { shift } => {
                 if self.config.keep_goal_depth {
-                    let span = (self.dmp.tau() - self.cut_start).max(1e-9);
-                    let fade = (1.0 - (self.dmp.time() - self.cut_start) / span).clamp(0.0, 1.0);
+                    // Faded by the depth still planned above the goal, not by time: the cut's
+                    // height profile is scaled to the item, so the path never dips below the
+                    // goal (the board) while the demonstration lingers just above it.
+                    let goal = self.goal().z;
+                    let span = self.cut_start_z - goal;
+                    let fade = if span.abs() > 1e-9 {
+                        ((self.planned().0.z - goal) / span).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
                     Vector3::new(shift.x, shift.y, shift.z * fade)
                 } else {
                     shift
@@ -299,7 +307,7 @@ impl DmpMotion {
                 self.contact = ContactPhase::Cutting {
                     shift: measured - self.planned().0,
                 };
-                self.cut_start = self.dmp.time();
+                self.cut_start_z = self.planned().0.z;
                 Ok(true)
             }
             ContactPhase::Reaching if self.dmp.time() >= ts => {
@@ -311,7 +319,7 @@ impl DmpMotion {
                 self.contact = ContactPhase::Cutting {
                     shift: measured - self.planned().0,
                 };
-                self.cut_start = self.dmp.time();
+                self.cut_start_z = self.planned().0.z;
                 Ok(true)
             }
             ContactPhase::Probing { extended } => {
