@@ -34,6 +34,13 @@ impl Default for CompensationParams {
     }
 }
 
+impl CompensationParams {
+    /// Eq. 7's position-to-force gain m/T² for a small remembered error (H ≈ 1), N/m.
+    pub fn position_gain(&self) -> f64 {
+        self.tool_mass / (self.period * self.period)
+    }
+}
+
 /// The state of the compensation: remembered error and the last virtual forces.
 ///
 /// The remembered error `e_r(t_n) = Σ_k exp(−kT/S) e_p(t_{n−k})` is kept recursively

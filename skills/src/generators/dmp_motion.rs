@@ -46,7 +46,8 @@ impl Method {
         }
     }
 
-    fn compensates(self) -> bool {
+    /// Whether the method tracks the demonstrated force with compensation (f and cr).
+    pub fn compensates(self) -> bool {
         self != Method::Position
     }
 
@@ -254,6 +255,18 @@ impl DmpMotion {
         )
     }
 
+    /// The demonstrated force f_y as the DMP reproduces it now: what the environment exerted
+    /// on the tool in the demonstration (the convention of `RobotState::wrench`), N. None
+    /// past τ, while the motion settles on its goal: there the DMP's spring-damper only
+    /// carries on the momentum of the last fitted force swings, which nobody demonstrated.
+    fn demonstrated_force(&self) -> Vector3<f64> {
+        if self.skill.model.dimensions.len() < FX + 3 || self.dmp.time() >= self.dmp.tau() {
+            return Vector3::zeros();
+        }
+        let y = self.dmp.position();
+        Vector3::new(y[FX], y[FX + 1], y[FX + 2])
+    }
+
     /// The CONDITION 2 shift now: e_k, with its z part fading as the cut nears its goal depth
     /// when the cut must end on the board.
     fn shift(&self) -> Vector3<f64> {
@@ -394,18 +407,22 @@ impl MotionGenerator for DmpMotion {
         if let ContactPhase::Probing { .. } = self.contact {
             v_y = Vector3::new(0.0, 0.0, -self.config.replan.probe_speed);
         }
-        let exerted = if method.compensates() {
+        let (exerted, demonstrated) = if method.compensates() {
             let trend = self.force_trend();
-            self.compensation.update(dt, &(p_y - measured), &trend)
+            let f_hat = self.compensation.update(dt, &(p_y - measured), &trend);
+            (f_hat, self.demonstrated_force())
         } else {
-            Vector3::zeros()
+            (Vector3::zeros(), Vector3::zeros())
         };
         self.compensation_force = exerted;
-        // Eq. 4 with the compensation as its desired force: f_d is what the sensor should
-        // read, the reaction to the force f̂_v the tool exerts, hence −f̂_v.
+        // Eq. 4's desired force f_d, as the sensor should read it: the demonstrated force f_y
+        // less the reaction to the compensation f̂_v the tool exerts. Seed 000 §III-B3: as the
+        // remembered error shrinks, "the desired force shape approaches that of f_y(t)";
+        // f̂_v alone (±4 N, its Fig. 2) carries no shape of the demonstration. p-DMP desires
+        // no force: it only yields to contact.
         let (p_ref, v_ref) = match self.admittance.as_mut() {
             Some((law, state)) => {
-                let e = law.step(state, &(-exerted), &f_e, dt);
+                let e = law.step(state, &(demonstrated - exerted), &f_e, dt);
                 (p_y - e, v_y - state.rate)
             }
             None => (p_y, v_y),

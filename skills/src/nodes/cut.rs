@@ -16,10 +16,30 @@ use crate::robot::Robot;
 /// Motion settings for a knife in food by `method`: seed 000's admittance between the DMP path
 /// and the commanded pose, and stiff gains, so the blade pushes through the item rather than
 /// riding on it.
+///
+/// f and cr track a desired force (the demonstrated force plus the compensation, see
+/// `DmpMotion`), and along the cut (z) their admittance stiffness is eq. 7's own
+/// position-to-force gain m/T² (1000 N/m at seed 000's T = 0.02 s and our 0.4 kg tool mass)
+/// instead of seed 000's K_d = 5000 N/m, so a force error moves the reference as far as the
+/// position error the compensation answers with that force. Why: a crack running ahead of
+/// the edge pushes back with what the knife's speed asks for, not with where the knife is,
+/// so the force follows the desired one only as far as the reference may move; at 5000 N/m
+/// in series with the arm's 1500 N/m, a 4 N error moves it < 1 mm (seed 000's K_d sits on
+/// a stiff UR3e). Across the blade and along its strokes, K_d stays 5000 N/m. Simulated
+/// cut_off (`tests/cutting_sim.rs`): 500–1500 N/m give about the same force shape; at
+/// 200 N/m and below the knife runs ahead of its path onto the board.
 pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
+    let seed000 = Admittance::seed000();
+    let admittance = if method.compensates() {
+        let mut stiffness = seed000.stiffness;
+        stiffness.z = base.compensation.position_gain();
+        Admittance::critically_damped(seed000.mass, stiffness)
+    } else {
+        seed000
+    };
     DmpMotionConfig {
         method,
-        admittance: Some(Admittance::seed000()),
+        admittance: Some(admittance),
         gains: Gains {
             translational: nalgebra::Vector3::repeat(1500.0),
             rotational: nalgebra::Vector3::repeat(60.0),
