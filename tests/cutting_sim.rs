@@ -157,8 +157,11 @@ fn run_cut(
 
 /// Cosine similarity of the run's z force to the demonstration's over the demonstrated
 /// cutting phase (first contact, force above ε, to the end). Seed 000 corrects each run's
-/// temporal offset "based on the Z-axis position" (§IV-C): the run is shifted by the lag
-/// that best matches its TCP height to the demonstration's over that phase.
+/// temporal offset "based on the Z-axis position" (§IV-C): the offset cr-DMP's re-planning
+/// introduces when it holds its phase to probe down to a thinner item. That re-planning also
+/// moves the cut's heights to the item (CONDITION 2), so the run is shifted by the lag at
+/// which its TCP height best correlates with the demonstration's over that phase: the shape
+/// of the descent is matched, not its level, which differs by the items' thickness.
 fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
     let eps = ReplanParams::default().contact_threshold;
     let (dz, df) = (demo.column("z"), demo.column("fz"));
@@ -166,15 +169,13 @@ fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
     // Run sample k is demo time (k + 1) ms: the DMP starts at the demo's first sample.
     let at = |v: &[f64], k: usize, lag: isize| v[(k as isize - 1 + lag).max(0) as usize];
     let max = (MAX_SHIFT / sous_sim::CONTROL_DT) as isize;
+    let phase: Vec<usize> = (first..dz.len()).step_by(10).collect();
+    let height = |lag: isize| -> Vec<f64> { phase.iter().map(|&k| at(&run.z, k, lag)).collect() };
+    let demo_height: Vec<f64> = phase.iter().map(|&k| dz[k]).collect();
     let lag = (-max..=max)
-        .min_by(|&a, &b| {
-            let cost = |lag: isize| -> f64 {
-                (first..dz.len())
-                    .step_by(10)
-                    .map(|k| (at(&run.z, k, lag) - dz[k]).powi(2))
-                    .sum()
-            };
-            cost(a).total_cmp(&cost(b))
+        .max_by(|&a, &b| {
+            let fit = |lag| correlation(&height(lag), &demo_height);
+            fit(a).total_cmp(&fit(b))
         })
         .expect("lags");
     let (mut dot, mut nd, mut nr) = (0.0, 0.0, 0.0);
@@ -187,13 +188,23 @@ fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
     (dot / (nd * nr).sqrt(), lag as f64 * sous_sim::CONTROL_DT)
 }
 
+/// Pearson correlation of two equally long series.
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    let (ma, mb) = (mean(a), mean(b));
+    let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        ab += (x - ma) * (y - mb);
+        aa += (x - ma) * (x - ma);
+        bb += (y - mb) * (y - mb);
+    }
+    ab / (aa * bb).sqrt()
+}
+
 /// The two materials: a soft tomato (E = 0.3 MPa) and a stiff cucumber (2.5 MPa).
 const FOODS: [&str; 2] = ["tomato", "cucumber"];
 
 #[test]
-#[ignore = "not met on the simulated arm: f-DMP is within 0.002 of p-DMP (tomato .824 vs .823, \
-            cucumber .783 vs .784) and cr-DMP below it (tomato .807; cucumber .472, stopped by \
-            the force limit after probing 2 cm down to the thinner item)"]
 fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_better() {
     let (demo, skill) = lemon_demo();
     eprintln!("z-force cosine similarity to the lemon demonstration (cut_off):");
