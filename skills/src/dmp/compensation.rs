@@ -1,7 +1,7 @@
 //! Force compensation with memory (seed 000 §III-B3, eq. 7–8): the remembered position error
 //! becomes a virtual force that pushes the tool back onto the imitated path, blended with the
-//! demonstrated force trend. It is the desired force of the admittance law (eq. 4,
-//! `crate::control::admittance`).
+//! demonstrated force trend. Added to the demonstrated force, it is the desired force of the
+//! admittance law (eq. 4, `crate::control::admittance`; see `DmpMotion`).
 
 use nalgebra::Vector3;
 
