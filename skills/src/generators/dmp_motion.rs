@@ -46,7 +46,8 @@ impl Method {
         }
     }
 
-    fn compensates(self) -> bool {
+    /// Whether the method tracks the demonstrated force with compensation (f and cr).
+    pub fn compensates(self) -> bool {
         self != Method::Position
     }
 
@@ -93,9 +94,9 @@ pub struct DmpMotionConfig {
     pub tolerance: f64,
     /// Time allowed after τ to get within tolerance before failing with `timeout`, s.
     pub settle_time: f64,
-    /// For a cut through to the board: CONDITION 2's shift e_k fades out along z over the
-    /// cutting phase so the cut still ends on the board (eq. 10 as such would stop it e_k
-    /// above it when the item is thicker than the demonstrated one).
+    /// For a cut through to the board: CONDITION 2's shift e_k fades out along z with the
+    /// planned depth left above the goal, so the cut still ends on the board (eq. 10 as
+    /// such would stop it e_k above it when the item is thicker than the demonstrated one).
     pub keep_goal_depth: bool,
     pub phase_stopping: Option<PhaseStopping>,
 }
@@ -131,8 +132,8 @@ pub struct DmpMotion {
     contact: ContactPhase,
     /// Demonstrated contact time scaled by τ, s.
     contact_time: Option<f64>,
-    /// DMP time at which the cutting phase began.
-    cut_start: f64,
+    /// Planned height (before the shift) at which the cutting phase began, m.
+    cut_start_z: f64,
     since_check: f64,
     elapsed: f64,
     status: MotionStatus,
@@ -189,7 +190,7 @@ impl DmpMotion {
             target: None,
             contact: ContactPhase::Reaching,
             contact_time,
-            cut_start: 0.0,
+            cut_start_z: 0.0,
             since_check: 0.0,
             elapsed: 0.0,
             status: MotionStatus::Running { progress: 0.0 },
@@ -254,16 +255,36 @@ impl DmpMotion {
         )
     }
 
-    /// The CONDITION 2 shift now: e_k, with its z part fading over the cutting phase when the
-    /// cut must end on the board.
+    /// The demonstrated force f_y as the DMP reproduces it now: what the environment exerted
+    /// on the tool in the demonstration (the convention of `RobotState::wrench`), N. None
+    /// past τ, while the motion settles on its goal: there the DMP's spring-damper only
+    /// carries on the momentum of the last fitted force swings, which nobody demonstrated.
+    fn demonstrated_force(&self) -> Vector3<f64> {
+        if self.skill.model.dimensions.len() < FX + 3 || self.dmp.time() >= self.dmp.tau() {
+            return Vector3::zeros();
+        }
+        let y = self.dmp.position();
+        Vector3::new(y[FX], y[FX + 1], y[FX + 2])
+    }
+
+    /// The CONDITION 2 shift now: e_k, with its z part fading as the cut nears its goal depth
+    /// when the cut must end on the board.
     fn shift(&self) -> Vector3<f64> {
         match self.contact {
             ContactPhase::Reaching => Vector3::zeros(),
             ContactPhase::Probing { extended } => Vector3::new(0.0, 0.0, -extended),
             ContactPhase::Cutting { shift } => {
                 if self.config.keep_goal_depth {
-                    let span = (self.dmp.tau() - self.cut_start).max(1e-9);
-                    let fade = (1.0 - (self.dmp.time() - self.cut_start) / span).clamp(0.0, 1.0);
+                    // Faded by the depth still planned above the goal, not by time: the cut's
+                    // height profile is scaled to the item, so the path never dips below the
+                    // goal (the board) while the demonstration lingers just above it.
+                    let goal = self.goal().z;
+                    let span = self.cut_start_z - goal;
+                    let fade = if span.abs() > 1e-9 {
+                        ((self.planned().0.z - goal) / span).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
                     Vector3::new(shift.x, shift.y, shift.z * fade)
                 } else {
                     shift
@@ -299,7 +320,7 @@ impl DmpMotion {
                 self.contact = ContactPhase::Cutting {
                     shift: measured - self.planned().0,
                 };
-                self.cut_start = self.dmp.time();
+                self.cut_start_z = self.planned().0.z;
                 Ok(true)
             }
             ContactPhase::Reaching if self.dmp.time() >= ts => {
@@ -311,7 +332,7 @@ impl DmpMotion {
                 self.contact = ContactPhase::Cutting {
                     shift: measured - self.planned().0,
                 };
-                self.cut_start = self.dmp.time();
+                self.cut_start_z = self.planned().0.z;
                 Ok(true)
             }
             ContactPhase::Probing { extended } => {
@@ -386,18 +407,22 @@ impl MotionGenerator for DmpMotion {
         if let ContactPhase::Probing { .. } = self.contact {
             v_y = Vector3::new(0.0, 0.0, -self.config.replan.probe_speed);
         }
-        let exerted = if method.compensates() {
+        let (exerted, demonstrated) = if method.compensates() {
             let trend = self.force_trend();
-            self.compensation.update(dt, &(p_y - measured), &trend)
+            let f_hat = self.compensation.update(dt, &(p_y - measured), &trend);
+            (f_hat, self.demonstrated_force())
         } else {
-            Vector3::zeros()
+            (Vector3::zeros(), Vector3::zeros())
         };
         self.compensation_force = exerted;
-        // Eq. 4 with the compensation as its desired force: f_d is what the sensor should
-        // read, the reaction to the force f̂_v the tool exerts, hence −f̂_v.
+        // Eq. 4's desired force f_d, as the sensor should read it: the demonstrated force f_y
+        // less the reaction to the compensation f̂_v the tool exerts. Seed 000 §III-B3: as the
+        // remembered error shrinks, "the desired force shape approaches that of f_y(t)";
+        // f̂_v alone (±4 N, its Fig. 2) carries no shape of the demonstration. p-DMP desires
+        // no force: it only yields to contact.
         let (p_ref, v_ref) = match self.admittance.as_mut() {
             Some((law, state)) => {
-                let e = law.step(state, &(-exerted), &f_e, dt);
+                let e = law.step(state, &(demonstrated - exerted), &f_e, dt);
                 (p_y - e, v_y - state.rate)
             }
             None => (p_y, v_y),
