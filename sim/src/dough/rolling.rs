@@ -19,6 +19,25 @@ const MIN_AXIS_TILT: f64 = 1.0e-3;
 const BOUND_REFRESH_STEPS: u32 = 64;
 /// Cells beyond the pin's footprint that the slump relaxation visits each step.
 const SLUMP_MARGIN_CELLS: usize = 4;
+/// ⌊x⌋ and ⌈x⌉ without a libm call (the baseline x86-64 target has no rounding
+/// instruction), exact for the grid coordinates they take: finite and far below 2⁵².
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x {
+        t - 1.0
+    } else {
+        t
+    }
+}
+
+fn ceil(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t < x {
+        t + 1.0
+    } else {
+        t
+    }
+}
 
 /// The rolling pin as the dough sees it: a cylinder about the TCP x axis.
 struct PinGeometry {
@@ -50,33 +69,70 @@ impl Rect {
         }
     }
 
-    /// The x interval where the horizontal line at `y` crosses the rectangle.
-    fn row_span(&self, y: f64) -> Option<(f64, f64)> {
-        let dy = y - self.centre.y;
-        let mut lo = f64::NEG_INFINITY;
-        let mut hi = f64::INFINITY;
-        for (n, half) in [
-            (self.along, self.half_along),
-            (self.across, self.half_across),
-        ] {
-            // |(x − c_x)·n_x + dy·n_y| ≤ half, solved for x.
-            let (a, b) = (-half - dy * n.y, half - dy * n.y);
+    /// The rectangle's rows: for each pair of sides, |(x − c_x)·n_x + dy·n_y| ≤ half solved
+    /// for x once, as a centre moving with dy and a half-width.
+    fn rows(&self) -> Rows {
+        let side = |n: Vector2<f64>, half: f64| {
             if n.x.abs() < 1e-12 {
-                if a > 0.0 || b < 0.0 {
-                    return None;
+                Side::Horizontal { n_y: n.y, half }
+            } else {
+                Side::Slanted {
+                    shift: -n.y / n.x,
+                    half_width: half / n.x.abs(),
                 }
-                continue;
             }
-            let (x0, x1) = (a / n.x, b / n.x);
-            lo = lo.max(x0.min(x1));
-            hi = hi.min(x0.max(x1));
+        };
+        Rows {
+            centre: self.centre,
+            sides: [
+                side(self.along, self.half_along),
+                side(self.across, self.half_across),
+            ],
         }
-        (lo <= hi).then_some((self.centre.x + lo, self.centre.x + hi))
     }
 
     /// Half extent along world y (m).
     fn half_height(&self) -> f64 {
         self.along.y.abs() * self.half_along + self.across.y.abs() * self.half_across
+    }
+}
+
+/// A pair of parallel sides of a [`Rect`], as a horizontal line meets them.
+#[derive(Clone, Copy)]
+enum Side {
+    /// Sides along world x: the line at dy is inside when |dy·n_y| ≤ half.
+    Horizontal { n_y: f64, half: f64 },
+    /// Otherwise the line at dy is inside for |x − c_x − shift·dy| ≤ half_width.
+    Slanted { shift: f64, half_width: f64 },
+}
+
+/// Where horizontal lines cross a [`Rect`].
+struct Rows {
+    centre: Vector2<f64>,
+    sides: [Side; 2],
+}
+
+impl Rows {
+    /// The x interval where the horizontal line at `y` crosses the rectangle.
+    fn span(&self, y: f64) -> Option<(f64, f64)> {
+        let dy = y - self.centre.y;
+        let mut lo = f64::NEG_INFINITY;
+        let mut hi = f64::INFINITY;
+        for side in self.sides {
+            match side {
+                Side::Horizontal { n_y, half } => {
+                    if (dy * n_y).abs() > half {
+                        return None;
+                    }
+                }
+                Side::Slanted { shift, half_width } => {
+                    let mid = shift * dy;
+                    lo = lo.max(mid - half_width);
+                    hi = hi.min(mid + half_width);
+                }
+            }
+        }
+        (lo <= hi).then_some((self.centre.x + lo, self.centre.x + hi))
     }
 }
 
@@ -188,23 +244,21 @@ impl DoughSheet {
         let reach = rect.half_height();
         let clip = |v: f64, n: usize| v.clamp(0.0, n as f64) as usize;
         let j0 = clip(
-            ((rect.centre.y - reach - self.origin.y) / self.cell).floor(),
+            floor((rect.centre.y - reach - self.origin.y) / self.cell),
             self.ny,
         );
         let j1 = clip(
-            ((rect.centre.y + reach - self.origin.y) / self.cell).ceil(),
+            ceil((rect.centre.y + reach - self.origin.y) / self.cell),
             self.ny,
         );
+        let rows = rect.rows();
         let mut any = false;
         for j in j0..j1 {
             let y = self.origin.y + (j as f64 + 0.5) * self.cell;
-            self.row_spans[j] = match rect.row_span(y) {
+            self.row_spans[j] = match rows.span(y) {
                 Some((x0, x1)) => {
-                    let i0 = clip(((x0 - self.origin.x) / self.cell - 0.5).ceil(), self.nx);
-                    let i1 = clip(
-                        ((x1 - self.origin.x) / self.cell - 0.5).floor() + 1.0,
-                        self.nx,
-                    );
+                    let i0 = clip(ceil((x0 - self.origin.x) / self.cell - 0.5), self.nx);
+                    let i1 = clip(floor((x1 - self.origin.x) / self.cell - 0.5) + 1.0, self.nx);
                     any |= i0 < i1;
                     (i0, i1.max(i0))
                 }
@@ -222,8 +276,8 @@ impl DoughSheet {
         let fx = ((p.x - self.origin.x) / self.cell - 0.5).clamp(0.0, max_x);
         let fy = ((p.y - self.origin.y) / self.cell - 0.5).clamp(0.0, max_y);
         let (i0, j0) = (
-            fx.floor().min(max_x - 1.0).max(0.0),
-            fy.floor().min(max_y - 1.0).max(0.0),
+            floor(fx).min(max_x - 1.0).max(0.0),
+            floor(fy).min(max_y - 1.0).max(0.0),
         );
         let (tx, ty) = (fx - i0, fy - j0);
         let dh = volume / (self.cell * self.cell);
@@ -339,18 +393,26 @@ impl ContactModel for DoughSheet {
         for j in j0..j1 {
             let (i0, i1) = self.row_spans[j];
             for i in i0..i1 {
-                if self.table_z + self.thickness[j * nx + i] <= lowest {
+                let top = self.table_z + self.thickness[j * nx + i];
+                let depth = top - lowest;
+                if depth <= 0.0 {
                     continue;
                 }
                 let p = self.cell_centre(i, j);
+                let rel = p - centre_xy;
+                let u = rel.dot(&pin.across);
+                // The cheap half of [`PinGeometry::footprint`]'s bound, per cell: no contact
+                // where u² ≥ D(2R − D), D the cell's height above the pin's lowest point.
+                if depth < pin.radius && u * u >= depth * (2.0 * pin.radius - depth) {
+                    continue;
+                }
                 let Some(s) = pin.lower_surface(p.x, p.y) else {
                     continue;
                 };
-                if self.table_z + self.thickness[j * nx + i] <= s.z {
+                if top <= s.z {
                     continue;
                 }
-                let rel = p - centre_xy;
-                let (a, u) = (rel.dot(&pin.along), rel.dot(&pin.across));
+                let a = rel.dot(&pin.along);
                 patch.along_min = patch.along_min.min(a);
                 patch.along_max = patch.along_max.max(a);
                 patch.across_min = patch.across_min.min(u);
