@@ -261,3 +261,25 @@ fn frames_are_deterministic_per_seed_and_frame() {
     assert_eq!(bytes(&a), bytes(&b));
     assert_ne!(bytes(&a), bytes(&c), "each frame has fresh noise");
 }
+
+/// The renderer keeps the last worktop it drew: a renderer reused across scenes with another
+/// texture seed, table colour or marker layout draws each exactly as a fresh one does.
+#[test]
+fn a_reused_renderer_draws_every_scene_as_a_fresh_one_does() {
+    let a = dough_scene(round(), noisy(), 30);
+    let mut b = dough_scene(elliptical(), noisy(), 31);
+    b.table.colour = [90, 60, 40];
+    let mut c = a.clone();
+    c.layout.marker_side *= 1.2;
+    let reused = renderer(&a.layout);
+    let bytes = |m: &Mat| m.data_bytes().unwrap().to_vec();
+    for (scene, frame) in [(&a, 0), (&b, 0), (&a, 1), (&c, 0), (&a, 2)] {
+        let fresh = renderer(&scene.layout).render(scene, frame).unwrap();
+        assert_eq!(
+            bytes(&reused.render(scene, frame).unwrap()),
+            bytes(&fresh),
+            "seed {} frame {frame}",
+            scene.seed
+        );
+    }
+}

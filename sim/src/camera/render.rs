@@ -5,6 +5,7 @@
 //! where the geometry puts them to a fraction of a pixel. Deterministic for a scene and frame.
 
 use std::path::PathBuf;
+use std::sync::Mutex;
 
 use nalgebra::{Matrix3, Vector3};
 use opencv::core::{self, Mat, Point, Ptr, Rect, Scalar, Size, Vec3b, Vector, CV_8UC1, CV_8UC3};
@@ -14,7 +15,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sous_perception::{Camera, CameraError, Frame, MarkerPlacement, WorkspaceLayout};
 
-use super::{CameraModel, Outline, TableScene, ThicknessMap, DOUGH_EDGE_THICKNESS};
+use super::{CameraModel, Outline, TableScene, TableSurface, ThicknessMap, DOUGH_EDGE_THICKNESS};
 
 /// Why a frame could not be rendered.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -51,6 +52,20 @@ pub struct CameraRenderer {
     /// Supersampling factor of the camera image before area-averaging.
     pub supersample: i32,
     dictionary: Ptr<aruco::Dictionary>,
+    /// The last worktop drawn (texture and workspace markers), which a fixed camera sees the
+    /// same in every frame: generating it is most of a frame's drawing.
+    worktop: Mutex<Option<(Worktop, Mat)>>,
+}
+
+/// What the orthographic worktop image depends on.
+#[derive(Clone, Copy, PartialEq)]
+struct Worktop {
+    table: TableSurface,
+    markers: [MarkerPlacement; 4],
+    seed: u64,
+    /// Visible part drawn, world (x0, y0, x1, y1), m, at px/m.
+    bounds: [f64; 4],
+    px_per_m: f64,
 }
 
 /// 2×3 affine map (row-major) as an OpenCV matrix.
@@ -179,6 +194,7 @@ impl CameraRenderer {
             dictionary: aruco::get_predefined_dictionary(
                 aruco::PREDEFINED_DICTIONARY_NAME::DICT_4X4_50,
             )?,
+            worktop: Mutex::new(None),
         })
     }
 
@@ -326,13 +342,10 @@ impl CameraRenderer {
                 "visible table {ow}×{oh} px at {s} px/m is too large to draw"
             )));
         }
-        let mut ortho = self.table_texture(scene, ow, oh)?;
         // world xy → ortho px, and back.
         let world_to_ortho =
             Matrix3::new(s, 0.0, -x0 * s - 0.5, 0.0, -s, y1 * s - 0.5, 0.0, 0.0, 1.0);
-        for marker in scene.workspace_markers() {
-            self.draw_marker(&mut ortho, &marker, &world_to_ortho)?;
-        }
+        let mut ortho = self.worktop(scene, [x0, y0, x1, y1], (ow, oh), &world_to_ortho)?;
         if let Some(dough) = &scene.dough {
             draw_dough(&mut ortho, dough, &world_to_ortho)?;
         }
@@ -348,6 +361,36 @@ impl CameraRenderer {
             core::BORDER_TRANSPARENT,
         )?;
         Ok(())
+    }
+
+    /// The worktop with the workspace markers on it, `size` px over `bounds`: the cached
+    /// image when nothing it depends on changed.
+    fn worktop(
+        &self,
+        scene: &TableScene,
+        bounds: [f64; 4],
+        (w, h): (i32, i32),
+        world_to_ortho: &Matrix3<f64>,
+    ) -> Result<Mat, RenderError> {
+        let key = Worktop {
+            table: scene.table,
+            markers: scene.workspace_markers(),
+            seed: scene.seed,
+            bounds,
+            px_per_m: self.ortho_px_per_m,
+        };
+        let mut cached = self.worktop.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((k, image)) = cached.as_ref() {
+            if *k == key {
+                return Ok(image.try_clone()?);
+            }
+        }
+        let mut ortho = self.table_texture(scene, w, h)?;
+        for marker in &key.markers {
+            self.draw_marker(&mut ortho, marker, world_to_ortho)?;
+        }
+        *cached = Some((key, ortho.try_clone()?));
+        Ok(ortho)
     }
 
     /// The worktop: its colour plus a smooth random variation on a 2 cm lattice.
