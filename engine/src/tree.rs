@@ -223,7 +223,7 @@ impl<W> Tree<W> {
                 failure: &mut self.failure,
             },
         };
-        tick_at(&mut self.nodes, &mut env)
+        tick_at(&mut self.nodes, &mut env, None)
     }
 
     /// Halts the tree: every running node is halted, children before parents, once.
@@ -328,9 +328,10 @@ impl<W> Tree<W> {
 
 /// Ticks the node at `nodes[0]`, whose descendants follow it (the slice may go on past them:
 /// children are reached through the node's offsets). Inlined into the composites' loops, so
-/// that a leaf's tick costs no call of its own besides the action's.
+/// that a leaf's tick costs no call of its own besides the action's. A node that returns
+/// `forget` is left Idle (see [`NodeCx::tick_child_forgetting`]).
 #[inline(always)]
-fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
+fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status>) -> Status {
     let Some(me) = nodes.first() else {
         return Status::Failure;
     };
@@ -359,7 +360,7 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
             let status = behavior.tick(&mut cx);
             if cx.reason.is_some() || status == Status::Idle {
                 let reason = cx.reason.take();
-                return finish(me, rest, status, reason, env);
+                return finish(me, rest, status, reason, env, forget);
             }
             if status != Status::Running {
                 reset_children(me, rest, env);
@@ -379,12 +380,22 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
                 {
                     status
                 }
-                called => return settle_action(me, called, env),
+                called => return settle_action(me, called, env, forget),
             }
         }
     };
-    set_status(me, status, None, env);
+    set_status(me, settled(status, forget), None, env);
     status
+}
+
+/// The status a node is left in after a tick that returned `status`.
+#[inline(always)]
+fn settled(status: Status, forget: Option<Status>) -> Status {
+    if Some(status) == forget {
+        Status::Idle
+    } else {
+        status
+    }
 }
 
 /// A node ticked again after completing without a reset by its parent: a new activation.
@@ -411,6 +422,7 @@ fn finish<W>(
     mut status: Status,
     mut reason: Option<String>,
     env: &mut Env<'_, W>,
+    forget: Option<Status>,
 ) -> Status {
     if status == Status::Idle {
         reason = Some(idle_reason(&me.id));
@@ -420,6 +432,7 @@ fn finish<W>(
         reset_children(me, rest, env);
     }
     set_status(me, status, reason, env);
+    me.status = settled(status, forget);
     status
 }
 
@@ -433,6 +446,7 @@ fn settle_action<W>(
     me: &mut Slot<W>,
     called: Result<Status, Box<Mishap>>,
     env: &mut Env<'_, W>,
+    forget: Option<Status>,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
@@ -462,6 +476,7 @@ fn settle_action<W>(
         status = Status::Failure;
     }
     set_status(me, status, reason, env);
+    me.status = settled(status, forget);
     status
 }
 
@@ -726,7 +741,7 @@ impl<W> NodeCx<'_, '_, W> {
     #[inline(always)]
     pub(crate) fn tick_child(&mut self, index: usize) -> Status {
         let start = self.child_start(index);
-        tick_at(&mut self.children[start..], self.env)
+        tick_at(&mut self.children[start..], self.env, None)
     }
 
     #[inline(always)]
@@ -767,14 +782,7 @@ impl<W> NodeCx<'_, '_, W> {
     #[inline(always)]
     pub(crate) fn tick_child_forgetting(&mut self, index: usize, forget: Option<Status>) -> Status {
         let start = self.child_start(index);
-        let child = &mut self.children[start..];
-        let status = tick_at(child, self.env);
-        if Some(status) == forget {
-            if let Some(me) = child.first_mut() {
-                me.status = Status::Idle;
-            }
-        }
-        status
+        tick_at(&mut self.children[start..], self.env, forget)
     }
 
     pub(crate) fn child_status(&self, index: usize) -> Status {

@@ -109,11 +109,17 @@ impl<W> Behavior<W> for Reactive {
         // gives when every child went by) is put back to Idle at once instead of once a later
         // child runs: the statuses end up the same, nobody hears the order, and the earlier
         // children need no second visit.
-        let forget = cx.unobserved().then(|| self.0.exhausted());
+        let goes_on = self.0.exhausted();
+        let forget = cx.unobserved().then_some(goes_on);
         let mut all_skipped = true;
         for index in 0..cx.child_count() {
-            let status = idle_fails(cx.tick_child_forgetting(index, forget));
-            match status {
+            let status = cx.tick_child_forgetting(index, forget);
+            // The common outcome first, so that it costs one test.
+            if status == goes_on {
+                all_skipped = false;
+                continue;
+            }
+            match idle_fails(status) {
                 Status::Running => {
                     // As BT.CPP: every other child goes back to Idle, so a later child that
                     // was running is halted and earlier ones start afresh next tick.
