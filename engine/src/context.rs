@@ -1,6 +1,7 @@
 //! The tick context a leaf node gets: the world, the simulation time, and typed access to its
 //! ports (resolved through the node's bindings to literals or blackboard entries).
 
+use crate::tree::Tables;
 use crate::value::{FromValue, Value, ValueType};
 
 /// Why a port read or write failed. These are bugs in a tree that load-time checks could not
@@ -37,15 +38,45 @@ pub trait PortIo {
 pub struct TickContext<'a, W> {
     world: &'a mut W,
     time: f64,
-    node_name: &'a str,
+    node_name: NodeName<'a>,
     ports: &'a mut dyn PortIo,
     /// A `Box<str>` rather than a `String`: its None is a null pointer, cheaper to set and
     /// test on every tick than a `String`'s.
     failure_reason: Option<Box<str>>,
 }
 
+/// Where a context finds its node's name: given to [`TickContext::new`], or the node's row in
+/// a built tree's tables, read only when asked for (few ticks ask, and reading it on every
+/// tick would touch one more cache line).
+#[derive(Clone, Copy)]
+enum NodeName<'a> {
+    Given(&'a str),
+    Row(&'a Tables, u32),
+}
+
 impl<'a, W> TickContext<'a, W> {
     pub fn new(world: &'a mut W, time: f64, node_name: &'a str, ports: &'a mut dyn PortIo) -> Self {
+        Self::named(world, time, NodeName::Given(node_name), ports)
+    }
+
+    /// The context of the node at pre-order position `index` of the tree whose tables these
+    /// are.
+    pub(crate) fn for_node(
+        world: &'a mut W,
+        time: f64,
+        tables: &'a Tables,
+        index: u32,
+        ports: &'a mut dyn PortIo,
+    ) -> Self {
+        Self::named(world, time, NodeName::Row(tables, index), ports)
+    }
+
+    fn named(
+        world: &'a mut W,
+        time: f64,
+        node_name: NodeName<'a>,
+        ports: &'a mut dyn PortIo,
+    ) -> Self {
         TickContext {
             world,
             time,
@@ -67,7 +98,10 @@ impl<'a, W> TickContext<'a, W> {
 
     /// The node's name (or its path when unnamed), for messages.
     pub fn node_name(&self) -> &str {
-        self.node_name
+        match self.node_name {
+            NodeName::Given(name) => name,
+            NodeName::Row(tables, index) => tables.id(index),
+        }
     }
 
     /// Reads a required input port as `T`.

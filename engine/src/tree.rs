@@ -48,22 +48,61 @@ pub(crate) struct PortBinding {
     pub(crate) binding: Binding,
 }
 
-/// One node of the arena: what a tick touches, with the descriptive rest behind a pointer so
-/// that the arena stays dense in cache.
+/// One node of the arena: what a tick touches, in one cache line (the arena of a large tree
+/// outgrows the L1 cache at two lines a node). What a tick only reads lives in the tree's
+/// [`Tables`], reached through the counts and positions kept here.
+#[repr(align(64))]
 pub(crate) struct Slot<W> {
     status: Status,
-    /// Number of slots of this node's subtree, itself included.
-    len: u32,
-    /// Position in pre-order, reported to observers.
+    /// Position in pre-order: the node's row in [`Tables::ids`], reported to observers.
     index: u32,
-    /// Offsets of the children from this slot.
-    offsets: Box<[u32]>,
+    /// The node's children, as offsets from this slot, in [`Tables::offsets`].
+    offsets: Run,
     behavior: Kind<W>,
-    ports: Box<[PortBinding]>,
+    /// The node's bindings in [`Tables::ports`].
+    ports: Run,
     ticks: u64,
-    halts: u64,
-    id: Box<str>,
     meta: Box<NodeMeta>,
+}
+
+const _: () = assert!(
+    std::mem::size_of::<Slot<()>>() == 64,
+    "a slot is one cache line"
+);
+
+/// A node's rows in one of the [`Tables`].
+#[derive(Clone, Copy, Default)]
+struct Run {
+    start: u32,
+    len: u32,
+}
+
+impl Run {
+    /// The run of `len` rows that starts at the end of `table` (pushed next).
+    fn at_end<T>(table: &[T], len: usize) -> Run {
+        Run {
+            start: table.len() as u32,
+            len: len as u32,
+        }
+    }
+
+    fn is_empty(self) -> bool {
+        self.len == 0
+    }
+
+    fn of<T>(self, table: &[T]) -> &[T] {
+        let start = self.start as usize;
+        &table[start..start + self.len as usize]
+    }
+}
+
+/// What ticking reads but never changes, for every node, outside the slots.
+#[derive(Default)]
+pub(crate) struct Tables {
+    /// Each node's name, or its path when unnamed, by pre-order position.
+    ids: Vec<Box<str>>,
+    ports: Vec<PortBinding>,
+    offsets: Vec<u32>,
 }
 
 /// How a node behaves: a built-in driven through [`Behavior`], or a user action called
@@ -75,6 +114,21 @@ enum Kind<W> {
         /// Conditions must answer at once; Running from one is a failure.
         condition: bool,
     },
+}
+
+impl Tables {
+    /// The id of the node at pre-order position `index`.
+    pub(crate) fn id(&self, index: u32) -> &str {
+        &self.ids[index as usize]
+    }
+}
+
+impl<W> Slot<W> {
+    /// The node's id, from the tree's tables (not borrowing `env`, which the caller may go on
+    /// changing).
+    fn id<'e>(&self, env: &Env<'e, W>) -> &'e str {
+        env.board.tables.id(self.index)
+    }
 }
 
 impl<W> Kind<W> {
@@ -94,6 +148,10 @@ struct NodeMeta {
     span: Span,
     depth: u32,
     mocked: bool,
+    /// Number of slots of this node's subtree, itself included.
+    len: u32,
+    /// Times the node was halted while Running.
+    halts: u64,
 }
 
 /// A read-only view of one node, for lookups, renderers and tests.
@@ -134,6 +192,7 @@ struct Board<'e> {
     blackboard: &'e mut Blackboard,
     observers: &'e mut [Box<dyn Observer>],
     failure: &'e mut Option<Failure>,
+    tables: &'e Tables,
 }
 
 /// Replaces the behaviour of a node while a tree is built (test doubles): given the node's id
@@ -159,6 +218,7 @@ pub type Override<'a, W> = dyn FnMut(&str, &NodeDef) -> Option<Box<dyn Action<W>
 /// ```
 pub struct Tree<W> {
     nodes: Vec<Slot<W>>,
+    tables: Tables,
     blackboard: Blackboard,
     observers: Vec<Box<dyn Observer>>,
     failure: Option<Failure>,
@@ -180,6 +240,7 @@ impl<W: 'static> Tree<W> {
             registry,
             def,
             nodes: Vec::new(),
+            tables: Tables::default(),
             blackboard: Blackboard::new(),
             errors: Vec::new(),
             overrides,
@@ -200,6 +261,7 @@ impl<W: 'static> Tree<W> {
         }
         Ok(Tree {
             nodes: builder.nodes,
+            tables: builder.tables,
             blackboard: builder.blackboard,
             observers: Vec::new(),
             failure: None,
@@ -221,6 +283,7 @@ impl<W> Tree<W> {
                 blackboard: &mut self.blackboard,
                 observers: &mut self.observers,
                 failure: &mut self.failure,
+                tables: &self.tables,
             },
         };
         tick_at(&mut self.nodes, &mut env, None)
@@ -235,6 +298,7 @@ impl<W> Tree<W> {
                 blackboard: &mut self.blackboard,
                 observers: &mut self.observers,
                 failure: &mut self.failure,
+                tables: &self.tables,
             },
         };
         halt_at(&mut self.nodes, &mut env);
@@ -303,6 +367,7 @@ impl<W> Tree<W> {
     pub fn children(&self, index: usize) -> impl Iterator<Item = usize> + '_ {
         self.nodes[index]
             .offsets
+            .of(&self.tables.offsets)
             .iter()
             .map(move |&o| index + o as usize)
     }
@@ -311,16 +376,16 @@ impl<W> Tree<W> {
         let n = &self.nodes[index];
         NodeView {
             index,
-            id: &n.id,
+            id: &self.tables.ids[index],
             kind: &n.meta.kind,
             name: n.meta.name.as_deref(),
             path: &n.meta.path,
             span: &n.meta.span,
             depth: n.meta.depth as usize,
-            size: n.len as usize,
+            size: n.meta.len as usize,
             status: n.status,
             ticks: n.ticks,
-            halts: n.halts,
+            halts: n.meta.halts,
             mocked: n.meta.mocked,
         }
     }
@@ -351,8 +416,8 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status
         Kind::Builtin(behavior) => {
             let mut cx = NodeCx {
                 prev,
-                ports: &me.ports,
-                offsets: &me.offsets,
+                ports: me.ports,
+                offsets: me.offsets.of(&env.board.tables.offsets),
                 children: rest,
                 env,
                 reason: None,
@@ -374,7 +439,7 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status
             } else {
                 ActionCall::Running
             };
-            match call_action(&mut **action, call, &me.id, &me.ports, env) {
+            match call_action(&mut **action, call, me.index, me.ports, env) {
                 Ok(status)
                     if status != Status::Idle && !(*condition && status == Status::Running) =>
                 {
@@ -425,7 +490,7 @@ fn finish<W>(
     forget: Option<Status>,
 ) -> Status {
     if status == Status::Idle {
-        reason = Some(idle_reason(&me.id));
+        reason = Some(idle_reason(me.id(env)));
         status = Status::Failure;
     }
     if status != Status::Running {
@@ -459,7 +524,7 @@ fn settle_action<W>(
     if let Some(error) = write_error {
         // The write failed the node: it must stop whatever it set going.
         if status == Status::Running {
-            let _ = call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
+            let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
         }
         reason = Some(error.to_string());
         status = Status::Failure;
@@ -472,7 +537,7 @@ fn settle_action<W>(
         status = Status::Failure;
     }
     if status == Status::Idle {
-        reason = Some(idle_reason(&me.id));
+        reason = Some(idle_reason(me.id(env)));
         status = Status::Failure;
     }
     set_status(me, status, reason, env);
@@ -508,24 +573,25 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
         match &mut me.behavior {
             Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
                 prev: Status::Running,
-                ports: &me.ports,
-                offsets: &me.offsets,
+                ports: me.ports,
+                offsets: me.offsets.of(&env.board.tables.offsets),
                 children: rest,
                 env,
                 reason: None,
             }),
             // A halted action goes Idle whatever its call reports.
             Kind::Action { action, .. } => {
-                let _ = call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
+                let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
             }
         }
-        me.halts += 1;
+        me.meta.halts += 1;
     }
     set_status(me, Status::Idle, None, env);
 }
 
 fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    for &offset in me.offsets.iter() {
+    let tables = env.board.tables;
+    for &offset in me.offsets.of(&tables.offsets) {
         halt_at(&mut rest[offset as usize - 1..], env);
     }
 }
@@ -555,7 +621,7 @@ fn report_transition<W>(
     let transition = Transition {
         time: env.board.time,
         index: me.index as usize,
-        node: &me.id,
+        node: me.id(env),
         kind: &me.meta.kind,
         previous,
         status: me.status,
@@ -566,7 +632,7 @@ fn report_transition<W>(
     }
     if let (Status::Failure, Some(reason)) = (me.status, reason) {
         *env.board.failure = Some(Failure {
-            node: me.id.to_string(),
+            node: me.id(env).to_string(),
             reason,
         });
     }
@@ -688,7 +754,8 @@ fn write_port(
 /// A leaf's view of its ports during one call; remembers the first failed write so the
 /// tree fails the node even if the action ignored the error.
 struct PortsView<'a, 'e> {
-    ports: &'a [PortBinding],
+    /// Resolved in the tables only when a port is used, which most ticks do not.
+    ports: Run,
     board: &'a mut Board<'e>,
     /// Boxed, so that its None is a null pointer, cheap to set and test on every tick.
     write_error: Option<Box<PortError>>,
@@ -696,13 +763,17 @@ struct PortsView<'a, 'e> {
 
 impl PortIo for PortsView<'_, '_> {
     fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
-        read_port(self.ports, self.board.blackboard, port)
+        read_port(
+            self.ports.of(&self.board.tables.ports),
+            self.board.blackboard,
+            port,
+        )
     }
 
     fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
         let board = &mut *self.board;
         let result = write_port(
-            self.ports,
+            self.ports.of(&board.tables.ports),
             board.blackboard,
             board.observers,
             board.time,
@@ -721,7 +792,7 @@ impl PortIo for PortsView<'_, '_> {
 pub(crate) struct NodeCx<'a, 'e, W> {
     /// The node's status before this tick: Idle on the first tick of an activation.
     pub(crate) prev: Status,
-    ports: &'a [PortBinding],
+    ports: Run,
     offsets: &'a [u32],
     children: &'a mut [Slot<W>],
     env: &'a mut Env<'e, W>,
@@ -796,7 +867,8 @@ impl<W> NodeCx<'_, '_, W> {
 
     /// Reads a port of this node as `T`; `None` when unset.
     pub(crate) fn input<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
-        match read_port(self.ports, self.env.board.blackboard, port)? {
+        let ports = self.ports.of(&self.env.board.tables.ports);
+        match read_port(ports, self.env.board.blackboard, port)? {
             None => Ok(None),
             Some(v) => T::from_value(&v)
                 .map(Some)
@@ -868,17 +940,18 @@ fn mishap(
 fn call_action<W>(
     action: &mut dyn Action<W>,
     call: ActionCall,
-    id: &str,
-    ports: &[PortBinding],
+    index: u32,
+    ports: Run,
     env: &mut Env<'_, W>,
 ) -> Result<Status, Box<Mishap>> {
     let time = env.board.time;
+    let tables = env.board.tables;
     let mut view = PortsView {
         ports,
         board: &mut env.board,
         write_error: None,
     };
-    let mut ctx = TickContext::new(&mut *env.world, time, id, &mut view);
+    let mut ctx = TickContext::for_node(&mut *env.world, time, tables, index, &mut view);
     let status = match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
@@ -931,6 +1004,7 @@ struct Builder<'a, 'o, W> {
     registry: &'a Registry<W>,
     def: &'a TreeDef,
     nodes: Vec<Slot<W>>,
+    tables: Tables,
     blackboard: Blackboard,
     errors: Vec<BuildError>,
     overrides: &'a mut Override<'o, W>,
@@ -975,7 +1049,9 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         let spec = spec.clone();
         let maker = maker.clone();
         let is_subtree = matches!(maker, Maker::Subtree);
-        let ports = self.bind_ports(def, &spec, scope, is_subtree);
+        let bound = self.bind_ports(def, &spec, scope, is_subtree);
+        let ports = Run::at_end(&self.tables.ports, bound.len());
+        self.tables.ports.extend(bound);
 
         let mocked = (self.overrides)(&id, def);
         let index = self.nodes.len();
@@ -1029,14 +1105,11 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         };
         self.nodes.push(Slot {
             status: Status::Idle,
-            len: 1,
-            offsets: Box::new([]),
+            offsets: Run::default(),
             behavior,
             ports,
             ticks: 0,
-            halts: 0,
             index: index as u32,
-            id: id.as_str().into(),
             meta: Box::new(NodeMeta {
                 kind: def.kind.clone(),
                 name: def.name.clone(),
@@ -1044,8 +1117,11 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                 span: def.span.clone(),
                 depth,
                 mocked,
+                len: 1,
+                halts: 0,
             }),
         });
+        self.tables.ids.push(id.as_str().into());
         if let Some(name) = &subtree_name {
             self.stack.push(name.clone());
         }
@@ -1064,8 +1140,9 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         }
         let len = (self.nodes.len() - index) as u32;
         let slot = &mut self.nodes[index];
-        slot.offsets = offsets.into_boxed_slice();
-        slot.len = len;
+        slot.offsets = Run::at_end(&self.tables.offsets, offsets.len());
+        slot.meta.len = len;
+        self.tables.offsets.extend(offsets);
     }
 
     /// Opens the scope of a `subtree` node and remaps its ports; returns the subtree's name,
@@ -1156,7 +1233,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         spec: &NodeSpec,
         scope: usize,
         is_subtree: bool,
-    ) -> Box<[PortBinding]> {
+    ) -> Vec<PortBinding> {
         if !is_subtree {
             for (name, param) in &def.params {
                 if spec.find_port(name).is_none() {
@@ -1280,6 +1357,6 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                 binding,
             });
         }
-        bound.into_boxed_slice()
+        bound
     }
 }
