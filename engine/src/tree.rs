@@ -961,7 +961,8 @@ fn call_action<W>(
         }
     };
     let reason = ctx.into_failure_reason();
-    if reason.is_none() && view.write_error.is_none() {
+    // `&`, not `&&`: one branch on both, as the common call left neither.
+    if reason.is_none() & view.write_error.is_none() {
         return Ok(status);
     }
     Err(mishap(status, reason, view.write_error))
