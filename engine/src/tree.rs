@@ -449,7 +449,12 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status
             }
         }
     };
-    set_status(me, settled(status, forget), None, env);
+    if Some(status) == forget {
+        // Only an unobserved tick forgets: no transition to report.
+        me.status = Status::Idle;
+    } else {
+        set_status(me, status, None, env);
+    }
     status
 }
 
