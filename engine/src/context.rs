@@ -1,7 +1,7 @@
 //! The tick context a leaf node gets: the world, the simulation time, and typed access to its
 //! ports (resolved through the node's bindings to literals or blackboard entries).
 
-use crate::tree::Tables;
+use crate::tree::NodePorts;
 use crate::value::{FromValue, Value, ValueType};
 
 /// Why a port read or write failed. These are bugs in a tree that load-time checks could not
@@ -37,51 +37,46 @@ pub trait PortIo {
 /// What a leaf node sees while it is ticked or halted.
 pub struct TickContext<'a, W> {
     world: &'a mut W,
-    time: f64,
-    node_name: NodeName<'a>,
-    ports: &'a mut dyn PortIo,
+    node: NodeIo<'a>,
     /// A `Box<str>` rather than a `String`: its None is a null pointer, cheaper to set and
     /// test on every tick than a `String`'s.
     failure_reason: Option<Box<str>>,
 }
 
-/// Where a context finds its node's name: given to [`TickContext::new`], or the node's row in
-/// a built tree's tables, read only when asked for (few ticks ask, and reading it on every
-/// tick would touch one more cache line).
-#[derive(Clone, Copy)]
-enum NodeName<'a> {
-    Given(&'a str),
-    Row(&'a Tables, u32),
+/// Where a context finds the time, the node's name and its ports.
+enum NodeIo<'a> {
+    /// A node of a built tree: all three are read from the tree when asked for, so that a
+    /// tick builds no more than a pointer and two positions.
+    Tree(NodePorts<'a>),
+    /// Given to [`TickContext::new`].
+    Given {
+        time: f64,
+        node_name: &'a str,
+        ports: &'a mut dyn PortIo,
+    },
 }
 
 impl<'a, W> TickContext<'a, W> {
     pub fn new(world: &'a mut W, time: f64, node_name: &'a str, ports: &'a mut dyn PortIo) -> Self {
-        Self::named(world, time, NodeName::Given(node_name), ports)
+        Self::with(
+            world,
+            NodeIo::Given {
+                time,
+                node_name,
+                ports,
+            },
+        )
     }
 
-    /// The context of the node at pre-order position `index` of the tree whose tables these
-    /// are.
-    pub(crate) fn for_node(
-        world: &'a mut W,
-        time: f64,
-        tables: &'a Tables,
-        index: u32,
-        ports: &'a mut dyn PortIo,
-    ) -> Self {
-        Self::named(world, time, NodeName::Row(tables, index), ports)
+    /// The context of a node of a built tree.
+    pub(crate) fn for_node(world: &'a mut W, node: NodePorts<'a>) -> Self {
+        Self::with(world, NodeIo::Tree(node))
     }
 
-    fn named(
-        world: &'a mut W,
-        time: f64,
-        node_name: NodeName<'a>,
-        ports: &'a mut dyn PortIo,
-    ) -> Self {
+    fn with(world: &'a mut W, node: NodeIo<'a>) -> Self {
         TickContext {
             world,
-            time,
-            node_name,
-            ports,
+            node,
             failure_reason: None,
         }
     }
@@ -93,14 +88,17 @@ impl<'a, W> TickContext<'a, W> {
 
     /// Simulation time in seconds.
     pub fn time(&self) -> f64 {
-        self.time
+        match &self.node {
+            NodeIo::Tree(node) => node.time(),
+            NodeIo::Given { time, .. } => *time,
+        }
     }
 
     /// The node's name (or its path when unnamed), for messages.
     pub fn node_name(&self) -> &str {
-        match self.node_name {
-            NodeName::Given(name) => name,
-            NodeName::Row(tables, index) => tables.id(index),
+        match &self.node {
+            NodeIo::Tree(node) => node.node_name(),
+            NodeIo::Given { node_name, .. } => node_name,
         }
     }
 
@@ -117,7 +115,11 @@ impl<'a, W> TickContext<'a, W> {
 
     /// Reads an optional input port as `T`; `None` when it is unset and has no default.
     pub fn input_opt<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
-        match self.ports.read(port)? {
+        let value = match &self.node {
+            NodeIo::Tree(node) => node.read(port)?,
+            NodeIo::Given { ports, .. } => ports.read(port)?,
+        };
+        match value {
             None => Ok(None),
             Some(v) => T::from_value(&v)
                 .map(Some)
@@ -131,7 +133,11 @@ impl<'a, W> TickContext<'a, W> {
 
     /// Writes an output port.
     pub fn set_output(&mut self, port: &str, value: impl Into<Value>) -> Result<(), PortError> {
-        self.ports.write(port, value.into())
+        let value = value.into();
+        match &mut self.node {
+            NodeIo::Tree(node) => node.write(port, value),
+            NodeIo::Given { ports, .. } => ports.write(port, value),
+        }
     }
 
     /// Records why the node fails and returns `Status::Failure`, so that the reason reaches
@@ -146,9 +152,13 @@ impl<'a, W> TickContext<'a, W> {
         self.failure_reason.take().map(String::from)
     }
 
-    /// The reason given to [`TickContext::fail`], once the call is over (nothing is left to
-    /// reset, unlike with `take_failure_reason`).
-    pub(crate) fn into_failure_reason(self) -> Option<Box<str>> {
-        self.failure_reason
+    /// What the call left once it is over: the reason given to [`TickContext::fail`] and, for
+    /// a node of a tree, the first port write that failed.
+    pub(crate) fn into_leftovers(self) -> (Option<Box<str>>, Option<Box<PortError>>) {
+        let write_error = match self.node {
+            NodeIo::Tree(node) => node.into_write_error(),
+            NodeIo::Given { .. } => None,
+        };
+        (self.failure_reason, write_error)
     }
 }

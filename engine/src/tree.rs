@@ -5,7 +5,7 @@
 //! was Running.
 
 use crate::blackboard::{types_compatible, Blackboard, Slot as EntrySlot, TypeMismatch};
-use crate::context::{PortError, PortIo, TickContext};
+use crate::context::{PortError, TickContext};
 use crate::def::{NodeDef, ParamValue, Span, TreeDef};
 use crate::node::{Action, Category, NodeSpec};
 use crate::nodes::{self, Behavior};
@@ -49,17 +49,18 @@ pub(crate) struct PortBinding {
 }
 
 /// One node of the arena: what a tick touches, in one cache line (the arena of a large tree
-/// outgrows the L1 cache at two lines a node). What a tick only reads lives in the tree's
-/// [`Tables`], reached through the counts and positions kept here.
+/// outgrows the L1 cache at two lines a node). What a tick only reads lives in tables of the
+/// tree (ids and ports in its [`Board`], child offsets beside it), reached through the counts
+/// and positions kept here.
 #[repr(align(64))]
 pub(crate) struct Slot<W> {
     status: Status,
-    /// Position in pre-order: the node's row in [`Tables::ids`], reported to observers.
+    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
     index: u32,
-    /// The node's children, as offsets from this slot, in [`Tables::offsets`].
+    /// The node's children, as offsets from this slot, in [`Env::offsets`].
     offsets: Run,
     behavior: Kind<W>,
-    /// The node's bindings in [`Tables::ports`].
+    /// The node's bindings in [`Board::ports`].
     ports: Run,
     ticks: u64,
     meta: Box<NodeMeta>,
@@ -70,7 +71,7 @@ const _: () = assert!(
     "a slot is one cache line"
 );
 
-/// A node's rows in one of the [`Tables`].
+/// A node's rows in one of the tree's tables.
 #[derive(Clone, Copy, Default)]
 struct Run {
     start: u32,
@@ -96,15 +97,6 @@ impl Run {
     }
 }
 
-/// What ticking reads but never changes, for every node, outside the slots.
-#[derive(Default)]
-pub(crate) struct Tables {
-    /// Each node's name, or its path when unnamed, by pre-order position.
-    ids: Vec<Box<str>>,
-    ports: Vec<PortBinding>,
-    offsets: Vec<u32>,
-}
-
 /// How a node behaves: a built-in driven through [`Behavior`], or a user action called
 /// directly (one indirection and one dynamic call per tick, as a hand-written loop would).
 enum Kind<W> {
@@ -116,18 +108,9 @@ enum Kind<W> {
     },
 }
 
-impl Tables {
-    /// The id of the node at pre-order position `index`.
-    pub(crate) fn id(&self, index: u32) -> &str {
-        &self.ids[index as usize]
-    }
-}
-
 impl<W> Slot<W> {
-    /// The node's id, from the tree's tables (not borrowing `env`, which the caller may go on
-    /// changing).
-    fn id<'e>(&self, env: &Env<'e, W>) -> &'e str {
-        env.board.tables.id(self.index)
+    fn id<'b>(&self, board: &'b Board) -> &'b str {
+        &board.ids[self.index as usize]
     }
 }
 
@@ -182,17 +165,23 @@ pub struct NodeView<'a> {
 /// Everything a tick needs besides the arena.
 pub(crate) struct Env<'e, W> {
     world: &'e mut W,
-    board: Board<'e>,
+    board: &'e mut Board,
+    /// Every composite's child offsets, in pre-order: read by the core while it ticks and
+    /// halts, so kept out of the board that leaves borrow mutably.
+    offsets: &'e [u32],
 }
 
-/// The part of [`Env`] a leaf's ports reach, kept together so that a leaf's [`PortsView`]
-/// borrows it with one pointer.
-struct Board<'e> {
+/// What a leaf's context reaches, owned by the tree so that a context borrows all of it with
+/// one pointer and needs no more than that built on every tick.
+pub(crate) struct Board {
+    /// Simulation time of the current tick or halt (s).
     time: f64,
-    blackboard: &'e mut Blackboard,
-    observers: &'e mut [Box<dyn Observer>],
-    failure: &'e mut Option<Failure>,
-    tables: &'e Tables,
+    blackboard: Blackboard,
+    observers: Vec<Box<dyn Observer>>,
+    failure: Option<Failure>,
+    /// Each node's name, or its path when unnamed, by pre-order position.
+    ids: Vec<Box<str>>,
+    ports: Vec<PortBinding>,
 }
 
 /// Replaces the behaviour of a node while a tree is built (test doubles): given the node's id
@@ -218,10 +207,8 @@ pub type Override<'a, W> = dyn FnMut(&str, &NodeDef) -> Option<Box<dyn Action<W>
 /// ```
 pub struct Tree<W> {
     nodes: Vec<Slot<W>>,
-    tables: Tables,
-    blackboard: Blackboard,
-    observers: Vec<Box<dyn Observer>>,
-    failure: Option<Failure>,
+    offsets: Vec<u32>,
+    board: Board,
 }
 
 impl<W: 'static> Tree<W> {
@@ -240,7 +227,9 @@ impl<W: 'static> Tree<W> {
             registry,
             def,
             nodes: Vec::new(),
-            tables: Tables::default(),
+            ids: Vec::new(),
+            ports: Vec::new(),
+            offsets: Vec::new(),
             blackboard: Blackboard::new(),
             errors: Vec::new(),
             overrides,
@@ -261,10 +250,15 @@ impl<W: 'static> Tree<W> {
         }
         Ok(Tree {
             nodes: builder.nodes,
-            tables: builder.tables,
-            blackboard: builder.blackboard,
-            observers: Vec::new(),
-            failure: None,
+            offsets: builder.offsets,
+            board: Board {
+                time: 0.0,
+                blackboard: builder.blackboard,
+                observers: Vec::new(),
+                failure: None,
+                ids: builder.ids,
+                ports: builder.ports,
+            },
         })
     }
 }
@@ -274,32 +268,24 @@ impl<W> Tree<W> {
     /// previous tick starts a new activation.
     pub fn tick(&mut self, world: &mut W, time: f64) -> Status {
         if self.nodes.first().map(|n| n.status) != Some(Status::Running) {
-            self.failure = None;
+            self.board.failure = None;
         }
+        self.board.time = time;
         let mut env = Env {
             world,
-            board: Board {
-                time,
-                blackboard: &mut self.blackboard,
-                observers: &mut self.observers,
-                failure: &mut self.failure,
-                tables: &self.tables,
-            },
+            board: &mut self.board,
+            offsets: &self.offsets,
         };
         tick_at(&mut self.nodes, &mut env, None)
     }
 
     /// Halts the tree: every running node is halted, children before parents, once.
     pub fn halt(&mut self, world: &mut W, time: f64) {
+        self.board.time = time;
         let mut env = Env {
             world,
-            board: Board {
-                time,
-                blackboard: &mut self.blackboard,
-                observers: &mut self.observers,
-                failure: &mut self.failure,
-                tables: &self.tables,
-            },
+            board: &mut self.board,
+            offsets: &self.offsets,
         };
         halt_at(&mut self.nodes, &mut env);
     }
@@ -311,20 +297,20 @@ impl<W> Tree<W> {
 
     /// The leaf failure (node id and reason) of the current or latest root activation.
     pub fn failure(&self) -> Option<&Failure> {
-        self.failure.as_ref()
+        self.board.failure.as_ref()
     }
 
     pub fn add_observer(&mut self, observer: Box<dyn Observer>) {
-        self.observers.push(observer);
+        self.board.observers.push(observer);
     }
 
     /// Removes and returns the observers (e.g. to read what a recorder saw).
     pub fn take_observers(&mut self) -> Vec<Box<dyn Observer>> {
-        std::mem::take(&mut self.observers)
+        std::mem::take(&mut self.board.observers)
     }
 
     pub fn blackboard(&self) -> &Blackboard {
-        &self.blackboard
+        &self.board.blackboard
     }
 
     /// Writes `key` of the root scope, as a node would (observers see it).
@@ -334,8 +320,15 @@ impl<W> Tree<W> {
         value: Value,
         time: f64,
     ) -> Result<(), TypeMismatch> {
-        let slot = self.blackboard.slot(0, key);
-        write_entry(&mut self.blackboard, &mut self.observers, time, slot, value)
+        let board = &mut self.board;
+        let slot = board.blackboard.slot(0, key);
+        write_entry(
+            &mut board.blackboard,
+            &mut board.observers,
+            time,
+            slot,
+            value,
+        )
     }
 
     pub fn len(&self) -> usize {
@@ -367,7 +360,7 @@ impl<W> Tree<W> {
     pub fn children(&self, index: usize) -> impl Iterator<Item = usize> + '_ {
         self.nodes[index]
             .offsets
-            .of(&self.tables.offsets)
+            .of(&self.offsets)
             .iter()
             .map(move |&o| index + o as usize)
     }
@@ -376,7 +369,7 @@ impl<W> Tree<W> {
         let n = &self.nodes[index];
         NodeView {
             index,
-            id: &self.tables.ids[index],
+            id: &self.board.ids[index],
             kind: &n.meta.kind,
             name: n.meta.name.as_deref(),
             path: &n.meta.path,
@@ -417,7 +410,7 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status
             let mut cx = NodeCx {
                 prev,
                 ports: me.ports,
-                offsets: me.offsets.of(&env.board.tables.offsets),
+                offsets: me.offsets.of(env.offsets),
                 children: rest,
                 env,
                 reason: None,
@@ -495,7 +488,7 @@ fn finish<W>(
     forget: Option<Status>,
 ) -> Status {
     if status == Status::Idle {
-        reason = Some(idle_reason(me.id(env)));
+        reason = Some(idle_reason(me.id(env.board)));
         status = Status::Failure;
     }
     if status != Status::Running {
@@ -542,7 +535,7 @@ fn settle_action<W>(
         status = Status::Failure;
     }
     if status == Status::Idle {
-        reason = Some(idle_reason(me.id(env)));
+        reason = Some(idle_reason(me.id(env.board)));
         status = Status::Failure;
     }
     set_status(me, status, reason, env);
@@ -579,7 +572,7 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
             Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
                 prev: Status::Running,
                 ports: me.ports,
-                offsets: me.offsets.of(&env.board.tables.offsets),
+                offsets: me.offsets.of(env.offsets),
                 children: rest,
                 env,
                 reason: None,
@@ -595,8 +588,8 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
 }
 
 fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    let tables = env.board.tables;
-    for &offset in me.offsets.of(&tables.offsets) {
+    let offsets = env.offsets;
+    for &offset in me.offsets.of(offsets) {
         halt_at(&mut rest[offset as usize - 1..], env);
     }
 }
@@ -623,21 +616,23 @@ fn report_transition<W>(
     reason: Option<String>,
     env: &mut Env<'_, W>,
 ) {
+    let board = &mut *env.board;
+    let node = &board.ids[me.index as usize];
     let transition = Transition {
-        time: env.board.time,
+        time: board.time,
         index: me.index as usize,
-        node: me.id(env),
+        node,
         kind: &me.meta.kind,
         previous,
         status: me.status,
         reason: reason.as_deref(),
     };
-    for observer in env.board.observers.iter_mut() {
+    for observer in board.observers.iter_mut() {
         observer.on_transition(&transition);
     }
     if let (Status::Failure, Some(reason)) = (me.status, reason) {
-        *env.board.failure = Some(Failure {
-            node: me.id(env).to_string(),
+        board.failure = Some(Failure {
+            node: node.to_string(),
             reason,
         });
     }
@@ -756,31 +751,38 @@ fn write_port(
     }
 }
 
-/// A leaf's view of its ports during one call; remembers the first failed write so the
-/// tree fails the node even if the action ignored the error.
-struct PortsView<'a, 'e> {
-    /// Resolved in the tables only when a port is used, which most ticks do not.
+/// What a leaf's [`TickContext`] reaches in the tree during one call: the board, and where the
+/// node's name and bindings are in it (resolved only when used, which most ticks do not).
+/// Remembers the first failed write so the tree fails the node even if the action ignored the
+/// error.
+pub(crate) struct NodePorts<'a> {
+    board: &'a mut Board,
+    index: u32,
     ports: Run,
-    board: &'a mut Board<'e>,
     /// Boxed, so that its None is a null pointer, cheap to set and test on every tick.
     write_error: Option<Box<PortError>>,
 }
 
-impl PortIo for PortsView<'_, '_> {
-    fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
-        read_port(
-            self.ports.of(&self.board.tables.ports),
-            self.board.blackboard,
-            port,
-        )
+impl NodePorts<'_> {
+    pub(crate) fn time(&self) -> f64 {
+        self.board.time
     }
 
-    fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
+    pub(crate) fn node_name(&self) -> &str {
+        &self.board.ids[self.index as usize]
+    }
+
+    pub(crate) fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
+        let board = &*self.board;
+        read_port(self.ports.of(&board.ports), &board.blackboard, port)
+    }
+
+    pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
         let board = &mut *self.board;
         let result = write_port(
-            self.ports.of(&board.tables.ports),
-            board.blackboard,
-            board.observers,
+            self.ports.of(&board.ports),
+            &mut board.blackboard,
+            &mut board.observers,
             board.time,
             port,
             value,
@@ -789,6 +791,11 @@ impl PortIo for PortsView<'_, '_> {
             self.write_error.get_or_insert_with(|| Box::new(e.clone()));
         }
         result
+    }
+
+    /// The first write that failed, once the call is over.
+    pub(crate) fn into_write_error(self) -> Option<Box<PortError>> {
+        self.write_error
     }
 }
 
@@ -872,8 +879,8 @@ impl<W> NodeCx<'_, '_, W> {
 
     /// Reads a port of this node as `T`; `None` when unset.
     pub(crate) fn input<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
-        let ports = self.ports.of(&self.env.board.tables.ports);
-        match read_port(ports, self.env.board.blackboard, port)? {
+        let board = &*self.env.board;
+        match read_port(self.ports.of(&board.ports), &board.blackboard, port)? {
             None => Ok(None),
             Some(v) => T::from_value(&v)
                 .map(Some)
@@ -904,10 +911,11 @@ impl<W> NodeCx<'_, '_, W> {
         slot: EntrySlot,
         value: Value,
     ) -> Result<(), TypeMismatch> {
+        let board = &mut *self.env.board;
         write_entry(
-            self.env.board.blackboard,
-            self.env.board.observers,
-            self.env.board.time,
+            &mut board.blackboard,
+            &mut board.observers,
+            board.time,
             slot,
             value,
         )
@@ -949,14 +957,13 @@ fn call_action<W>(
     ports: Run,
     env: &mut Env<'_, W>,
 ) -> Result<Status, Box<Mishap>> {
-    let time = env.board.time;
-    let tables = env.board.tables;
-    let mut view = PortsView {
+    let node = NodePorts {
+        board: &mut *env.board,
+        index,
         ports,
-        board: &mut env.board,
         write_error: None,
     };
-    let mut ctx = TickContext::for_node(&mut *env.world, time, tables, index, &mut view);
+    let mut ctx = TickContext::for_node(&mut *env.world, node);
     let status = match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
@@ -965,12 +972,12 @@ fn call_action<W>(
             Status::Idle
         }
     };
-    let reason = ctx.into_failure_reason();
+    let (reason, write_error) = ctx.into_leftovers();
     // `&`, not `&&`: one branch on both, as the common call left neither.
-    if reason.is_none() & view.write_error.is_none() {
+    if reason.is_none() & write_error.is_none() {
         return Ok(status);
     }
-    Err(mishap(status, reason, view.write_error))
+    Err(mishap(status, reason, write_error))
 }
 
 /// Which lifecycle method of an action to call.
@@ -1010,7 +1017,9 @@ struct Builder<'a, 'o, W> {
     registry: &'a Registry<W>,
     def: &'a TreeDef,
     nodes: Vec<Slot<W>>,
-    tables: Tables,
+    ids: Vec<Box<str>>,
+    ports: Vec<PortBinding>,
+    offsets: Vec<u32>,
     blackboard: Blackboard,
     errors: Vec<BuildError>,
     overrides: &'a mut Override<'o, W>,
@@ -1056,8 +1065,8 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         let maker = maker.clone();
         let is_subtree = matches!(maker, Maker::Subtree);
         let bound = self.bind_ports(def, &spec, scope, is_subtree);
-        let ports = Run::at_end(&self.tables.ports, bound.len());
-        self.tables.ports.extend(bound);
+        let ports = Run::at_end(&self.ports, bound.len());
+        self.ports.extend(bound);
 
         let mocked = (self.overrides)(&id, def);
         let index = self.nodes.len();
@@ -1127,7 +1136,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                 halts: 0,
             }),
         });
-        self.tables.ids.push(id.as_str().into());
+        self.ids.push(id.as_str().into());
         if let Some(name) = &subtree_name {
             self.stack.push(name.clone());
         }
@@ -1146,9 +1155,9 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         }
         let len = (self.nodes.len() - index) as u32;
         let slot = &mut self.nodes[index];
-        slot.offsets = Run::at_end(&self.tables.offsets, offsets.len());
+        slot.offsets = Run::at_end(&self.offsets, offsets.len());
         slot.meta.len = len;
-        self.tables.offsets.extend(offsets);
+        self.offsets.extend(offsets);
     }
 
     /// Opens the scope of a `subtree` node and remaps its ports; returns the subtree's name,
