@@ -5,7 +5,7 @@
 //! was Running.
 
 use crate::blackboard::{types_compatible, Blackboard, Slot as EntrySlot, TypeMismatch};
-use crate::context::{PortError, PortIo, TickContext};
+use crate::context::{PortError, TickContext};
 use crate::def::{NodeDef, ParamValue, Span, TreeDef};
 use crate::node::{Action, Category, NodeSpec};
 use crate::nodes::{self, Behavior};
@@ -48,22 +48,53 @@ pub(crate) struct PortBinding {
     pub(crate) binding: Binding,
 }
 
-/// One node of the arena: what a tick touches, with the descriptive rest behind a pointer so
-/// that the arena stays dense in cache.
+/// One node of the arena: what a tick touches, in one cache line (the arena of a large tree
+/// outgrows the L1 cache at two lines a node). What a tick only reads lives in tables of the
+/// tree (ids and ports in its [`Board`], child offsets beside it), reached through the counts
+/// and positions kept here.
+#[repr(align(64))]
 pub(crate) struct Slot<W> {
     status: Status,
-    /// Number of slots of this node's subtree, itself included.
-    len: u32,
-    /// Position in pre-order, reported to observers.
+    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
     index: u32,
-    /// Offsets of the children from this slot.
-    offsets: Box<[u32]>,
+    /// The node's children, as offsets from this slot, in [`Env::offsets`].
+    offsets: Run,
     behavior: Kind<W>,
-    ports: Box<[PortBinding]>,
+    /// The node's bindings in [`Board::ports`].
+    ports: Run,
     ticks: u64,
-    halts: u64,
-    id: Box<str>,
     meta: Box<NodeMeta>,
+}
+
+const _: () = assert!(
+    std::mem::size_of::<Slot<()>>() == 64,
+    "a slot is one cache line"
+);
+
+/// A node's rows in one of the tree's tables.
+#[derive(Clone, Copy, Default)]
+struct Run {
+    start: u32,
+    len: u32,
+}
+
+impl Run {
+    /// The run of `len` rows that starts at the end of `table` (pushed next).
+    fn at_end<T>(table: &[T], len: usize) -> Run {
+        Run {
+            start: table.len() as u32,
+            len: len as u32,
+        }
+    }
+
+    fn is_empty(self) -> bool {
+        self.len == 0
+    }
+
+    fn of<T>(self, table: &[T]) -> &[T] {
+        let start = self.start as usize;
+        &table[start..start + self.len as usize]
+    }
 }
 
 /// How a node behaves: a built-in driven through [`Behavior`], or a user action called
@@ -75,6 +106,12 @@ enum Kind<W> {
         /// Conditions must answer at once; Running from one is a failure.
         condition: bool,
     },
+}
+
+impl<W> Slot<W> {
+    fn id<'b>(&self, board: &'b Board) -> &'b str {
+        &board.ids[self.index as usize]
+    }
 }
 
 impl<W> Kind<W> {
@@ -94,6 +131,10 @@ struct NodeMeta {
     span: Span,
     depth: u32,
     mocked: bool,
+    /// Number of slots of this node's subtree, itself included.
+    len: u32,
+    /// Times the node was halted while Running.
+    halts: u64,
 }
 
 /// A read-only view of one node, for lookups, renderers and tests.
@@ -124,16 +165,23 @@ pub struct NodeView<'a> {
 /// Everything a tick needs besides the arena.
 pub(crate) struct Env<'e, W> {
     world: &'e mut W,
-    board: Board<'e>,
+    board: &'e mut Board,
+    /// Every composite's child offsets, in pre-order: read by the core while it ticks and
+    /// halts, so kept out of the board that leaves borrow mutably.
+    offsets: &'e [u32],
 }
 
-/// The part of [`Env`] a leaf's ports reach, kept together so that a leaf's [`PortsView`]
-/// borrows it with one pointer.
-struct Board<'e> {
+/// What a leaf's context reaches, owned by the tree so that a context borrows all of it with
+/// one pointer and needs no more than that built on every tick.
+pub(crate) struct Board {
+    /// Simulation time of the current tick or halt (s).
     time: f64,
-    blackboard: &'e mut Blackboard,
-    observers: &'e mut [Box<dyn Observer>],
-    failure: &'e mut Option<Failure>,
+    blackboard: Blackboard,
+    observers: Vec<Box<dyn Observer>>,
+    failure: Option<Failure>,
+    /// Each node's name, or its path when unnamed, by pre-order position.
+    ids: Vec<Box<str>>,
+    ports: Vec<PortBinding>,
 }
 
 /// Replaces the behaviour of a node while a tree is built (test doubles): given the node's id
@@ -159,9 +207,8 @@ pub type Override<'a, W> = dyn FnMut(&str, &NodeDef) -> Option<Box<dyn Action<W>
 /// ```
 pub struct Tree<W> {
     nodes: Vec<Slot<W>>,
-    blackboard: Blackboard,
-    observers: Vec<Box<dyn Observer>>,
-    failure: Option<Failure>,
+    offsets: Vec<u32>,
+    board: Board,
 }
 
 impl<W: 'static> Tree<W> {
@@ -180,6 +227,9 @@ impl<W: 'static> Tree<W> {
             registry,
             def,
             nodes: Vec::new(),
+            ids: Vec::new(),
+            ports: Vec::new(),
+            offsets: Vec::new(),
             blackboard: Blackboard::new(),
             errors: Vec::new(),
             overrides,
@@ -200,9 +250,15 @@ impl<W: 'static> Tree<W> {
         }
         Ok(Tree {
             nodes: builder.nodes,
-            blackboard: builder.blackboard,
-            observers: Vec::new(),
-            failure: None,
+            offsets: builder.offsets,
+            board: Board {
+                time: 0.0,
+                blackboard: builder.blackboard,
+                observers: Vec::new(),
+                failure: None,
+                ids: builder.ids,
+                ports: builder.ports,
+            },
         })
     }
 }
@@ -212,30 +268,24 @@ impl<W> Tree<W> {
     /// previous tick starts a new activation.
     pub fn tick(&mut self, world: &mut W, time: f64) -> Status {
         if self.nodes.first().map(|n| n.status) != Some(Status::Running) {
-            self.failure = None;
+            self.board.failure = None;
         }
+        self.board.time = time;
         let mut env = Env {
             world,
-            board: Board {
-                time,
-                blackboard: &mut self.blackboard,
-                observers: &mut self.observers,
-                failure: &mut self.failure,
-            },
+            board: &mut self.board,
+            offsets: &self.offsets,
         };
-        tick_at(&mut self.nodes, &mut env)
+        tick_at(&mut self.nodes, &mut env, None)
     }
 
     /// Halts the tree: every running node is halted, children before parents, once.
     pub fn halt(&mut self, world: &mut W, time: f64) {
+        self.board.time = time;
         let mut env = Env {
             world,
-            board: Board {
-                time,
-                blackboard: &mut self.blackboard,
-                observers: &mut self.observers,
-                failure: &mut self.failure,
-            },
+            board: &mut self.board,
+            offsets: &self.offsets,
         };
         halt_at(&mut self.nodes, &mut env);
     }
@@ -247,20 +297,20 @@ impl<W> Tree<W> {
 
     /// The leaf failure (node id and reason) of the current or latest root activation.
     pub fn failure(&self) -> Option<&Failure> {
-        self.failure.as_ref()
+        self.board.failure.as_ref()
     }
 
     pub fn add_observer(&mut self, observer: Box<dyn Observer>) {
-        self.observers.push(observer);
+        self.board.observers.push(observer);
     }
 
     /// Removes and returns the observers (e.g. to read what a recorder saw).
     pub fn take_observers(&mut self) -> Vec<Box<dyn Observer>> {
-        std::mem::take(&mut self.observers)
+        std::mem::take(&mut self.board.observers)
     }
 
     pub fn blackboard(&self) -> &Blackboard {
-        &self.blackboard
+        &self.board.blackboard
     }
 
     /// Writes `key` of the root scope, as a node would (observers see it).
@@ -270,8 +320,15 @@ impl<W> Tree<W> {
         value: Value,
         time: f64,
     ) -> Result<(), TypeMismatch> {
-        let slot = self.blackboard.slot(0, key);
-        write_entry(&mut self.blackboard, &mut self.observers, time, slot, value)
+        let board = &mut self.board;
+        let slot = board.blackboard.slot(0, key);
+        write_entry(
+            &mut board.blackboard,
+            &mut board.observers,
+            time,
+            slot,
+            value,
+        )
     }
 
     pub fn len(&self) -> usize {
@@ -303,6 +360,7 @@ impl<W> Tree<W> {
     pub fn children(&self, index: usize) -> impl Iterator<Item = usize> + '_ {
         self.nodes[index]
             .offsets
+            .of(&self.offsets)
             .iter()
             .map(move |&o| index + o as usize)
     }
@@ -311,16 +369,16 @@ impl<W> Tree<W> {
         let n = &self.nodes[index];
         NodeView {
             index,
-            id: &n.id,
+            id: &self.board.ids[index],
             kind: &n.meta.kind,
             name: n.meta.name.as_deref(),
             path: &n.meta.path,
             span: &n.meta.span,
             depth: n.meta.depth as usize,
-            size: n.len as usize,
+            size: n.meta.len as usize,
             status: n.status,
             ticks: n.ticks,
-            halts: n.halts,
+            halts: n.meta.halts,
             mocked: n.meta.mocked,
         }
     }
@@ -328,9 +386,10 @@ impl<W> Tree<W> {
 
 /// Ticks the node at `nodes[0]`, whose descendants follow it (the slice may go on past them:
 /// children are reached through the node's offsets). Inlined into the composites' loops, so
-/// that a leaf's tick costs no call of its own besides the action's.
+/// that a leaf's tick costs no call of its own besides the action's. A node that returns
+/// `forget` is left Idle (see [`NodeCx::tick_child_forgetting`]).
 #[inline(always)]
-fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
+fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status>) -> Status {
     let Some(me) = nodes.first() else {
         return Status::Failure;
     };
@@ -350,8 +409,8 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
         Kind::Builtin(behavior) => {
             let mut cx = NodeCx {
                 prev,
-                ports: &me.ports,
-                offsets: &me.offsets,
+                ports: me.ports,
+                offsets: me.offsets.of(env.offsets),
                 children: rest,
                 env,
                 reason: None,
@@ -359,7 +418,7 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
             let status = behavior.tick(&mut cx);
             if cx.reason.is_some() || status == Status::Idle {
                 let reason = cx.reason.take();
-                return finish(me, rest, status, reason, env);
+                return finish(me, rest, status, reason, env, forget);
             }
             if status != Status::Running {
                 reset_children(me, rest, env);
@@ -373,18 +432,33 @@ fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) -> Status {
             } else {
                 ActionCall::Running
             };
-            match call_action(&mut **action, call, &me.id, &me.ports, env) {
+            match call_action(&mut **action, call, me.index, me.ports, env) {
                 Ok(status)
                     if status != Status::Idle && !(*condition && status == Status::Running) =>
                 {
                     status
                 }
-                called => return settle_action(me, called, env),
+                called => return settle_action(me, called, env, forget),
             }
         }
     };
-    set_status(me, status, None, env);
+    if Some(status) == forget {
+        // Only an unobserved tick forgets: no transition to report.
+        me.status = Status::Idle;
+    } else {
+        set_status(me, status, None, env);
+    }
     status
+}
+
+/// The status a node is left in after a tick that returned `status`.
+#[inline(always)]
+fn settled(status: Status, forget: Option<Status>) -> Status {
+    if Some(status) == forget {
+        Status::Idle
+    } else {
+        status
+    }
 }
 
 /// A node ticked again after completing without a reset by its parent: a new activation.
@@ -411,15 +485,17 @@ fn finish<W>(
     mut status: Status,
     mut reason: Option<String>,
     env: &mut Env<'_, W>,
+    forget: Option<Status>,
 ) -> Status {
     if status == Status::Idle {
-        reason = Some(idle_reason(&me.id));
+        reason = Some(idle_reason(me.id(env.board)));
         status = Status::Failure;
     }
     if status != Status::Running {
         reset_children(me, rest, env);
     }
     set_status(me, status, reason, env);
+    me.status = settled(status, forget);
     status
 }
 
@@ -433,6 +509,7 @@ fn settle_action<W>(
     me: &mut Slot<W>,
     called: Result<Status, Box<Mishap>>,
     env: &mut Env<'_, W>,
+    forget: Option<Status>,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
@@ -445,7 +522,7 @@ fn settle_action<W>(
     if let Some(error) = write_error {
         // The write failed the node: it must stop whatever it set going.
         if status == Status::Running {
-            let _ = call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
+            let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
         }
         reason = Some(error.to_string());
         status = Status::Failure;
@@ -458,10 +535,11 @@ fn settle_action<W>(
         status = Status::Failure;
     }
     if status == Status::Idle {
-        reason = Some(idle_reason(&me.id));
+        reason = Some(idle_reason(me.id(env.board)));
         status = Status::Failure;
     }
     set_status(me, status, reason, env);
+    me.status = settled(status, forget);
     status
 }
 
@@ -493,24 +571,25 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
         match &mut me.behavior {
             Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
                 prev: Status::Running,
-                ports: &me.ports,
-                offsets: &me.offsets,
+                ports: me.ports,
+                offsets: me.offsets.of(env.offsets),
                 children: rest,
                 env,
                 reason: None,
             }),
             // A halted action goes Idle whatever its call reports.
             Kind::Action { action, .. } => {
-                let _ = call_action(&mut **action, ActionCall::Halted, &me.id, &me.ports, env);
+                let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
             }
         }
-        me.halts += 1;
+        me.meta.halts += 1;
     }
     set_status(me, Status::Idle, None, env);
 }
 
 fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    for &offset in me.offsets.iter() {
+    let offsets = env.offsets;
+    for &offset in me.offsets.of(offsets) {
         halt_at(&mut rest[offset as usize - 1..], env);
     }
 }
@@ -537,21 +616,23 @@ fn report_transition<W>(
     reason: Option<String>,
     env: &mut Env<'_, W>,
 ) {
+    let board = &mut *env.board;
+    let node = &board.ids[me.index as usize];
     let transition = Transition {
-        time: env.board.time,
+        time: board.time,
         index: me.index as usize,
-        node: &me.id,
+        node,
         kind: &me.meta.kind,
         previous,
         status: me.status,
         reason: reason.as_deref(),
     };
-    for observer in env.board.observers.iter_mut() {
+    for observer in board.observers.iter_mut() {
         observer.on_transition(&transition);
     }
     if let (Status::Failure, Some(reason)) = (me.status, reason) {
-        *env.board.failure = Some(Failure {
-            node: me.id.to_string(),
+        board.failure = Some(Failure {
+            node: node.to_string(),
             reason,
         });
     }
@@ -670,26 +751,38 @@ fn write_port(
     }
 }
 
-/// A leaf's view of its ports during one call; remembers the first failed write so the
-/// tree fails the node even if the action ignored the error.
-struct PortsView<'a, 'e> {
-    ports: &'a [PortBinding],
-    board: &'a mut Board<'e>,
+/// What a leaf's [`TickContext`] reaches in the tree during one call: the board, and where the
+/// node's name and bindings are in it (resolved only when used, which most ticks do not).
+/// Remembers the first failed write so the tree fails the node even if the action ignored the
+/// error.
+pub(crate) struct NodePorts<'a> {
+    board: &'a mut Board,
+    index: u32,
+    ports: Run,
     /// Boxed, so that its None is a null pointer, cheap to set and test on every tick.
     write_error: Option<Box<PortError>>,
 }
 
-impl PortIo for PortsView<'_, '_> {
-    fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
-        read_port(self.ports, self.board.blackboard, port)
+impl NodePorts<'_> {
+    pub(crate) fn time(&self) -> f64 {
+        self.board.time
     }
 
-    fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
+    pub(crate) fn node_name(&self) -> &str {
+        &self.board.ids[self.index as usize]
+    }
+
+    pub(crate) fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
+        let board = &*self.board;
+        read_port(self.ports.of(&board.ports), &board.blackboard, port)
+    }
+
+    pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
         let board = &mut *self.board;
         let result = write_port(
-            self.ports,
-            board.blackboard,
-            board.observers,
+            self.ports.of(&board.ports),
+            &mut board.blackboard,
+            &mut board.observers,
             board.time,
             port,
             value,
@@ -699,6 +792,11 @@ impl PortIo for PortsView<'_, '_> {
         }
         result
     }
+
+    /// The first write that failed, once the call is over.
+    pub(crate) fn into_write_error(self) -> Option<Box<PortError>> {
+        self.write_error
+    }
 }
 
 /// What a built-in node sees while it is ticked or halted: its children, its ports, the
@@ -706,7 +804,7 @@ impl PortIo for PortsView<'_, '_> {
 pub(crate) struct NodeCx<'a, 'e, W> {
     /// The node's status before this tick: Idle on the first tick of an activation.
     pub(crate) prev: Status,
-    ports: &'a [PortBinding],
+    ports: Run,
     offsets: &'a [u32],
     children: &'a mut [Slot<W>],
     env: &'a mut Env<'e, W>,
@@ -726,7 +824,7 @@ impl<W> NodeCx<'_, '_, W> {
     #[inline(always)]
     pub(crate) fn tick_child(&mut self, index: usize) -> Status {
         let start = self.child_start(index);
-        tick_at(&mut self.children[start..], self.env)
+        tick_at(&mut self.children[start..], self.env, None)
     }
 
     #[inline(always)]
@@ -767,14 +865,7 @@ impl<W> NodeCx<'_, '_, W> {
     #[inline(always)]
     pub(crate) fn tick_child_forgetting(&mut self, index: usize, forget: Option<Status>) -> Status {
         let start = self.child_start(index);
-        let child = &mut self.children[start..];
-        let status = tick_at(child, self.env);
-        if Some(status) == forget {
-            if let Some(me) = child.first_mut() {
-                me.status = Status::Idle;
-            }
-        }
-        status
+        tick_at(&mut self.children[start..], self.env, forget)
     }
 
     pub(crate) fn child_status(&self, index: usize) -> Status {
@@ -788,7 +879,8 @@ impl<W> NodeCx<'_, '_, W> {
 
     /// Reads a port of this node as `T`; `None` when unset.
     pub(crate) fn input<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
-        match read_port(self.ports, self.env.board.blackboard, port)? {
+        let board = &*self.env.board;
+        match read_port(self.ports.of(&board.ports), &board.blackboard, port)? {
             None => Ok(None),
             Some(v) => T::from_value(&v)
                 .map(Some)
@@ -819,10 +911,11 @@ impl<W> NodeCx<'_, '_, W> {
         slot: EntrySlot,
         value: Value,
     ) -> Result<(), TypeMismatch> {
+        let board = &mut *self.env.board;
         write_entry(
-            self.env.board.blackboard,
-            self.env.board.observers,
-            self.env.board.time,
+            &mut board.blackboard,
+            &mut board.observers,
+            board.time,
             slot,
             value,
         )
@@ -860,17 +953,17 @@ fn mishap(
 fn call_action<W>(
     action: &mut dyn Action<W>,
     call: ActionCall,
-    id: &str,
-    ports: &[PortBinding],
+    index: u32,
+    ports: Run,
     env: &mut Env<'_, W>,
 ) -> Result<Status, Box<Mishap>> {
-    let time = env.board.time;
-    let mut view = PortsView {
+    let node = NodePorts {
+        board: &mut *env.board,
+        index,
         ports,
-        board: &mut env.board,
         write_error: None,
     };
-    let mut ctx = TickContext::new(&mut *env.world, time, id, &mut view);
+    let mut ctx = TickContext::for_node(&mut *env.world, node);
     let status = match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
@@ -879,11 +972,12 @@ fn call_action<W>(
             Status::Idle
         }
     };
-    let reason = ctx.into_failure_reason();
-    if reason.is_none() && view.write_error.is_none() {
+    let (reason, write_error) = ctx.into_leftovers();
+    // `&`, not `&&`: one branch on both, as the common call left neither.
+    if reason.is_none() & write_error.is_none() {
         return Ok(status);
     }
-    Err(mishap(status, reason, view.write_error))
+    Err(mishap(status, reason, write_error))
 }
 
 /// Which lifecycle method of an action to call.
@@ -923,6 +1017,9 @@ struct Builder<'a, 'o, W> {
     registry: &'a Registry<W>,
     def: &'a TreeDef,
     nodes: Vec<Slot<W>>,
+    ids: Vec<Box<str>>,
+    ports: Vec<PortBinding>,
+    offsets: Vec<u32>,
     blackboard: Blackboard,
     errors: Vec<BuildError>,
     overrides: &'a mut Override<'o, W>,
@@ -967,7 +1064,9 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         let spec = spec.clone();
         let maker = maker.clone();
         let is_subtree = matches!(maker, Maker::Subtree);
-        let ports = self.bind_ports(def, &spec, scope, is_subtree);
+        let bound = self.bind_ports(def, &spec, scope, is_subtree);
+        let ports = Run::at_end(&self.ports, bound.len());
+        self.ports.extend(bound);
 
         let mocked = (self.overrides)(&id, def);
         let index = self.nodes.len();
@@ -1021,14 +1120,11 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         };
         self.nodes.push(Slot {
             status: Status::Idle,
-            len: 1,
-            offsets: Box::new([]),
+            offsets: Run::default(),
             behavior,
             ports,
             ticks: 0,
-            halts: 0,
             index: index as u32,
-            id: id.as_str().into(),
             meta: Box::new(NodeMeta {
                 kind: def.kind.clone(),
                 name: def.name.clone(),
@@ -1036,8 +1132,11 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                 span: def.span.clone(),
                 depth,
                 mocked,
+                len: 1,
+                halts: 0,
             }),
         });
+        self.ids.push(id.as_str().into());
         if let Some(name) = &subtree_name {
             self.stack.push(name.clone());
         }
@@ -1056,8 +1155,9 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         }
         let len = (self.nodes.len() - index) as u32;
         let slot = &mut self.nodes[index];
-        slot.offsets = offsets.into_boxed_slice();
-        slot.len = len;
+        slot.offsets = Run::at_end(&self.offsets, offsets.len());
+        slot.meta.len = len;
+        self.offsets.extend(offsets);
     }
 
     /// Opens the scope of a `subtree` node and remaps its ports; returns the subtree's name,
@@ -1148,7 +1248,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         spec: &NodeSpec,
         scope: usize,
         is_subtree: bool,
-    ) -> Box<[PortBinding]> {
+    ) -> Vec<PortBinding> {
         if !is_subtree {
             for (name, param) in &def.params {
                 if spec.find_port(name).is_none() {
@@ -1272,6 +1372,6 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                 binding,
             });
         }
-        bound.into_boxed_slice()
+        bound
     }
 }
