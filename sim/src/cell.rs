@@ -400,6 +400,8 @@ impl Cell {
         self.steps += 1;
         let time = self.steps as f64 * dt;
         self.furniture.update(&mut self.physics, time);
+        self.arm
+            .watch_limits(&mut self.physics, &self.state.q, &self.state.dq, dt);
         self.physics.step();
 
         let (mut q, mut dq) = (self.state.q, self.state.dq);

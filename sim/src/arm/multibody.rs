@@ -58,6 +58,13 @@ fn mass_properties(inertia: &LinkInertia) -> MassProperties {
     MassProperties::with_inertia_matrix(to_vector(&inertia.com), inertia.mass, m)
 }
 
+/// A joint's limit constraint is switched on this close to the limit (rad), and further out
+/// by ten control steps of the joint's speed. Rapier builds and solves a limit constraint
+/// every step while it is on (an LU solve against the mass matrix each), yet inside the range
+/// it can apply no impulse: switched off there, the dynamics are the same.
+const LIMIT_WATCH: f64 = 0.1;
+const LIMIT_WATCH_STEPS: f64 = 10.0;
+
 /// Handles of the arm inside a [`PhysicsWorld`].
 #[derive(Clone, Debug)]
 pub struct ArmMultibody {
@@ -66,6 +73,8 @@ pub struct ArmMultibody {
     /// Bodies of links 1…7, each with its DH frame as body frame.
     pub links: [RigidBodyHandle; DOF],
     pub joints: [MultibodyJointHandle; DOF],
+    /// Joint limits (rad), the model's.
+    limits: [[f64; 2]; DOF],
 }
 
 /// Why the multibody could not be built.
@@ -123,6 +132,7 @@ impl ArmMultibody {
             root,
             links,
             joints,
+            limits: std::array::from_fn(|i| [model.q_min[i], model.q_max[i]]),
         };
         let (mb, _) = world
             .multibody_joints
@@ -147,7 +157,33 @@ impl ArmMultibody {
         mb.apply_displacements(q0.as_slice());
         mb.forward_kinematics(&world.bodies, false);
         mb.update_rigid_bodies(&mut world.bodies, true);
+        arm.watch_limits(world, q0, &JointVector::zeros(), 0.0);
         Ok(arm)
+    }
+
+    /// Switches each joint's limit constraint on where the joint at `q` moving at `dq`
+    /// (rad, rad/s) may reach its limit within this step of `dt` s, and off elsewhere.
+    pub fn watch_limits(
+        &self,
+        world: &mut PhysicsWorld,
+        q: &JointVector,
+        dq: &JointVector,
+        dt: f64,
+    ) {
+        for (i, handle) in self.joints.iter().enumerate() {
+            let [lo, hi] = self.limits[i];
+            let watch = LIMIT_WATCH + LIMIT_WATCH_STEPS * dq[i].abs() * dt;
+            let near = q[i] - lo < watch || hi - q[i] < watch;
+            let Some((mb, link_id)) = world.multibody_joints.get_mut(*handle) else {
+                continue;
+            };
+            if let Some(link) = mb.link_mut(link_id) {
+                let axes = &mut link.joint.data.limit_axes;
+                if axes.contains(JointAxesMask::ANG_X) != near {
+                    axes.set(JointAxesMask::ANG_X, near);
+                }
+            }
+        }
     }
 
     /// Joint positions and velocities as Rapier integrated them.
