@@ -6,7 +6,7 @@ use std::path::Path;
 
 use opencv::core::{Mat, Point, Point2f, Scalar, Vector};
 use opencv::prelude::*;
-use opencv::{aruco, imgcodecs, imgproc};
+use opencv::{aruco, imgproc};
 
 use crate::error::VisionError;
 use crate::markers::DetectedMarker;
@@ -132,7 +132,8 @@ pub fn annotate(image: &Mat, a: &Annotation<'_>) -> Result<Mat, VisionError> {
 }
 
 /// Saves `raw` and `annotated` as `<dir>/<t_ms>_<node>_{raw,annotated}.png` (t in simulation
-/// milliseconds, zero-padded so names sort in time order).
+/// milliseconds, zero-padded so names sort in time order), written in the background: see
+/// [`crate::frame_writer`].
 pub fn save_frames(
     dir: &Path,
     time: f64,
@@ -156,12 +157,7 @@ pub fn save_frames(
     let stem = format!("{:09}_{safe}", (time * 1000.0).round().max(0.0) as u64);
     for (suffix, img) in [("raw", raw), ("annotated", annotated)] {
         let path = dir.join(format!("{stem}_{suffix}.png"));
-        if !imgcodecs::imwrite(&path, img, &Vector::new())? {
-            return Err(VisionError::InvalidInput(format!(
-                "cannot write {}",
-                path.display()
-            )));
-        }
+        crate::frame_writer::queue(path, img.try_clone()?)?;
     }
     Ok(())
 }

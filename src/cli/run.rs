@@ -152,6 +152,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
             eprintln!("{line}");
         }
     });
+    sous_perception::flush_frames()?;
     let wall = started.elapsed().as_secs_f64();
     trace.finish()?;
     if let Some(e) = telemetry_error {
