@@ -117,7 +117,7 @@ mod tests {
         flush().unwrap();
         for k in 0..20 {
             let back =
-                imgcodecs::imread(&dir.join(format!("{k}.png")), imgcodecs::IMREAD_COLOR).unwrap();
+                imgcodecs::imread(dir.join(format!("{k}.png")), imgcodecs::IMREAD_COLOR).unwrap();
             assert_eq!(back.data_bytes().unwrap(), image.data_bytes().unwrap());
         }
         let missing = dir.join("no_such_folder").join("x.png");
