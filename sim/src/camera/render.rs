@@ -271,6 +271,23 @@ impl CameraRenderer {
 
     /// Renders one frame; `frame_index` varies the sensor noise between frames of a scene.
     pub fn render(&self, scene: &TableScene, frame_index: u64) -> Result<Mat, RenderError> {
+        let k = &self.model.intrinsics;
+        let samples = k.width as usize * k.height as usize * 3;
+        // The sensor noise depends on the scene's seed and the frame only: it is drawn on a
+        // second thread while this one draws the frame.
+        std::thread::scope(|threads| {
+            let noise = threads.spawn(|| sensor_noise(scene, frame_index, samples));
+            let frame = self.draw(scene)?;
+            let noise = noise
+                .join()
+                .map_err(|_| RenderError::InvalidScene("the noise thread failed".into()))?;
+            self.apply_effects(scene, frame, &noise)
+        })
+    }
+
+    /// The noiseless frame: everything in view, drawn at the supersampled size and averaged
+    /// down to the camera's.
+    fn draw(&self, scene: &TableScene) -> Result<Mat, RenderError> {
         let size = self.canvas_size();
         let mut canvas = Mat::new_size_with_default(
             size,
@@ -291,7 +308,7 @@ impl CameraRenderer {
             0.0,
             imgproc::INTER_AREA,
         )?;
-        self.apply_effects(scene, frame, frame_index)
+        Ok(frame)
     }
 
     /// The table plane's visible part as an ortho image, warped into the canvas.
@@ -537,12 +554,13 @@ impl CameraRenderer {
         Ok(())
     }
 
-    /// Exposure gain, optical blur, then sensor noise (seeded by scene and frame).
+    /// Exposure gain, optical blur, then the sensor noise `noise` (grey levels, one value per
+    /// channel sample, from [`sensor_noise`]).
     fn apply_effects(
         &self,
         scene: &TableScene,
         frame: Mat,
-        frame_index: u64,
+        noise: &[f64],
     ) -> Result<Mat, RenderError> {
         let fx = scene.effects;
         if !(fx.exposure.is_finite()
@@ -572,28 +590,36 @@ impl CameraRenderer {
             )?;
             out = b;
         }
-        if fx.noise_sigma > 0.0 {
-            let mut rng = ChaCha8Rng::seed_from_u64(
-                scene.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ frame_index.wrapping_add(1),
-            );
-            let data = out.data_bytes_mut()?;
-            let mut i = 0;
-            while i < data.len() {
-                // Box–Muller: two independent standard normals from two uniforms.
-                let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
-                let u2: f64 = rng.random::<f64>();
-                let r = (-2.0 * u1.ln()).sqrt() * fx.noise_sigma;
-                let t = std::f64::consts::TAU * u2;
-                for n in [r * t.cos(), r * t.sin()] {
-                    if i < data.len() {
-                        data[i] = (data[i] as f64 + n).round().clamp(0.0, 255.0) as u8;
-                        i += 1;
-                    }
-                }
+        if !noise.is_empty() {
+            for (d, n) in out.data_bytes_mut()?.iter_mut().zip(noise) {
+                *d = (*d as f64 + n).round().clamp(0.0, 255.0) as u8;
             }
         }
         Ok(out)
     }
+}
+
+/// Gaussian sensor noise of the scene's σ for `samples` channel samples of frame
+/// `frame_index` (grey levels), seeded by scene and frame; empty when σ is 0 or invalid.
+fn sensor_noise(scene: &TableScene, frame_index: u64, samples: usize) -> Vec<f64> {
+    let sigma = scene.effects.noise_sigma;
+    if sigma.is_nan() || sigma <= 0.0 {
+        return Vec::new();
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(
+        scene.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ frame_index.wrapping_add(1),
+    );
+    let mut noise = Vec::with_capacity(samples + 1);
+    while noise.len() < samples {
+        // Box–Muller: two independent standard normals from two uniforms.
+        let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+        let u2: f64 = rng.random::<f64>();
+        let r = (-2.0 * u1.ln()).sqrt() * sigma;
+        let t = std::f64::consts::TAU * u2;
+        noise.extend([r * t.cos(), r * t.sin()]);
+    }
+    noise.truncate(samples);
+    noise
 }
 
 fn px(length: f64, px_per_m: f64) -> Result<i32, RenderError> {
