@@ -197,3 +197,33 @@ fn an_ellipse_an_off_centre_ball_and_a_blob_are_rolled_round_too() {
         assert!(metric(&r, "strokes") > 10.0, "{scene}");
     }
 }
+
+/// The default ball under other camera noise: the seed draws the camera's noise and the
+/// worktop's texture, not the dough. Not met: the planner rolls full-width strokes through
+/// the centroid, which cannot shorten an axis, and on seeds 3, 4, 5 and 8 a lobe grows
+/// beside a notch 20–30° away until every axis reaches the target with one 8–12 % long
+/// (`plan: no_deficit`); seeds 1, 2, 6, 7 and 9 succeed at 3.3–5.0 %. Run with
+/// `cargo test --release --test dough_mission -- --ignored`.
+#[test]
+#[ignore = "the mission fails on 4 of 9 camera-noise seeds (overshoot, `no_deficit`)"]
+fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
+    let mut failed = Vec::new();
+    for seed in 1..=9 {
+        let out = OutDir::new(&format!("mission-ball-seed-{seed}"));
+        sous(&[
+            "run",
+            "trees/dough_rolling.yaml",
+            "--seed",
+            &seed.to_string(),
+            "--quiet",
+            "--out",
+            out.to_str().expect("utf-8 path"),
+        ]);
+        let r = report(&out);
+        let shape = metric(&r, "shape_error");
+        if r["status"] != "success" || shape > 0.05 {
+            failed.push((seed, r["status"].clone(), shape));
+        }
+    }
+    assert!(failed.is_empty(), "seed, status, shape error: {failed:?}");
+}
