@@ -38,9 +38,8 @@ fn write(path: &std::path::Path, image: &Mat) -> Result<(), String> {
     }
 }
 
-fn writer() -> &'static Writer {
-    static WRITER: OnceLock<Writer> = OnceLock::new();
-    WRITER.get_or_init(|| {
+impl Writer {
+    fn new() -> Writer {
         let (jobs, queue) = sync_channel::<(PathBuf, Mat)>(QUEUE);
         let pending = Arc::new((Mutex::new(Pending::default()), Condvar::new()));
         let shared = pending.clone();
@@ -63,7 +62,36 @@ fn writer() -> &'static Writer {
                 lock(&pending.0).error = Some(format!("no frame writer thread: {e}"));
             });
         Writer { jobs, pending }
-    })
+    }
+
+    fn queue(&self, path: PathBuf, image: Mat) -> Result<(), VisionError> {
+        {
+            let mut p = lock(&self.pending.0);
+            if let Some(e) = &p.error {
+                return Err(failed(e.clone()));
+            }
+            p.queued += 1;
+        }
+        self.jobs.send((path, image)).map_err(|_| {
+            lock(&self.pending.0).queued -= 1;
+            failed("the frame writer has stopped".into())
+        })
+    }
+
+    fn flush(&self) -> Result<(), VisionError> {
+        let (state, done) = &*self.pending;
+        let mut p = lock(state);
+        while p.queued > 0 {
+            p = done.wait(p).unwrap_or_else(|e| e.into_inner());
+        }
+        p.error.take().map_or(Ok(()), |e| Err(failed(e)))
+    }
+}
+
+/// The process's writer, started with the first frame.
+fn writer() -> &'static Writer {
+    static WRITER: OnceLock<Writer> = OnceLock::new();
+    WRITER.get_or_init(Writer::new)
 }
 
 fn failed(error: String) -> VisionError {
@@ -72,30 +100,13 @@ fn failed(error: String) -> VisionError {
 
 /// Queues `image` to be written as PNG at `path`; fails if an earlier write failed.
 pub fn queue(path: PathBuf, image: Mat) -> Result<(), VisionError> {
-    let w = writer();
-    {
-        let mut p = lock(&w.pending.0);
-        if let Some(e) = &p.error {
-            return Err(failed(e.clone()));
-        }
-        p.queued += 1;
-    }
-    w.jobs.send((path, image)).map_err(|_| {
-        lock(&w.pending.0).queued -= 1;
-        failed("the frame writer has stopped".into())
-    })
+    writer().queue(path, image)
 }
 
 /// Waits until every queued frame is written; the first failed write, if any, is returned
 /// (once).
 pub fn flush() -> Result<(), VisionError> {
-    let w = writer();
-    let (state, done) = &*w.pending;
-    let mut p = lock(state);
-    while p.queued > 0 {
-        p = done.wait(p).unwrap_or_else(|e| e.into_inner());
-    }
-    p.error.take().map_or(Ok(()), |e| Err(failed(e)))
+    writer().flush()
 }
 
 #[cfg(test)]
@@ -106,27 +117,30 @@ mod tests {
 
     #[test]
     fn queued_frames_are_on_disk_after_a_flush_and_a_failed_write_is_reported() {
+        // A writer of its own: the failure below must not reach other tests' frames.
+        let w = Writer::new();
         let dir = std::env::temp_dir().join(format!("sous-frame-writer-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let image =
             Mat::new_rows_cols_with_default(48, 64, CV_8UC3, Scalar::new(10.0, 20.0, 30.0, 0.0))
                 .unwrap();
         for k in 0..20 {
-            queue(dir.join(format!("{k}.png")), image.try_clone().unwrap()).unwrap();
+            w.queue(dir.join(format!("{k}.png")), image.try_clone().unwrap())
+                .unwrap();
         }
-        flush().unwrap();
+        w.flush().unwrap();
         for k in 0..20 {
             let back =
                 imgcodecs::imread(dir.join(format!("{k}.png")), imgcodecs::IMREAD_COLOR).unwrap();
             assert_eq!(back.data_bytes().unwrap(), image.data_bytes().unwrap());
         }
         let missing = dir.join("no_such_folder").join("x.png");
-        queue(missing, image.try_clone().unwrap()).unwrap();
-        let e = flush().unwrap_err().to_string();
+        w.queue(missing, image.try_clone().unwrap()).unwrap();
+        let e = w.flush().unwrap_err().to_string();
         assert!(e.contains("no_such_folder"), "{e}");
         // Reported once: the writer goes on.
-        queue(dir.join("after.png"), image).unwrap();
-        flush().unwrap();
+        w.queue(dir.join("after.png"), image).unwrap();
+        w.flush().unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -221,6 +221,7 @@ mod tests {
         ports.0.insert("id".into(), Value::Int(3));
         let (status, _) = tick(&mut MarkerVisible::new().unwrap(), &mut world, &mut ports);
         assert_eq!(status, Status::Failure);
+        crate::frame_writer::flush().unwrap();
         for suffix in ["raw", "annotated"] {
             let path = dir.join(format!("000001250_probe_{suffix}.png"));
             let meta = std::fs::metadata(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
