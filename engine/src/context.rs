@@ -38,9 +38,18 @@ pub trait PortIo {
 pub struct TickContext<'a, W> {
     world: &'a mut W,
     node: NodeIo<'a>,
-    /// A `Box<str>` rather than a `String`: its None is a null pointer, cheaper to set and
-    /// test on every tick than a `String`'s.
-    failure_reason: Option<Box<str>>,
+    /// What the call leaves besides its status. Almost every call leaves nothing, so both
+    /// kinds of leftover share one pointer: one store to set up, one test once the call is over.
+    leftovers: Option<Box<Leftovers>>,
+}
+
+/// What a call left besides its status.
+#[derive(Default)]
+pub(crate) struct Leftovers {
+    /// The reason given to [`TickContext::fail`] (the latest).
+    pub(crate) reason: Option<String>,
+    /// For a node of a tree, the first port write that failed.
+    pub(crate) write_error: Option<PortError>,
 }
 
 /// Where a context finds the time, the node's name and its ports.
@@ -77,7 +86,7 @@ impl<'a, W> TickContext<'a, W> {
         TickContext {
             world,
             node,
-            failure_reason: None,
+            leftovers: None,
         }
     }
 
@@ -135,30 +144,38 @@ impl<'a, W> TickContext<'a, W> {
     pub fn set_output(&mut self, port: &str, value: impl Into<Value>) -> Result<(), PortError> {
         let value = value.into();
         match &mut self.node {
-            NodeIo::Tree(node) => node.write(port, value),
+            NodeIo::Tree(node) => {
+                let result = node.write(port, value);
+                // Remembered so the tree fails the node even if the action ignores the error.
+                if let Err(e) = &result {
+                    self.leftovers()
+                        .write_error
+                        .get_or_insert_with(|| e.clone());
+                }
+                result
+            }
             NodeIo::Given { ports, .. } => ports.write(port, value),
         }
+    }
+
+    fn leftovers(&mut self) -> &mut Leftovers {
+        self.leftovers.get_or_insert_with(Box::default)
     }
 
     /// Records why the node fails and returns `Status::Failure`, so that the reason reaches
     /// the trace and the report: `return ctx.fail("force_limit: 31.2 N > 30 N")`.
     pub fn fail(&mut self, reason: impl Into<String>) -> crate::Status {
-        self.failure_reason = Some(reason.into().into_boxed_str());
+        self.leftovers().reason = Some(reason.into());
         crate::Status::Failure
     }
 
     /// The reason given to [`TickContext::fail`] during this call, taken by the tree.
     pub fn take_failure_reason(&mut self) -> Option<String> {
-        self.failure_reason.take().map(String::from)
+        self.leftovers.as_mut().and_then(|l| l.reason.take())
     }
 
-    /// What the call left once it is over: the reason given to [`TickContext::fail`] and, for
-    /// a node of a tree, the first port write that failed.
-    pub(crate) fn into_leftovers(self) -> (Option<Box<str>>, Option<Box<PortError>>) {
-        let write_error = match self.node {
-            NodeIo::Tree(node) => node.into_write_error(),
-            NodeIo::Given { .. } => None,
-        };
-        (self.failure_reason, write_error)
+    /// What the call left once it is over, if anything.
+    pub(crate) fn into_leftovers(self) -> Option<Box<Leftovers>> {
+        self.leftovers
     }
 }

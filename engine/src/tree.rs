@@ -5,7 +5,7 @@
 //! was Running.
 
 use crate::blackboard::{types_compatible, Blackboard, Slot as EntrySlot, TypeMismatch};
-use crate::context::{PortError, TickContext};
+use crate::context::{Leftovers, PortError, TickContext};
 use crate::def::{NodeDef, ParamValue, Span, TreeDef};
 use crate::node::{Action, Category, NodeSpec};
 use crate::nodes::{self, Behavior};
@@ -276,7 +276,7 @@ impl<W> Tree<W> {
             board: &mut self.board,
             offsets: &self.offsets,
         };
-        tick_at(&mut self.nodes, &mut env, None)
+        tick_at(&mut self.nodes, 0, &mut env, FORGET_NOTHING)
     }
 
     /// Halts the tree: every running node is halted, children before parents, once.
@@ -384,77 +384,97 @@ impl<W> Tree<W> {
     }
 }
 
-/// Ticks the node at `nodes[0]`, whose descendants follow it (the slice may go on past them:
-/// children are reached through the node's offsets). Inlined into the composites' loops, so
-/// that a leaf's tick costs no call of its own besides the action's. A node that returns
-/// `forget` is left Idle (see [`NodeCx::tick_child_forgetting`]).
+/// The `forget` of a tick that forgets nothing: no tick leaves its node Idle (a node that
+/// answers Idle fails), so Idle never matches a status to forget, and the test stays one
+/// compare.
+pub(crate) const FORGET_NOTHING: Status = Status::Idle;
+
+/// Ticks the node at `nodes[start]`, whose descendants follow it (the slice may go on past
+/// them: children are reached through the node's offsets). Inlined into the composites'
+/// loops, so that a leaf's tick costs no call of its own besides the action's. A node that
+/// returns `forget` is left Idle (see [`NodeCx::tick_child_forgetting`]).
 #[inline(always)]
-fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status>) -> Status {
-    let Some(me) = nodes.first() else {
+fn tick_at<W>(nodes: &mut [Slot<W>], start: usize, env: &mut Env<'_, W>, forget: Status) -> Status {
+    let Some(me) = nodes.get(start) else {
         return Status::Failure;
     };
-    // The descendants are split off only where they are needed, so that a leaf's tick does
-    // not compute them.
     if me.status != Status::Idle && me.status != Status::Running {
-        restart(nodes, env);
+        restart(&mut nodes[start..], env);
     }
+    // Only a composite needs its descendants split off; a leaf's tick indexes its own slot.
+    if let Kind::Builtin(_) = nodes[start].behavior {
+        return tick_builtin(&mut nodes[start..], env, forget);
+    }
+    let me = &mut nodes[start];
+    me.ticks += 1;
+    let Kind::Action { action, condition } = &mut me.behavior else {
+        unreachable!("built-ins are ticked above")
+    };
+    // An action is a leaf (the builder gives it no children): nothing to reset. Only the
+    // common outcome (a status other than Idle, nothing left over) is settled here; the rest
+    // goes through `settle_action`, out of line.
+    let call = if me.status == Status::Idle {
+        ActionCall::Start
+    } else {
+        ActionCall::Running
+    };
+    let status = match call_action(&mut **action, call, me.index, me.ports, env) {
+        Ok(status) if status != Status::Idle && !(*condition && status == Status::Running) => {
+            status
+        }
+        called => return settle_action(me, called, env, forget),
+    };
+    store_status(me, status, env, forget);
+    status
+}
+
+/// Ticks the built-in node at `nodes[0]`, whose descendants follow it.
+#[inline(always)]
+fn tick_builtin<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Status) -> Status {
     let Some((me, rest)) = nodes.split_first_mut() else {
         return Status::Failure;
     };
-    me.ticks += 1;
-    let prev = me.status;
-    // Only the common outcome (a status other than Idle, no failure reason) is settled here;
-    // the rest goes through `finish` or `settle_action`, out of line.
-    let status = match &mut me.behavior {
-        Kind::Builtin(behavior) => {
-            let mut cx = NodeCx {
-                prev,
-                ports: me.ports,
-                offsets: me.offsets.of(env.offsets),
-                children: rest,
-                env,
-                reason: None,
-            };
-            let status = behavior.tick(&mut cx);
-            if cx.reason.is_some() || status == Status::Idle {
-                let reason = cx.reason.take();
-                return finish(me, rest, status, reason, env, forget);
-            }
-            if status != Status::Running {
-                reset_children(me, rest, env);
-            }
-            status
-        }
-        // An action is a leaf (the builder gives it no children): nothing to reset.
-        Kind::Action { action, condition } => {
-            let call = if prev == Status::Idle {
-                ActionCall::Start
-            } else {
-                ActionCall::Running
-            };
-            match call_action(&mut **action, call, me.index, me.ports, env) {
-                Ok(status)
-                    if status != Status::Idle && !(*condition && status == Status::Running) =>
-                {
-                    status
-                }
-                called => return settle_action(me, called, env, forget),
-            }
-        }
+    let Kind::Builtin(behavior) = &mut me.behavior else {
+        unreachable!("actions are ticked by tick_at")
     };
-    if Some(status) == forget {
+    me.ticks += 1;
+    let mut cx = NodeCx {
+        prev: me.status,
+        ports: me.ports,
+        offsets: me.offsets.of(env.offsets),
+        children: rest,
+        env,
+        reason: None,
+    };
+    let status = behavior.tick(&mut cx);
+    // Only the common outcome (a status other than Idle, no failure reason) is settled here;
+    // the rest goes through `finish`, out of line.
+    if cx.reason.is_some() || status == Status::Idle {
+        let reason = cx.reason.take();
+        return finish(me, rest, status, reason, env, forget);
+    }
+    if status != Status::Running {
+        reset_children(me, rest, env);
+    }
+    store_status(me, status, env, forget);
+    status
+}
+
+/// Leaves a node that returned `status` in it, or Idle if it is the status to forget.
+#[inline(always)]
+fn store_status<W>(me: &mut Slot<W>, status: Status, env: &mut Env<'_, W>, forget: Status) {
+    if status == forget {
         // Only an unobserved tick forgets: no transition to report.
         me.status = Status::Idle;
     } else {
         set_status(me, status, None, env);
     }
-    status
 }
 
-/// The status a node is left in after a tick that returned `status`.
+/// The status a node is left in after a tick that returned `status` (never Idle).
 #[inline(always)]
-fn settled(status: Status, forget: Option<Status>) -> Status {
-    if Some(status) == forget {
+fn settled(status: Status, forget: Status) -> Status {
+    if status == forget {
         Status::Idle
     } else {
         status
@@ -485,7 +505,7 @@ fn finish<W>(
     mut status: Status,
     mut reason: Option<String>,
     env: &mut Env<'_, W>,
-    forget: Option<Status>,
+    forget: Status,
 ) -> Status {
     if status == Status::Idle {
         reason = Some(idle_reason(me.id(env.board)));
@@ -507,16 +527,16 @@ fn finish<W>(
 #[inline(never)]
 fn settle_action<W>(
     me: &mut Slot<W>,
-    called: Result<Status, Box<Mishap>>,
+    called: Result<Status, Mishap>,
     env: &mut Env<'_, W>,
-    forget: Option<Status>,
+    forget: Status,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
     };
     let (mut status, given, write_error) = match called {
         Ok(status) => (status, None, None),
-        Err(mishap) => (mishap.status, mishap.reason, mishap.write_error),
+        Err((status, leftovers)) => (status, leftovers.reason, leftovers.write_error),
     };
     let mut reason = None;
     if let Some(error) = write_error {
@@ -753,14 +773,10 @@ fn write_port(
 
 /// What a leaf's [`TickContext`] reaches in the tree during one call: the board, and where the
 /// node's name and bindings are in it (resolved only when used, which most ticks do not).
-/// Remembers the first failed write so the tree fails the node even if the action ignored the
-/// error.
 pub(crate) struct NodePorts<'a> {
     board: &'a mut Board,
     index: u32,
     ports: Run,
-    /// Boxed, so that its None is a null pointer, cheap to set and test on every tick.
-    write_error: Option<Box<PortError>>,
 }
 
 impl NodePorts<'_> {
@@ -779,23 +795,14 @@ impl NodePorts<'_> {
 
     pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
         let board = &mut *self.board;
-        let result = write_port(
+        write_port(
             self.ports.of(&board.ports),
             &mut board.blackboard,
             &mut board.observers,
             board.time,
             port,
             value,
-        );
-        if let Err(e) = &result {
-            self.write_error.get_or_insert_with(|| Box::new(e.clone()));
-        }
-        result
-    }
-
-    /// The first write that failed, once the call is over.
-    pub(crate) fn into_write_error(self) -> Option<Box<PortError>> {
-        self.write_error
+        )
     }
 }
 
@@ -824,7 +831,7 @@ impl<W> NodeCx<'_, '_, W> {
     #[inline(always)]
     pub(crate) fn tick_child(&mut self, index: usize) -> Status {
         let start = self.child_start(index);
-        tick_at(&mut self.children[start..], self.env, None)
+        tick_at(self.children, start, self.env, FORGET_NOTHING)
     }
 
     #[inline(always)]
@@ -863,9 +870,9 @@ impl<W> NodeCx<'_, '_, W> {
     /// node is not halted, so only its own status changes. Reports no transition, so `forget`
     /// is only for an [`NodeCx::unobserved`] tick.
     #[inline(always)]
-    pub(crate) fn tick_child_forgetting(&mut self, index: usize, forget: Option<Status>) -> Status {
+    pub(crate) fn tick_child_forgetting(&mut self, index: usize, forget: Status) -> Status {
         let start = self.child_start(index);
-        tick_at(&mut self.children[start..], self.env, forget)
+        tick_at(self.children, start, self.env, forget)
     }
 
     pub(crate) fn child_status(&self, index: usize) -> Status {
@@ -922,29 +929,9 @@ impl<W> NodeCx<'_, '_, W> {
     }
 }
 
-/// An action's call that left more than a status: the reason it gave with
-/// [`TickContext::fail`] or a port write that failed (the first). Boxed, so that the common
-/// call, which left nothing, returns its status in a register.
-struct Mishap {
-    status: Status,
-    reason: Option<String>,
-    write_error: Option<Box<PortError>>,
-}
-
-/// Out of line: only a call that left more than a status gets here.
-#[cold]
-#[inline(never)]
-fn mishap(
-    status: Status,
-    reason: Option<Box<str>>,
-    write_error: Option<Box<PortError>>,
-) -> Box<Mishap> {
-    Box::new(Mishap {
-        status,
-        reason: reason.map(String::from),
-        write_error,
-    })
-}
+/// An action's call that left more than a status: the status and what else it left (see
+/// [`Leftovers`]).
+type Mishap = (Status, Box<Leftovers>);
 
 /// Runs one lifecycle call of a user action with a `TickContext` over its ports, giving its
 /// status (`Idle` for `on_halted`) or, if it left more, a [`Mishap`]. Always inlined: it is
@@ -956,12 +943,11 @@ fn call_action<W>(
     index: u32,
     ports: Run,
     env: &mut Env<'_, W>,
-) -> Result<Status, Box<Mishap>> {
+) -> Result<Status, Mishap> {
     let node = NodePorts {
         board: &mut *env.board,
         index,
         ports,
-        write_error: None,
     };
     let mut ctx = TickContext::for_node(&mut *env.world, node);
     let status = match call {
@@ -972,12 +958,10 @@ fn call_action<W>(
             Status::Idle
         }
     };
-    let (reason, write_error) = ctx.into_leftovers();
-    // `&`, not `&&`: one branch on both, as the common call left neither.
-    if reason.is_none() & write_error.is_none() {
-        return Ok(status);
+    match ctx.into_leftovers() {
+        None => Ok(status),
+        Some(leftovers) => Err((status, leftovers)),
     }
-    Err(mishap(status, reason, write_error))
 }
 
 /// Which lifecycle method of an action to call.

@@ -4,7 +4,7 @@
 
 use crate::nodes::Behavior;
 use crate::status::Status;
-use crate::tree::NodeCx;
+use crate::tree::{NodeCx, FORGET_NOTHING};
 
 /// Which child outcome lets an ordered composite go on: a sequence goes on after a success,
 /// a fallback after a failure. A child left Idle counts as a failure.
@@ -110,7 +110,11 @@ impl<W> Behavior<W> for Reactive {
         // child runs: the statuses end up the same, nobody hears the order, and the earlier
         // children need no second visit.
         let goes_on = self.0.exhausted();
-        let forget = cx.unobserved().then_some(goes_on);
+        let forget = if cx.unobserved() {
+            goes_on
+        } else {
+            FORGET_NOTHING
+        };
         let mut all_skipped = true;
         for index in 0..cx.child_count() {
             let status = cx.tick_child_forgetting(index, forget);
@@ -123,7 +127,7 @@ impl<W> Behavior<W> for Reactive {
                 Status::Running => {
                     // As BT.CPP: every other child goes back to Idle, so a later child that
                     // was running is halted and earlier ones start afresh next tick.
-                    if forget.is_some() {
+                    if forget != FORGET_NOTHING {
                         cx.halt_children_after(index);
                     } else {
                         cx.halt_children_except(index);
