@@ -418,12 +418,11 @@ fn tick_at<W>(nodes: &mut [Slot<W>], start: usize, env: &mut Env<'_, W>, forget:
     } else {
         ActionCall::Running
     };
-    let status = match call_action(&mut **action, call, me.index, me.ports, env) {
-        Ok(status) if status != Status::Idle && !(*condition && status == Status::Running) => {
-            status
-        }
-        called => return settle_action(me, called, env, forget),
-    };
+    let (status, leftovers) = call_action(&mut **action, call, me.index, me.ports, env);
+    // `|`, not `||`: one branch, not taken, on the three rare outcomes.
+    if leftovers.is_some() | (status == Status::Idle) | (*condition & (status == Status::Running)) {
+        return settle_action(me, status, leftovers, env, forget);
+    }
     store_status(me, status, env, forget);
     status
 }
@@ -527,16 +526,17 @@ fn finish<W>(
 #[inline(never)]
 fn settle_action<W>(
     me: &mut Slot<W>,
-    called: Result<Status, Mishap>,
+    mut status: Status,
+    leftovers: Option<Box<Leftovers>>,
     env: &mut Env<'_, W>,
     forget: Status,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
     };
-    let (mut status, given, write_error) = match called {
-        Ok(status) => (status, None, None),
-        Err((status, leftovers)) => (status, leftovers.reason, leftovers.write_error),
+    let (given, write_error) = match leftovers {
+        None => (None, None),
+        Some(leftovers) => (leftovers.reason, leftovers.write_error),
     };
     let mut reason = None;
     if let Some(error) = write_error {
@@ -929,12 +929,8 @@ impl<W> NodeCx<'_, '_, W> {
     }
 }
 
-/// An action's call that left more than a status: the status and what else it left (see
-/// [`Leftovers`]).
-type Mishap = (Status, Box<Leftovers>);
-
 /// Runs one lifecycle call of a user action with a `TickContext` over its ports, giving its
-/// status (`Idle` for `on_halted`) or, if it left more, a [`Mishap`]. Always inlined: it is
+/// status (`Idle` for `on_halted`) and what else it left, if anything. Always inlined: it is
 /// most of a leaf's tick, and a call of its own would cost as much as the rest of it.
 #[inline(always)]
 fn call_action<W>(
@@ -943,7 +939,7 @@ fn call_action<W>(
     index: u32,
     ports: Run,
     env: &mut Env<'_, W>,
-) -> Result<Status, Mishap> {
+) -> (Status, Option<Box<Leftovers>>) {
     let node = NodePorts {
         board: &mut *env.board,
         index,
@@ -958,10 +954,7 @@ fn call_action<W>(
             Status::Idle
         }
     };
-    match ctx.into_leftovers() {
-        None => Ok(status),
-        Some(leftovers) => Err((status, leftovers)),
-    }
+    (status, ctx.into_leftovers())
 }
 
 /// Which lifecycle method of an action to call.

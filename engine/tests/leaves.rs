@@ -7,7 +7,10 @@ use std::sync::{Arc, Mutex};
 use common::{registry, run, ticked};
 use sous_engine::testing::{node, tree};
 use sous_engine::Status::{Failure as F, Success as S};
-use sous_engine::{BlackboardWrite, Observer, PortDirection, Tree, Value};
+use sous_engine::{
+    Action, BlackboardWrite, Category, Clock, NodeSpec, Observer, PortDirection, Status,
+    TickContext, Tree, Value,
+};
 
 #[test]
 fn wait_runs_for_its_duration_of_simulation_time() {
@@ -315,4 +318,52 @@ fn a_check_sees_every_change_of_the_entries_it_names() {
     t.set_blackboard("gap", 0.0015.into(), 0.04).unwrap();
     assert_eq!(t.tick(&mut clock, 0.05), sous_engine::Status::Running);
     assert_eq!(t.node("gap_ok").unwrap().ticks, 5);
+}
+
+/// Answers `Running` from every call: a failure when registered as a condition.
+struct Runs;
+
+impl Action<Clock> for Runs {
+    fn on_start(&mut self, _: &mut TickContext<'_, Clock>) -> Status {
+        Status::Running
+    }
+}
+
+/// Answers `Idle` from a tick, which fails the node.
+struct Idles;
+
+impl Action<Clock> for Idles {
+    fn on_start(&mut self, _: &mut TickContext<'_, Clock>) -> Status {
+        Status::Idle
+    }
+}
+
+#[test]
+fn a_running_condition_and_an_idle_answer_fail_the_node_with_a_reason() {
+    let (mut reg, _) = registry();
+    reg.register_action(
+        NodeSpec::new("runs", Category::Condition, "a condition that runs"),
+        |_| Ok(Box::new(Runs)),
+    )
+    .unwrap();
+    reg.register_action(
+        NodeSpec::new("idles", Category::Action, "answers idle"),
+        |_| Ok(Box::new(Idles)),
+    )
+    .unwrap();
+    // Unobserved (no harness), inside a reactive composite that forgets what lets it go on.
+    for (kind, reason) in [
+        ("runs", "conditions must answer at once"),
+        ("idles", "returned idle"),
+    ] {
+        for composite in ["reactive_sequence", "sequence"] {
+            let def = tree(node(composite).children([node("probe"), node(kind).name("n")])).build();
+            let mut t = Tree::build(&def, &reg).unwrap();
+            assert_eq!(t.tick(&mut Clock::new(), 0.0), F, "{kind} in {composite}");
+            let failure = t.failure().unwrap();
+            assert_eq!(failure.node, "n");
+            assert!(failure.reason.contains(reason), "{}", failure.reason);
+            assert!(t.nodes().all(|n| n.status == Status::Idle || n.index == 0));
+        }
+    }
 }
