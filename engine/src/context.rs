@@ -38,9 +38,6 @@ pub trait PortIo {
 pub struct TickContext<'a, W> {
     world: &'a mut W,
     node: NodeIo<'a>,
-    /// What the call leaves besides its status. Almost every call leaves nothing, so both
-    /// kinds of leftover share one pointer: one store to set up, one test once the call is over.
-    leftovers: Option<Box<Leftovers>>,
 }
 
 /// What a call left besides its status.
@@ -52,41 +49,43 @@ pub(crate) struct Leftovers {
     pub(crate) write_error: Option<PortError>,
 }
 
-/// Where a context finds the time, the node's name and its ports.
+/// Where a context finds the time, the node's name and its ports, and keeps what the call
+/// leaves.
 enum NodeIo<'a> {
-    /// A node of a built tree: all three are read from the tree when asked for, so that a
-    /// tick builds no more than a pointer and two positions.
+    /// A node of a built tree: everything is read from the tree when asked for, and the
+    /// leftovers are kept there, so that a tick builds no more than two pointers.
     Tree(NodePorts<'a>),
-    /// Given to [`TickContext::new`].
-    Given {
-        time: f64,
-        node_name: &'a str,
-        ports: &'a mut dyn PortIo,
-    },
+    /// Given to [`TickContext::new`]; boxed, so that the tree's variant needs no tag of its
+    /// own beside its two pointers (a null first pointer tells the variants apart).
+    Given(Box<Given<'a>>),
+}
+
+struct Given<'a> {
+    time: f64,
+    node_name: &'a str,
+    ports: &'a mut dyn PortIo,
+    leftovers: Leftovers,
 }
 
 impl<'a, W> TickContext<'a, W> {
     pub fn new(world: &'a mut W, time: f64, node_name: &'a str, ports: &'a mut dyn PortIo) -> Self {
-        Self::with(
+        let given = Given {
+            time,
+            node_name,
+            ports,
+            leftovers: Leftovers::default(),
+        };
+        TickContext {
             world,
-            NodeIo::Given {
-                time,
-                node_name,
-                ports,
-            },
-        )
+            node: NodeIo::Given(Box::new(given)),
+        }
     }
 
     /// The context of a node of a built tree.
     pub(crate) fn for_node(world: &'a mut W, node: NodePorts<'a>) -> Self {
-        Self::with(world, NodeIo::Tree(node))
-    }
-
-    fn with(world: &'a mut W, node: NodeIo<'a>) -> Self {
         TickContext {
             world,
-            node,
-            leftovers: None,
+            node: NodeIo::Tree(node),
         }
     }
 
@@ -99,7 +98,7 @@ impl<'a, W> TickContext<'a, W> {
     pub fn time(&self) -> f64 {
         match &self.node {
             NodeIo::Tree(node) => node.time(),
-            NodeIo::Given { time, .. } => *time,
+            NodeIo::Given(given) => given.time,
         }
     }
 
@@ -107,7 +106,7 @@ impl<'a, W> TickContext<'a, W> {
     pub fn node_name(&self) -> &str {
         match &self.node {
             NodeIo::Tree(node) => node.node_name(),
-            NodeIo::Given { node_name, .. } => node_name,
+            NodeIo::Given(given) => given.node_name,
         }
     }
 
@@ -126,7 +125,7 @@ impl<'a, W> TickContext<'a, W> {
     pub fn input_opt<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
         let value = match &self.node {
             NodeIo::Tree(node) => node.read(port)?,
-            NodeIo::Given { ports, .. } => ports.read(port)?,
+            NodeIo::Given(given) => given.ports.read(port)?,
         };
         match value {
             None => Ok(None),
@@ -148,34 +147,31 @@ impl<'a, W> TickContext<'a, W> {
                 let result = node.write(port, value);
                 // Remembered so the tree fails the node even if the action ignores the error.
                 if let Err(e) = &result {
-                    self.leftovers()
-                        .write_error
-                        .get_or_insert_with(|| e.clone());
+                    let leftovers = node.leftovers();
+                    leftovers.write_error.get_or_insert_with(|| e.clone());
                 }
                 result
             }
-            NodeIo::Given { ports, .. } => ports.write(port, value),
+            NodeIo::Given(given) => given.ports.write(port, value),
         }
-    }
-
-    fn leftovers(&mut self) -> &mut Leftovers {
-        self.leftovers.get_or_insert_with(Box::default)
     }
 
     /// Records why the node fails and returns `Status::Failure`, so that the reason reaches
     /// the trace and the report: `return ctx.fail("force_limit: 31.2 N > 30 N")`.
     pub fn fail(&mut self, reason: impl Into<String>) -> crate::Status {
-        self.leftovers().reason = Some(reason.into());
+        let leftovers = match &mut self.node {
+            NodeIo::Tree(node) => node.leftovers(),
+            NodeIo::Given(given) => &mut given.leftovers,
+        };
+        leftovers.reason = Some(reason.into());
         crate::Status::Failure
     }
 
     /// The reason given to [`TickContext::fail`] during this call, taken by the tree.
     pub fn take_failure_reason(&mut self) -> Option<String> {
-        self.leftovers.as_mut().and_then(|l| l.reason.take())
-    }
-
-    /// What the call left once it is over, if anything.
-    pub(crate) fn into_leftovers(self) -> Option<Box<Leftovers>> {
-        self.leftovers
+        match &mut self.node {
+            NodeIo::Tree(node) => node.take_reason(),
+            NodeIo::Given(given) => given.leftovers.reason.take(),
+        }
     }
 }

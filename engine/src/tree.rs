@@ -55,13 +55,10 @@ pub(crate) struct PortBinding {
 #[repr(align(64))]
 pub(crate) struct Slot<W> {
     status: Status,
-    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
-    index: u32,
+    place: Place,
     /// The node's children, as offsets from this slot, in [`Env::offsets`].
     offsets: Run,
     behavior: Kind<W>,
-    /// The node's bindings in [`Board::ports`].
-    ports: Run,
     ticks: u64,
     meta: Box<NodeMeta>,
 }
@@ -70,6 +67,14 @@ const _: () = assert!(
     std::mem::size_of::<Slot<()>>() == 64,
     "a slot is one cache line"
 );
+
+/// Where a node's rows are in the board's tables: what a leaf's context points to.
+pub(crate) struct Place {
+    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
+    index: u32,
+    /// The node's bindings in [`Board::ports`].
+    ports: Run,
+}
 
 /// A node's rows in one of the tree's tables.
 #[derive(Clone, Copy, Default)]
@@ -110,7 +115,7 @@ enum Kind<W> {
 
 impl<W> Slot<W> {
     fn id<'b>(&self, board: &'b Board) -> &'b str {
-        &board.ids[self.index as usize]
+        &board.ids[self.place.index as usize]
     }
 }
 
@@ -182,6 +187,9 @@ pub(crate) struct Board {
     /// Each node's name, or its path when unnamed, by pre-order position.
     ids: Vec<Box<str>>,
     ports: Vec<PortBinding>,
+    /// What the action being called left besides its status (see [`NodePorts`]): almost
+    /// every call leaves nothing, so the tree tests this once after a call.
+    leftovers: Option<Box<Leftovers>>,
 }
 
 /// Replaces the behaviour of a node while a tree is built (test doubles): given the node's id
@@ -258,6 +266,7 @@ impl<W: 'static> Tree<W> {
                 failure: None,
                 ids: builder.ids,
                 ports: builder.ports,
+                leftovers: None,
             },
         })
     }
@@ -418,10 +427,13 @@ fn tick_at<W>(nodes: &mut [Slot<W>], start: usize, env: &mut Env<'_, W>, forget:
     } else {
         ActionCall::Running
     };
-    let (status, leftovers) = call_action(&mut **action, call, me.index, me.ports, env);
+    let status = call_action(&mut **action, call, &me.place, env);
     // `|`, not `||`: one branch, not taken, on the three rare outcomes.
-    if leftovers.is_some() | (status == Status::Idle) | (*condition & (status == Status::Running)) {
-        return settle_action(me, status, leftovers, env, forget);
+    if env.board.leftovers.is_some()
+        | (status == Status::Idle)
+        | (*condition & (status == Status::Running))
+    {
+        return settle_action(me, status, env, forget);
     }
     store_status(me, status, env, forget);
     status
@@ -439,7 +451,7 @@ fn tick_builtin<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Status) 
     me.ticks += 1;
     let mut cx = NodeCx {
         prev: me.status,
-        ports: me.ports,
+        ports: me.place.ports,
         offsets: me.offsets.of(env.offsets),
         children: rest,
         env,
@@ -527,14 +539,13 @@ fn finish<W>(
 fn settle_action<W>(
     me: &mut Slot<W>,
     mut status: Status,
-    leftovers: Option<Box<Leftovers>>,
     env: &mut Env<'_, W>,
     forget: Status,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
     };
-    let (given, write_error) = match leftovers {
+    let (given, write_error) = match env.board.leftovers.take() {
         None => (None, None),
         Some(leftovers) => (leftovers.reason, leftovers.write_error),
     };
@@ -542,7 +553,7 @@ fn settle_action<W>(
     if let Some(error) = write_error {
         // The write failed the node: it must stop whatever it set going.
         if status == Status::Running {
-            let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
+            halt_action(&mut **action, &me.place, env);
         }
         reason = Some(error.to_string());
         status = Status::Failure;
@@ -591,16 +602,14 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
         match &mut me.behavior {
             Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
                 prev: Status::Running,
-                ports: me.ports,
+                ports: me.place.ports,
                 offsets: me.offsets.of(env.offsets),
                 children: rest,
                 env,
                 reason: None,
             }),
             // A halted action goes Idle whatever its call reports.
-            Kind::Action { action, .. } => {
-                let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
-            }
+            Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
         }
         me.meta.halts += 1;
     }
@@ -637,10 +646,10 @@ fn report_transition<W>(
     env: &mut Env<'_, W>,
 ) {
     let board = &mut *env.board;
-    let node = &board.ids[me.index as usize];
+    let node = &board.ids[me.place.index as usize];
     let transition = Transition {
         time: board.time,
-        index: me.index as usize,
+        index: me.place.index as usize,
         node,
         kind: &me.meta.kind,
         previous,
@@ -775,8 +784,7 @@ fn write_port(
 /// node's name and bindings are in it (resolved only when used, which most ticks do not).
 pub(crate) struct NodePorts<'a> {
     board: &'a mut Board,
-    index: u32,
-    ports: Run,
+    place: &'a Place,
 }
 
 impl NodePorts<'_> {
@@ -785,18 +793,27 @@ impl NodePorts<'_> {
     }
 
     pub(crate) fn node_name(&self) -> &str {
-        &self.board.ids[self.index as usize]
+        &self.board.ids[self.place.index as usize]
     }
 
     pub(crate) fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
         let board = &*self.board;
-        read_port(self.ports.of(&board.ports), &board.blackboard, port)
+        read_port(self.place.ports.of(&board.ports), &board.blackboard, port)
+    }
+
+    /// What the call leaves besides its status, taken by the tree once the call is over.
+    pub(crate) fn leftovers(&mut self) -> &mut Leftovers {
+        self.board.leftovers.get_or_insert_with(Box::default)
+    }
+
+    pub(crate) fn take_reason(&mut self) -> Option<String> {
+        self.board.leftovers.as_mut().and_then(|l| l.reason.take())
     }
 
     pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
         let board = &mut *self.board;
         write_port(
-            self.ports.of(&board.ports),
+            self.place.ports.of(&board.ports),
             &mut board.blackboard,
             &mut board.observers,
             board.time,
@@ -930,31 +947,35 @@ impl<W> NodeCx<'_, '_, W> {
 }
 
 /// Runs one lifecycle call of a user action with a `TickContext` over its ports, giving its
-/// status (`Idle` for `on_halted`) and what else it left, if anything. Always inlined: it is
-/// most of a leaf's tick, and a call of its own would cost as much as the rest of it.
+/// status (`Idle` for `on_halted`); what else it left is in the board's `leftovers`, for the
+/// caller to take. Always inlined: it is most of a leaf's tick, and a call of its own would
+/// cost as much as the rest of it.
 #[inline(always)]
 fn call_action<W>(
     action: &mut dyn Action<W>,
     call: ActionCall,
-    index: u32,
-    ports: Run,
+    place: &Place,
     env: &mut Env<'_, W>,
-) -> (Status, Option<Box<Leftovers>>) {
+) -> Status {
     let node = NodePorts {
         board: &mut *env.board,
-        index,
-        ports,
+        place,
     };
     let mut ctx = TickContext::for_node(&mut *env.world, node);
-    let status = match call {
+    match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
         ActionCall::Halted => {
             action.on_halted(&mut ctx);
             Status::Idle
         }
-    };
-    (status, ctx.into_leftovers())
+    }
+}
+
+/// Halts an action: it goes Idle whatever its call reports or leaves.
+fn halt_action<W>(action: &mut dyn Action<W>, place: &Place, env: &mut Env<'_, W>) {
+    call_action(action, ActionCall::Halted, place, env);
+    env.board.leftovers = None;
 }
 
 /// Which lifecycle method of an action to call.
@@ -1099,9 +1120,11 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
             status: Status::Idle,
             offsets: Run::default(),
             behavior,
-            ports,
             ticks: 0,
-            index: index as u32,
+            place: Place {
+                index: index as u32,
+                ports,
+            },
             meta: Box::new(NodeMeta {
                 kind: def.kind.clone(),
                 name: def.name.clone(),
