@@ -14,6 +14,7 @@ use crate::ports::{PortDecl, PortDirection};
 use crate::registry::{Maker, Registry};
 use crate::status::Status;
 use crate::value::{FromValue, Value};
+use std::mem::ManuallyDrop;
 
 /// An error found while building a tree, at the place in the file it comes from.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -961,7 +962,10 @@ fn call_action<W>(
         board: &mut *env.board,
         place,
     };
-    let mut ctx = TickContext::for_node(&mut *env.world, node);
+    // Never dropped: a tree node's context owns nothing (what the call leaves goes to the
+    // board), and dropping it would test its variant after every call. An action that
+    // replaced its context with one of `TickContext::new` would leak that one's box.
+    let mut ctx = ManuallyDrop::new(TickContext::for_node(&mut *env.world, node));
     match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
