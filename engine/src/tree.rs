@@ -188,8 +188,9 @@ pub(crate) struct Board {
     /// Each node's name, or its path when unnamed, by pre-order position.
     ids: Vec<Box<str>>,
     ports: Vec<PortBinding>,
-    /// What the action being called left besides its status (see [`NodePorts`]): almost
-    /// every call leaves nothing, so the tree tests this once after a call.
+    /// What the action being called left besides its status (see [`NodePorts`]), or the
+    /// reason a built-in gave ([`NodeCx::fail`]): almost every tick leaves nothing, so the
+    /// tree tests this once after a call.
     leftovers: Option<Box<Leftovers>>,
 }
 
@@ -450,19 +451,18 @@ fn tick_builtin<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Status) 
         unreachable!("actions are ticked by tick_at")
     };
     me.ticks += 1;
-    let mut cx = NodeCx {
+    debug_assert!(env.board.leftovers.is_none(), "a reason nobody took");
+    let status = behavior.tick(&mut NodeCx {
         prev: me.status,
         ports: me.place.ports,
         offsets: me.offsets.of(env.offsets),
         children: rest,
         env,
-        reason: None,
-    };
-    let status = behavior.tick(&mut cx);
+    });
     // Only the common outcome (a status other than Idle, no failure reason) is settled here;
-    // the rest goes through `finish`, out of line.
-    if cx.reason.is_some() || status == Status::Idle {
-        let reason = cx.reason.take();
+    // the rest goes through `finish`, out of line. `|`, not `||`: one branch.
+    if env.board.leftovers.is_some() | (status == Status::Idle) {
+        let reason = env.board.leftovers.take().and_then(|l| l.reason);
         return finish(me, rest, status, reason, env, forget);
     }
     if status != Status::Running {
@@ -601,14 +601,17 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
     reset_children(me, rest, env);
     if me.status == Status::Running {
         match &mut me.behavior {
-            Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
-                prev: Status::Running,
-                ports: me.place.ports,
-                offsets: me.offsets.of(env.offsets),
-                children: rest,
-                env,
-                reason: None,
-            }),
+            Kind::Builtin(behavior) => {
+                behavior.halt(&mut NodeCx {
+                    prev: Status::Running,
+                    ports: me.place.ports,
+                    offsets: me.offsets.of(env.offsets),
+                    children: rest,
+                    env,
+                });
+                // A halted node goes Idle: a reason it gave is not kept.
+                env.board.leftovers = None;
+            }
             // A halted action goes Idle whatever its call reports.
             Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
         }
@@ -833,7 +836,6 @@ pub(crate) struct NodeCx<'a, 'e, W> {
     offsets: &'a [u32],
     children: &'a mut [Slot<W>],
     env: &'a mut Env<'e, W>,
-    reason: Option<String>,
 }
 
 impl<W> NodeCx<'_, '_, W> {
@@ -917,9 +919,16 @@ impl<W> NodeCx<'_, '_, W> {
         }
     }
 
-    /// Records why this node fails and returns Failure.
+    /// Records why this node fails and returns Failure, which the tick must return at once:
+    /// the reason waits in the board, where the core takes it when the tick is over (and
+    /// where a child's tick would take it as its own). Kept there rather than in the
+    /// context, so that a context owns nothing and is not dropped after every tick.
     pub(crate) fn fail(&mut self, reason: impl Into<String>) -> Status {
-        self.reason = Some(reason.into());
+        self.env
+            .board
+            .leftovers
+            .get_or_insert_with(Box::default)
+            .reason = Some(reason.into());
         Status::Failure
     }
 
