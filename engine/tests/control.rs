@@ -138,6 +138,28 @@ fn parallel_succeeds_at_the_success_threshold_and_halts_the_rest() {
 }
 
 #[test]
+fn parallel_runs_every_child_again_in_a_new_activation() {
+    // The parallel knows a completed child by the child's status: every child must be back
+    // to Idle (and ticked again) when it starts over, observed or not.
+    let (reg, probes) = registry();
+    let t = tree(
+        node("repeat")
+            .param("count", 2i64)
+            .child(node("parallel").children([probe("a"), probe("b").param("running", 1i64)])),
+    );
+    let r = run(&t, &reg, 100);
+    // The repeat starts the second round in the tick the first one succeeds.
+    assert_eq!((r.outcome.status, r.outcome.ticks), (S, 3));
+    assert_eq!((ticked(&r, "a"), ticked(&r, "b")), (2, 4));
+    let mut tree = Tree::build(&t.build(), &reg).unwrap();
+    let statuses: Vec<_> = (0..3)
+        .map(|tick| tree.tick(&mut Clock::new(), tick as f64 * 0.01))
+        .collect();
+    assert_eq!(statuses, [R, R, S]);
+    assert_eq!(calls(&probes, "a").start, 4);
+}
+
+#[test]
 fn parallel_fails_at_the_failure_threshold() {
     let (reg, probes) = registry();
     let t = tree(

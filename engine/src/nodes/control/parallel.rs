@@ -40,7 +40,6 @@ pub(crate) fn spec() -> NodeSpec {
 pub(crate) fn build<W>(def: &NodeDef, _: &mut BuildCx<'_>) -> Result<Box<dyn Behavior<W>>, String> {
     expect_children(def, 1, usize::MAX)?;
     Ok(Box::new(Parallel {
-        completed: vec![false; def.children.len()],
         successes: 0,
         failures: 0,
         success_threshold: 0,
@@ -49,8 +48,11 @@ pub(crate) fn build<W>(def: &NodeDef, _: &mut BuildCx<'_>) -> Result<Box<dyn Beh
     }))
 }
 
+/// Which children completed in this activation is not kept here: a completed child keeps its
+/// Success or Failure until the parallel completes or is halted (only then does the core
+/// reset it), and every child is Idle when an activation starts, so the child's own status
+/// tells. Reading it from the slot the loop visits anyway keeps two registers free there.
 struct Parallel {
-    completed: Vec<bool>,
     successes: usize,
     failures: usize,
     success_threshold: usize,
@@ -73,7 +75,6 @@ fn threshold(count: i64, children: usize) -> Option<usize> {
 
 impl Parallel {
     fn start<W>(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Result<(), String> {
-        self.completed.fill(false);
         self.successes = 0;
         self.failures = 0;
         let n = cx.child_count();
@@ -106,19 +107,17 @@ impl<W> Behavior<W> for Parallel {
         // was skipped changes the counts: checking after those and after the first child
         // (the counts carry over from earlier ticks) decides the same.
         for index in 0..n {
-            let counted = !self.completed[index]
+            let counted = !cx.child_status(index).is_completed()
                 && match cx.tick_child(index) {
                     Status::Skipped => {
                         skipped += 1;
                         true
                     }
                     Status::Success => {
-                        self.completed[index] = true;
                         self.successes += 1;
                         true
                     }
                     Status::Failure | Status::Idle => {
-                        self.completed[index] = true;
                         self.failures += 1;
                         true
                     }
