@@ -175,3 +175,41 @@ impl<'a, W> TickContext<'a, W> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    /// Ports kept in a map, as a test of a single node would give them.
+    #[derive(Default)]
+    struct MapPorts(BTreeMap<String, Value>);
+
+    impl PortIo for MapPorts {
+        fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
+            Ok(self.0.get(port).cloned())
+        }
+
+        fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
+            self.0.insert(port.to_string(), value);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_given_context_reads_writes_and_keeps_the_failure_reason() {
+        let mut ports = MapPorts::default();
+        ports.0.insert("speed".into(), Value::Float(0.5));
+        let mut world = ();
+        let mut ctx = TickContext::new(&mut world, 1.25, "probe", &mut ports);
+        assert_eq!((ctx.time(), ctx.node_name()), (1.25, "probe"));
+        assert_eq!(ctx.input::<f64>("speed"), Ok(0.5));
+        assert_eq!(ctx.set_output("done", true), Ok(()));
+        assert_eq!(ctx.take_failure_reason(), None);
+        assert_eq!(ctx.fail("too slow"), crate::Status::Failure);
+        assert_eq!(ctx.take_failure_reason().as_deref(), Some("too slow"));
+        assert_eq!(ctx.take_failure_reason(), None);
+        drop(ctx);
+        assert_eq!(ports.0.get("done"), Some(&Value::Bool(true)));
+    }
+}
