@@ -38,6 +38,10 @@ pub trait PortIo {
 pub struct TickContext<'a, W> {
     world: &'a mut W,
     node: NodeIo<'a>,
+    /// What the call leaves besides its status. Almost every call leaves nothing, so both
+    /// kinds of leftover share one pointer, kept here so that the tree tests it right after
+    /// the call without going through the board.
+    leftovers: Option<Box<Leftovers>>,
 }
 
 /// What a call left besides its status.
@@ -49,11 +53,10 @@ pub(crate) struct Leftovers {
     pub(crate) write_error: Option<PortError>,
 }
 
-/// Where a context finds the time, the node's name and its ports, and keeps what the call
-/// leaves.
+/// Where a context finds the time, the node's name and its ports.
 enum NodeIo<'a> {
-    /// A node of a built tree: everything is read from the tree when asked for, and the
-    /// leftovers are kept there, so that a tick builds no more than two pointers.
+    /// A node of a built tree: everything is read from the tree when asked for, so that a
+    /// tick builds no more than two pointers.
     Tree(NodePorts<'a>),
     /// Given to [`TickContext::new`]; boxed, so that the tree's variant needs no tag of its
     /// own beside its two pointers (a null first pointer tells the variants apart).
@@ -64,7 +67,6 @@ struct Given<'a> {
     time: f64,
     node_name: &'a str,
     ports: &'a mut dyn PortIo,
-    leftovers: Leftovers,
 }
 
 impl<'a, W> TickContext<'a, W> {
@@ -73,11 +75,11 @@ impl<'a, W> TickContext<'a, W> {
             time,
             node_name,
             ports,
-            leftovers: Leftovers::default(),
         };
         TickContext {
             world,
             node: NodeIo::Given(Box::new(given)),
+            leftovers: None,
         }
     }
 
@@ -86,6 +88,7 @@ impl<'a, W> TickContext<'a, W> {
         TickContext {
             world,
             node: NodeIo::Tree(node),
+            leftovers: None,
         }
     }
 
@@ -147,8 +150,9 @@ impl<'a, W> TickContext<'a, W> {
                 let result = node.write(port, value);
                 // Remembered so the tree fails the node even if the action ignores the error.
                 if let Err(e) = &result {
-                    let leftovers = node.leftovers();
-                    leftovers.write_error.get_or_insert_with(|| e.clone());
+                    self.leftovers()
+                        .write_error
+                        .get_or_insert_with(|| e.clone());
                 }
                 result
             }
@@ -159,20 +163,22 @@ impl<'a, W> TickContext<'a, W> {
     /// Records why the node fails and returns `Status::Failure`, so that the reason reaches
     /// the trace and the report: `return ctx.fail("force_limit: 31.2 N > 30 N")`.
     pub fn fail(&mut self, reason: impl Into<String>) -> crate::Status {
-        let leftovers = match &mut self.node {
-            NodeIo::Tree(node) => node.leftovers(),
-            NodeIo::Given(given) => &mut given.leftovers,
-        };
-        leftovers.reason = Some(reason.into());
+        self.leftovers().reason = Some(reason.into());
         crate::Status::Failure
     }
 
     /// The reason given to [`TickContext::fail`] during this call, taken by the tree.
     pub fn take_failure_reason(&mut self) -> Option<String> {
-        match &mut self.node {
-            NodeIo::Tree(node) => node.take_reason(),
-            NodeIo::Given(given) => given.leftovers.reason.take(),
-        }
+        self.leftovers.as_mut().and_then(|l| l.reason.take())
+    }
+
+    fn leftovers(&mut self) -> &mut Leftovers {
+        self.leftovers.get_or_insert_with(Box::default)
+    }
+
+    /// What the call left, taken by the tree once it is over.
+    pub(crate) fn take_leftovers(&mut self) -> Option<Box<Leftovers>> {
+        self.leftovers.take()
     }
 }
 

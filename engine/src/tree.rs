@@ -188,9 +188,8 @@ pub(crate) struct Board {
     /// Each node's name, or its path when unnamed, by pre-order position.
     ids: Vec<Box<str>>,
     ports: Vec<PortBinding>,
-    /// What the action being called left besides its status (see [`NodePorts`]), or the
-    /// reason a built-in gave ([`NodeCx::fail`]): almost every tick leaves nothing, so the
-    /// tree tests this once after a call.
+    /// The reason a built-in gave ([`NodeCx::fail`]), until the core takes it: almost every
+    /// tick leaves none, so the tree tests this once after a built-in's tick.
     leftovers: Option<Box<Leftovers>>,
 }
 
@@ -429,13 +428,10 @@ fn tick_at<W>(nodes: &mut [Slot<W>], start: usize, env: &mut Env<'_, W>, forget:
     } else {
         ActionCall::Running
     };
-    let status = call_action(&mut **action, call, &me.place, env);
+    let (status, leftovers) = call_action(&mut **action, call, &me.place, env);
     // `|`, not `||`: one branch, not taken, on the three rare outcomes.
-    if env.board.leftovers.is_some()
-        | (status == Status::Idle)
-        | (*condition & (status == Status::Running))
-    {
-        return settle_action(me, status, env, forget);
+    if leftovers.is_some() | (status == Status::Idle) | (*condition & (status == Status::Running)) {
+        return settle_action(me, status, leftovers, env, forget);
     }
     store_status(me, status, env, forget);
     status
@@ -540,13 +536,14 @@ fn finish<W>(
 fn settle_action<W>(
     me: &mut Slot<W>,
     mut status: Status,
+    leftovers: Option<Box<Leftovers>>,
     env: &mut Env<'_, W>,
     forget: Status,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
     };
-    let (given, write_error) = match env.board.leftovers.take() {
+    let (given, write_error) = match leftovers {
         None => (None, None),
         Some(leftovers) => (leftovers.reason, leftovers.write_error),
     };
@@ -805,15 +802,6 @@ impl NodePorts<'_> {
         read_port(self.place.ports.of(&board.ports), &board.blackboard, port)
     }
 
-    /// What the call leaves besides its status, taken by the tree once the call is over.
-    pub(crate) fn leftovers(&mut self) -> &mut Leftovers {
-        self.board.leftovers.get_or_insert_with(Box::default)
-    }
-
-    pub(crate) fn take_reason(&mut self) -> Option<String> {
-        self.board.leftovers.as_mut().and_then(|l| l.reason.take())
-    }
-
     pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
         let board = &mut *self.board;
         write_port(
@@ -957,38 +945,37 @@ impl<W> NodeCx<'_, '_, W> {
 }
 
 /// Runs one lifecycle call of a user action with a `TickContext` over its ports, giving its
-/// status (`Idle` for `on_halted`); what else it left is in the board's `leftovers`, for the
-/// caller to take. Always inlined: it is most of a leaf's tick, and a call of its own would
-/// cost as much as the rest of it.
+/// status (`Idle` for `on_halted`) and what else it left, if anything. Always inlined: it is
+/// most of a leaf's tick, and a call of its own would cost as much as the rest of it.
 #[inline(always)]
 fn call_action<W>(
     action: &mut dyn Action<W>,
     call: ActionCall,
     place: &Place,
     env: &mut Env<'_, W>,
-) -> Status {
+) -> (Status, Option<Box<Leftovers>>) {
     let node = NodePorts {
         board: &mut *env.board,
         place,
     };
-    // Never dropped: a tree node's context owns nothing (what the call leaves goes to the
-    // board), and dropping it would test its variant after every call. An action that
-    // replaced its context with one of `TickContext::new` would leak that one's box.
+    // Never dropped: once its leftovers are taken, a tree node's context owns nothing, and
+    // dropping it would test its variant after every call. An action that replaced its
+    // context with one of `TickContext::new` would leak that one's box.
     let mut ctx = ManuallyDrop::new(TickContext::for_node(&mut *env.world, node));
-    match call {
+    let status = match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
         ActionCall::Halted => {
             action.on_halted(&mut ctx);
             Status::Idle
         }
-    }
+    };
+    (status, ctx.take_leftovers())
 }
 
 /// Halts an action: it goes Idle whatever its call reports or leaves.
 fn halt_action<W>(action: &mut dyn Action<W>, place: &Place, env: &mut Env<'_, W>) {
-    call_action(action, ActionCall::Halted, place, env);
-    env.board.leftovers = None;
+    let _ = call_action(action, ActionCall::Halted, place, env);
 }
 
 /// Which lifecycle method of an action to call.
