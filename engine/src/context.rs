@@ -38,46 +38,57 @@ pub trait PortIo {
 pub struct TickContext<'a, W> {
     world: &'a mut W,
     node: NodeIo<'a>,
-    /// A `Box<str>` rather than a `String`: its None is a null pointer, cheaper to set and
-    /// test on every tick than a `String`'s.
-    failure_reason: Option<Box<str>>,
+    /// What the call leaves besides its status. Almost every call leaves nothing, so both
+    /// kinds of leftover share one pointer, kept here so that the tree tests it right after
+    /// the call without going through the board.
+    leftovers: Option<Box<Leftovers>>,
+}
+
+/// What a call left besides its status.
+#[derive(Default)]
+pub(crate) struct Leftovers {
+    /// The reason given to [`TickContext::fail`] (the latest).
+    pub(crate) reason: Option<String>,
+    /// For a node of a tree, the first port write that failed.
+    pub(crate) write_error: Option<PortError>,
 }
 
 /// Where a context finds the time, the node's name and its ports.
 enum NodeIo<'a> {
-    /// A node of a built tree: all three are read from the tree when asked for, so that a
-    /// tick builds no more than a pointer and two positions.
+    /// A node of a built tree: everything is read from the tree when asked for, so that a
+    /// tick builds no more than two pointers.
     Tree(NodePorts<'a>),
-    /// Given to [`TickContext::new`].
-    Given {
-        time: f64,
-        node_name: &'a str,
-        ports: &'a mut dyn PortIo,
-    },
+    /// Given to [`TickContext::new`]; boxed, so that the tree's variant needs no tag of its
+    /// own beside its two pointers (a null first pointer tells the variants apart).
+    Given(Box<Given<'a>>),
+}
+
+struct Given<'a> {
+    time: f64,
+    node_name: &'a str,
+    ports: &'a mut dyn PortIo,
 }
 
 impl<'a, W> TickContext<'a, W> {
     pub fn new(world: &'a mut W, time: f64, node_name: &'a str, ports: &'a mut dyn PortIo) -> Self {
-        Self::with(
+        let given = Given {
+            time,
+            node_name,
+            ports,
+        };
+        TickContext {
             world,
-            NodeIo::Given {
-                time,
-                node_name,
-                ports,
-            },
-        )
+            node: NodeIo::Given(Box::new(given)),
+            leftovers: None,
+        }
     }
 
     /// The context of a node of a built tree.
     pub(crate) fn for_node(world: &'a mut W, node: NodePorts<'a>) -> Self {
-        Self::with(world, NodeIo::Tree(node))
-    }
-
-    fn with(world: &'a mut W, node: NodeIo<'a>) -> Self {
         TickContext {
             world,
-            node,
-            failure_reason: None,
+            node: NodeIo::Tree(node),
+            leftovers: None,
         }
     }
 
@@ -90,7 +101,7 @@ impl<'a, W> TickContext<'a, W> {
     pub fn time(&self) -> f64 {
         match &self.node {
             NodeIo::Tree(node) => node.time(),
-            NodeIo::Given { time, .. } => *time,
+            NodeIo::Given(given) => given.time,
         }
     }
 
@@ -98,7 +109,7 @@ impl<'a, W> TickContext<'a, W> {
     pub fn node_name(&self) -> &str {
         match &self.node {
             NodeIo::Tree(node) => node.node_name(),
-            NodeIo::Given { node_name, .. } => node_name,
+            NodeIo::Given(given) => given.node_name,
         }
     }
 
@@ -117,7 +128,7 @@ impl<'a, W> TickContext<'a, W> {
     pub fn input_opt<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
         let value = match &self.node {
             NodeIo::Tree(node) => node.read(port)?,
-            NodeIo::Given { ports, .. } => ports.read(port)?,
+            NodeIo::Given(given) => given.ports.read(port)?,
         };
         match value {
             None => Ok(None),
@@ -135,30 +146,76 @@ impl<'a, W> TickContext<'a, W> {
     pub fn set_output(&mut self, port: &str, value: impl Into<Value>) -> Result<(), PortError> {
         let value = value.into();
         match &mut self.node {
-            NodeIo::Tree(node) => node.write(port, value),
-            NodeIo::Given { ports, .. } => ports.write(port, value),
+            NodeIo::Tree(node) => {
+                let result = node.write(port, value);
+                // Remembered so the tree fails the node even if the action ignores the error.
+                if let Err(e) = &result {
+                    self.leftovers()
+                        .write_error
+                        .get_or_insert_with(|| e.clone());
+                }
+                result
+            }
+            NodeIo::Given(given) => given.ports.write(port, value),
         }
     }
 
     /// Records why the node fails and returns `Status::Failure`, so that the reason reaches
     /// the trace and the report: `return ctx.fail("force_limit: 31.2 N > 30 N")`.
     pub fn fail(&mut self, reason: impl Into<String>) -> crate::Status {
-        self.failure_reason = Some(reason.into().into_boxed_str());
+        self.leftovers().reason = Some(reason.into());
         crate::Status::Failure
     }
 
     /// The reason given to [`TickContext::fail`] during this call, taken by the tree.
     pub fn take_failure_reason(&mut self) -> Option<String> {
-        self.failure_reason.take().map(String::from)
+        self.leftovers.as_mut().and_then(|l| l.reason.take())
     }
 
-    /// What the call left once it is over: the reason given to [`TickContext::fail`] and, for
-    /// a node of a tree, the first port write that failed.
-    pub(crate) fn into_leftovers(self) -> (Option<Box<str>>, Option<Box<PortError>>) {
-        let write_error = match self.node {
-            NodeIo::Tree(node) => node.into_write_error(),
-            NodeIo::Given { .. } => None,
-        };
-        (self.failure_reason, write_error)
+    fn leftovers(&mut self) -> &mut Leftovers {
+        self.leftovers.get_or_insert_with(Box::default)
+    }
+
+    /// What the call left, taken by the tree once it is over.
+    pub(crate) fn take_leftovers(&mut self) -> Option<Box<Leftovers>> {
+        self.leftovers.take()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    /// Ports kept in a map, as a test of a single node would give them.
+    #[derive(Default)]
+    struct MapPorts(BTreeMap<String, Value>);
+
+    impl PortIo for MapPorts {
+        fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
+            Ok(self.0.get(port).cloned())
+        }
+
+        fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
+            self.0.insert(port.to_string(), value);
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_given_context_reads_writes_and_keeps_the_failure_reason() {
+        let mut ports = MapPorts::default();
+        ports.0.insert("speed".into(), Value::Float(0.5));
+        let mut world = ();
+        let mut ctx = TickContext::new(&mut world, 1.25, "probe", &mut ports);
+        assert_eq!((ctx.time(), ctx.node_name()), (1.25, "probe"));
+        assert_eq!(ctx.input::<f64>("speed"), Ok(0.5));
+        assert_eq!(ctx.set_output("done", true), Ok(()));
+        assert_eq!(ctx.take_failure_reason(), None);
+        assert_eq!(ctx.fail("too slow"), crate::Status::Failure);
+        assert_eq!(ctx.take_failure_reason().as_deref(), Some("too slow"));
+        assert_eq!(ctx.take_failure_reason(), None);
+        drop(ctx);
+        assert_eq!(ports.0.get("done"), Some(&Value::Bool(true)));
     }
 }

@@ -5,7 +5,7 @@
 //! was Running.
 
 use crate::blackboard::{types_compatible, Blackboard, Slot as EntrySlot, TypeMismatch};
-use crate::context::{PortError, TickContext};
+use crate::context::{Leftovers, PortError, TickContext};
 use crate::def::{NodeDef, ParamValue, Span, TreeDef};
 use crate::node::{Action, Category, NodeSpec};
 use crate::nodes::{self, Behavior};
@@ -14,6 +14,7 @@ use crate::ports::{PortDecl, PortDirection};
 use crate::registry::{Maker, Registry};
 use crate::status::Status;
 use crate::value::{FromValue, Value};
+use std::mem::ManuallyDrop;
 
 /// An error found while building a tree, at the place in the file it comes from.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -55,13 +56,10 @@ pub(crate) struct PortBinding {
 #[repr(align(64))]
 pub(crate) struct Slot<W> {
     status: Status,
-    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
-    index: u32,
+    place: Place,
     /// The node's children, as offsets from this slot, in [`Env::offsets`].
     offsets: Run,
     behavior: Kind<W>,
-    /// The node's bindings in [`Board::ports`].
-    ports: Run,
     ticks: u64,
     meta: Box<NodeMeta>,
 }
@@ -70,6 +68,14 @@ const _: () = assert!(
     std::mem::size_of::<Slot<()>>() == 64,
     "a slot is one cache line"
 );
+
+/// Where a node's rows are in the board's tables: what a leaf's context points to.
+pub(crate) struct Place {
+    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
+    index: u32,
+    /// The node's bindings in [`Board::ports`].
+    ports: Run,
+}
 
 /// A node's rows in one of the tree's tables.
 #[derive(Clone, Copy, Default)]
@@ -110,7 +116,7 @@ enum Kind<W> {
 
 impl<W> Slot<W> {
     fn id<'b>(&self, board: &'b Board) -> &'b str {
-        &board.ids[self.index as usize]
+        &board.ids[self.place.index as usize]
     }
 }
 
@@ -182,6 +188,9 @@ pub(crate) struct Board {
     /// Each node's name, or its path when unnamed, by pre-order position.
     ids: Vec<Box<str>>,
     ports: Vec<PortBinding>,
+    /// The reason a built-in gave ([`NodeCx::fail`]), until the core takes it: almost every
+    /// tick leaves none, so the tree tests this once after a built-in's tick.
+    leftovers: Option<Box<Leftovers>>,
 }
 
 /// Replaces the behaviour of a node while a tree is built (test doubles): given the node's id
@@ -258,6 +267,7 @@ impl<W: 'static> Tree<W> {
                 failure: None,
                 ids: builder.ids,
                 ports: builder.ports,
+                leftovers: None,
             },
         })
     }
@@ -276,7 +286,7 @@ impl<W> Tree<W> {
             board: &mut self.board,
             offsets: &self.offsets,
         };
-        tick_at(&mut self.nodes, &mut env, None)
+        tick_at(&mut self.nodes, 0, &mut env, FORGET_NOTHING)
     }
 
     /// Halts the tree: every running node is halted, children before parents, once.
@@ -384,77 +394,95 @@ impl<W> Tree<W> {
     }
 }
 
-/// Ticks the node at `nodes[0]`, whose descendants follow it (the slice may go on past them:
-/// children are reached through the node's offsets). Inlined into the composites' loops, so
-/// that a leaf's tick costs no call of its own besides the action's. A node that returns
-/// `forget` is left Idle (see [`NodeCx::tick_child_forgetting`]).
+/// The `forget` of a tick that forgets nothing: no tick leaves its node Idle (a node that
+/// answers Idle fails), so Idle never matches a status to forget, and the test stays one
+/// compare.
+pub(crate) const FORGET_NOTHING: Status = Status::Idle;
+
+/// Ticks the node at `nodes[start]`, whose descendants follow it (the slice may go on past
+/// them: children are reached through the node's offsets). Inlined into the composites'
+/// loops, so that a leaf's tick costs no call of its own besides the action's. A node that
+/// returns `forget` is left Idle (see [`NodeCx::tick_child_forgetting`]).
 #[inline(always)]
-fn tick_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Option<Status>) -> Status {
-    let Some(me) = nodes.first() else {
+fn tick_at<W>(nodes: &mut [Slot<W>], start: usize, env: &mut Env<'_, W>, forget: Status) -> Status {
+    let Some(me) = nodes.get(start) else {
         return Status::Failure;
     };
-    // The descendants are split off only where they are needed, so that a leaf's tick does
-    // not compute them.
     if me.status != Status::Idle && me.status != Status::Running {
-        restart(nodes, env);
+        restart(&mut nodes[start..], env);
     }
+    // Only a composite needs its descendants split off; a leaf's tick indexes its own slot.
+    if let Kind::Builtin(_) = nodes[start].behavior {
+        return tick_builtin(&mut nodes[start..], env, forget);
+    }
+    let me = &mut nodes[start];
+    me.ticks += 1;
+    let Kind::Action { action, condition } = &mut me.behavior else {
+        unreachable!("built-ins are ticked above")
+    };
+    // An action is a leaf (the builder gives it no children): nothing to reset. Only the
+    // common outcome (a status other than Idle, nothing left over) is settled here; the rest
+    // goes through `settle_action`, out of line.
+    let call = if me.status == Status::Idle {
+        ActionCall::Start
+    } else {
+        ActionCall::Running
+    };
+    let (status, leftovers) = call_action(&mut **action, call, &me.place, env);
+    // `|`, not `||`: one branch, not taken, on the three rare outcomes.
+    if leftovers.is_some() | (status == Status::Idle) | (*condition & (status == Status::Running)) {
+        return settle_action(me, status, leftovers, env, forget);
+    }
+    store_status(me, status, env, forget);
+    status
+}
+
+/// Ticks the built-in node at `nodes[0]`, whose descendants follow it.
+#[inline(always)]
+fn tick_builtin<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Status) -> Status {
     let Some((me, rest)) = nodes.split_first_mut() else {
         return Status::Failure;
     };
-    me.ticks += 1;
-    let prev = me.status;
-    // Only the common outcome (a status other than Idle, no failure reason) is settled here;
-    // the rest goes through `finish` or `settle_action`, out of line.
-    let status = match &mut me.behavior {
-        Kind::Builtin(behavior) => {
-            let mut cx = NodeCx {
-                prev,
-                ports: me.ports,
-                offsets: me.offsets.of(env.offsets),
-                children: rest,
-                env,
-                reason: None,
-            };
-            let status = behavior.tick(&mut cx);
-            if cx.reason.is_some() || status == Status::Idle {
-                let reason = cx.reason.take();
-                return finish(me, rest, status, reason, env, forget);
-            }
-            if status != Status::Running {
-                reset_children(me, rest, env);
-            }
-            status
-        }
-        // An action is a leaf (the builder gives it no children): nothing to reset.
-        Kind::Action { action, condition } => {
-            let call = if prev == Status::Idle {
-                ActionCall::Start
-            } else {
-                ActionCall::Running
-            };
-            match call_action(&mut **action, call, me.index, me.ports, env) {
-                Ok(status)
-                    if status != Status::Idle && !(*condition && status == Status::Running) =>
-                {
-                    status
-                }
-                called => return settle_action(me, called, env, forget),
-            }
-        }
+    let Kind::Builtin(behavior) = &mut me.behavior else {
+        unreachable!("actions are ticked by tick_at")
     };
-    if Some(status) == forget {
+    me.ticks += 1;
+    debug_assert!(env.board.leftovers.is_none(), "a reason nobody took");
+    let status = behavior.tick(&mut NodeCx {
+        prev: me.status,
+        ports: me.place.ports,
+        offsets: me.offsets.of(env.offsets),
+        children: rest,
+        env,
+    });
+    // Only the common outcome (a status other than Idle, no failure reason) is settled here;
+    // the rest goes through `finish`, out of line. `|`, not `||`: one branch.
+    if env.board.leftovers.is_some() | (status == Status::Idle) {
+        let reason = env.board.leftovers.take().and_then(|l| l.reason);
+        return finish(me, rest, status, reason, env, forget);
+    }
+    if status != Status::Running {
+        reset_children(me, rest, env);
+    }
+    store_status(me, status, env, forget);
+    status
+}
+
+/// Leaves a node that returned `status` in it, or Idle if it is the status to forget.
+#[inline(always)]
+fn store_status<W>(me: &mut Slot<W>, status: Status, env: &mut Env<'_, W>, forget: Status) {
+    if status == forget {
         // Only an unobserved tick forgets: no transition to report.
         me.status = Status::Idle;
     } else {
         set_status(me, status, None, env);
     }
-    status
 }
 
-/// The status a node is left in after a tick that returned `status`.
+/// The status a node is left in after a tick that returned `status` (never Idle).
 #[inline(always)]
-fn settled(status: Status, forget: Option<Status>) -> Status {
-    if Some(status) == forget {
+fn settled(status: Status, forget: Status) -> Status {
+    if status == forget {
         Status::Idle
     } else {
         status
@@ -485,7 +513,7 @@ fn finish<W>(
     mut status: Status,
     mut reason: Option<String>,
     env: &mut Env<'_, W>,
-    forget: Option<Status>,
+    forget: Status,
 ) -> Status {
     if status == Status::Idle {
         reason = Some(idle_reason(me.id(env.board)));
@@ -507,22 +535,23 @@ fn finish<W>(
 #[inline(never)]
 fn settle_action<W>(
     me: &mut Slot<W>,
-    called: Result<Status, Box<Mishap>>,
+    mut status: Status,
+    leftovers: Option<Box<Leftovers>>,
     env: &mut Env<'_, W>,
-    forget: Option<Status>,
+    forget: Status,
 ) -> Status {
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("only actions are settled here")
     };
-    let (mut status, given, write_error) = match called {
-        Ok(status) => (status, None, None),
-        Err(mishap) => (mishap.status, mishap.reason, mishap.write_error),
+    let (given, write_error) = match leftovers {
+        None => (None, None),
+        Some(leftovers) => (leftovers.reason, leftovers.write_error),
     };
     let mut reason = None;
     if let Some(error) = write_error {
         // The write failed the node: it must stop whatever it set going.
         if status == Status::Running {
-            let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
+            halt_action(&mut **action, &me.place, env);
         }
         reason = Some(error.to_string());
         status = Status::Failure;
@@ -569,18 +598,19 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
     reset_children(me, rest, env);
     if me.status == Status::Running {
         match &mut me.behavior {
-            Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
-                prev: Status::Running,
-                ports: me.ports,
-                offsets: me.offsets.of(env.offsets),
-                children: rest,
-                env,
-                reason: None,
-            }),
-            // A halted action goes Idle whatever its call reports.
-            Kind::Action { action, .. } => {
-                let _ = call_action(&mut **action, ActionCall::Halted, me.index, me.ports, env);
+            Kind::Builtin(behavior) => {
+                behavior.halt(&mut NodeCx {
+                    prev: Status::Running,
+                    ports: me.place.ports,
+                    offsets: me.offsets.of(env.offsets),
+                    children: rest,
+                    env,
+                });
+                // A halted node goes Idle: a reason it gave is not kept.
+                env.board.leftovers = None;
             }
+            // A halted action goes Idle whatever its call reports.
+            Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
         }
         me.meta.halts += 1;
     }
@@ -617,10 +647,10 @@ fn report_transition<W>(
     env: &mut Env<'_, W>,
 ) {
     let board = &mut *env.board;
-    let node = &board.ids[me.index as usize];
+    let node = &board.ids[me.place.index as usize];
     let transition = Transition {
         time: board.time,
-        index: me.index as usize,
+        index: me.place.index as usize,
         node,
         kind: &me.meta.kind,
         previous,
@@ -753,14 +783,9 @@ fn write_port(
 
 /// What a leaf's [`TickContext`] reaches in the tree during one call: the board, and where the
 /// node's name and bindings are in it (resolved only when used, which most ticks do not).
-/// Remembers the first failed write so the tree fails the node even if the action ignored the
-/// error.
 pub(crate) struct NodePorts<'a> {
     board: &'a mut Board,
-    index: u32,
-    ports: Run,
-    /// Boxed, so that its None is a null pointer, cheap to set and test on every tick.
-    write_error: Option<Box<PortError>>,
+    place: &'a Place,
 }
 
 impl NodePorts<'_> {
@@ -769,33 +794,24 @@ impl NodePorts<'_> {
     }
 
     pub(crate) fn node_name(&self) -> &str {
-        &self.board.ids[self.index as usize]
+        &self.board.ids[self.place.index as usize]
     }
 
     pub(crate) fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
         let board = &*self.board;
-        read_port(self.ports.of(&board.ports), &board.blackboard, port)
+        read_port(self.place.ports.of(&board.ports), &board.blackboard, port)
     }
 
     pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
         let board = &mut *self.board;
-        let result = write_port(
-            self.ports.of(&board.ports),
+        write_port(
+            self.place.ports.of(&board.ports),
             &mut board.blackboard,
             &mut board.observers,
             board.time,
             port,
             value,
-        );
-        if let Err(e) = &result {
-            self.write_error.get_or_insert_with(|| Box::new(e.clone()));
-        }
-        result
-    }
-
-    /// The first write that failed, once the call is over.
-    pub(crate) fn into_write_error(self) -> Option<Box<PortError>> {
-        self.write_error
+        )
     }
 }
 
@@ -808,7 +824,6 @@ pub(crate) struct NodeCx<'a, 'e, W> {
     offsets: &'a [u32],
     children: &'a mut [Slot<W>],
     env: &'a mut Env<'e, W>,
-    reason: Option<String>,
 }
 
 impl<W> NodeCx<'_, '_, W> {
@@ -824,7 +839,7 @@ impl<W> NodeCx<'_, '_, W> {
     #[inline(always)]
     pub(crate) fn tick_child(&mut self, index: usize) -> Status {
         let start = self.child_start(index);
-        tick_at(&mut self.children[start..], self.env, None)
+        tick_at(self.children, start, self.env, FORGET_NOTHING)
     }
 
     #[inline(always)]
@@ -863,9 +878,9 @@ impl<W> NodeCx<'_, '_, W> {
     /// node is not halted, so only its own status changes. Reports no transition, so `forget`
     /// is only for an [`NodeCx::unobserved`] tick.
     #[inline(always)]
-    pub(crate) fn tick_child_forgetting(&mut self, index: usize, forget: Option<Status>) -> Status {
+    pub(crate) fn tick_child_forgetting(&mut self, index: usize, forget: Status) -> Status {
         let start = self.child_start(index);
-        tick_at(&mut self.children[start..], self.env, forget)
+        tick_at(self.children, start, self.env, forget)
     }
 
     pub(crate) fn child_status(&self, index: usize) -> Status {
@@ -892,9 +907,16 @@ impl<W> NodeCx<'_, '_, W> {
         }
     }
 
-    /// Records why this node fails and returns Failure.
+    /// Records why this node fails and returns Failure, which the tick must return at once:
+    /// the reason waits in the board, where the core takes it when the tick is over (and
+    /// where a child's tick would take it as its own). Kept there rather than in the
+    /// context, so that a context owns nothing and is not dropped after every tick.
     pub(crate) fn fail(&mut self, reason: impl Into<String>) -> Status {
-        self.reason = Some(reason.into());
+        self.env
+            .board
+            .leftovers
+            .get_or_insert_with(Box::default)
+            .reason = Some(reason.into());
         Status::Failure
     }
 
@@ -922,48 +944,24 @@ impl<W> NodeCx<'_, '_, W> {
     }
 }
 
-/// An action's call that left more than a status: the reason it gave with
-/// [`TickContext::fail`] or a port write that failed (the first). Boxed, so that the common
-/// call, which left nothing, returns its status in a register.
-struct Mishap {
-    status: Status,
-    reason: Option<String>,
-    write_error: Option<Box<PortError>>,
-}
-
-/// Out of line: only a call that left more than a status gets here.
-#[cold]
-#[inline(never)]
-fn mishap(
-    status: Status,
-    reason: Option<Box<str>>,
-    write_error: Option<Box<PortError>>,
-) -> Box<Mishap> {
-    Box::new(Mishap {
-        status,
-        reason: reason.map(String::from),
-        write_error,
-    })
-}
-
 /// Runs one lifecycle call of a user action with a `TickContext` over its ports, giving its
-/// status (`Idle` for `on_halted`) or, if it left more, a [`Mishap`]. Always inlined: it is
+/// status (`Idle` for `on_halted`) and what else it left, if anything. Always inlined: it is
 /// most of a leaf's tick, and a call of its own would cost as much as the rest of it.
 #[inline(always)]
 fn call_action<W>(
     action: &mut dyn Action<W>,
     call: ActionCall,
-    index: u32,
-    ports: Run,
+    place: &Place,
     env: &mut Env<'_, W>,
-) -> Result<Status, Box<Mishap>> {
+) -> (Status, Option<Box<Leftovers>>) {
     let node = NodePorts {
         board: &mut *env.board,
-        index,
-        ports,
-        write_error: None,
+        place,
     };
-    let mut ctx = TickContext::for_node(&mut *env.world, node);
+    // Never dropped: once its leftovers are taken, a tree node's context owns nothing, and
+    // dropping it would test its variant after every call. An action that replaced its
+    // context with one of `TickContext::new` would leak that one's box.
+    let mut ctx = ManuallyDrop::new(TickContext::for_node(&mut *env.world, node));
     let status = match call {
         ActionCall::Start => action.on_start(&mut ctx),
         ActionCall::Running => action.on_running(&mut ctx),
@@ -972,12 +970,12 @@ fn call_action<W>(
             Status::Idle
         }
     };
-    let (reason, write_error) = ctx.into_leftovers();
-    // `&`, not `&&`: one branch on both, as the common call left neither.
-    if reason.is_none() & write_error.is_none() {
-        return Ok(status);
-    }
-    Err(mishap(status, reason, write_error))
+    (status, ctx.take_leftovers())
+}
+
+/// Halts an action: it goes Idle whatever its call reports or leaves.
+fn halt_action<W>(action: &mut dyn Action<W>, place: &Place, env: &mut Env<'_, W>) {
+    let _ = call_action(action, ActionCall::Halted, place, env);
 }
 
 /// Which lifecycle method of an action to call.
@@ -1122,9 +1120,11 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
             status: Status::Idle,
             offsets: Run::default(),
             behavior,
-            ports,
             ticks: 0,
-            index: index as u32,
+            place: Place {
+                index: index as u32,
+                ports,
+            },
             meta: Box::new(NodeMeta {
                 kind: def.kind.clone(),
                 name: def.name.clone(),
