@@ -185,22 +185,7 @@ impl<'a, W> TickContext<'a, W> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::collections::BTreeMap;
-
-    /// Ports kept in a map, as a test of a single node would give them.
-    #[derive(Default)]
-    struct MapPorts(BTreeMap<String, Value>);
-
-    impl PortIo for MapPorts {
-        fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
-            Ok(self.0.get(port).cloned())
-        }
-
-        fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
-            self.0.insert(port.to_string(), value);
-            Ok(())
-        }
-    }
+    use crate::testing::MapPorts;
 
     #[test]
     fn a_given_context_reads_writes_and_keeps_the_failure_reason() {

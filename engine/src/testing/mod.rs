@@ -5,6 +5,7 @@
 
 pub mod harness;
 pub mod mock;
+pub mod ports;
 pub mod spec;
 
 use std::collections::BTreeMap;
@@ -16,6 +17,7 @@ use crate::value::Value;
 
 pub use harness::{run_case, CaseReport, HaltChecker, Harness, Mismatch, Run};
 pub use mock::ScriptedMock;
+pub use ports::MapPorts;
 
 /// A node definition under construction; see [`node`].
 #[derive(Clone, Debug)]

@@ -72,12 +72,10 @@ fn pipeline() -> Result<VisionPipeline, VisionError> {
 pub(crate) mod testing {
     //! A camera that replays fixed frames, and ports held in a map: enough to tick one node.
 
-    use std::collections::BTreeMap;
     use std::path::PathBuf;
 
     use opencv::core::Mat;
     use opencv::prelude::*;
-    use sous_engine::{PortError, PortIo, Value};
 
     use crate::camera::{Camera, CameraError, Frame, Intrinsics};
 
@@ -104,19 +102,7 @@ pub(crate) mod testing {
         }
     }
 
-    #[derive(Default)]
-    pub struct MapPorts(pub BTreeMap<String, Value>);
-
-    impl PortIo for MapPorts {
-        fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
-            Ok(self.0.get(port).cloned())
-        }
-
-        fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
-            self.0.insert(port.to_string(), value);
-            Ok(())
-        }
-    }
+    pub use sous_engine::testing::MapPorts;
 }
 
 #[cfg(test)]
