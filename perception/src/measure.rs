@@ -102,7 +102,8 @@ fn edge_distance(
 
 /// The measuring axes a mission judges the dough's shape along: every 10°, since coarser
 /// fans miss the lobes a rolled sheet grows between the directions it was rolled in. The
-/// simulator's ground truth measures along the same fan, so the two judge the same thing.
+/// simulator's ground truth measures along this fan and the axes halfway between, so it
+/// judges every axis the mission steers by and the notches between them.
 pub const MEASURING_AXES: usize = 18;
 
 /// Measures the segmented dough with `axis_count` measuring axes (at least 1).
