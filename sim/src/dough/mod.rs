@@ -80,7 +80,11 @@ pub struct DoughSheet {
     /// Per row, the cell range `[i0, i1)` under the pin this step (scratch, sized once).
     row_spans: Vec<(usize, usize)>,
     /// The cells in contact with the pin this step (scratch, reused).
-    contacts: Vec<(usize, rolling::SurfacePoint)>,
+    contacts: Vec<rolling::Contact>,
+    /// The contact cells that yield this step and the thickness each loses (scratch).
+    yields: Vec<rolling::Yield>,
+    /// Where the yielded volume lands, two deposits per yielded cell (scratch).
+    splats: Vec<rolling::Splat>,
     /// An upper bound of every cell's thickness (m), refreshed to the exact maximum every
     /// few steps: it narrows the strip under the pin that can touch the dough.
     thickness_bound: f64,
@@ -148,6 +152,8 @@ impl DoughSheet {
             law,
             row_spans: vec![(0, 0); ny],
             contacts: Vec::with_capacity(CONTACT_CAPACITY),
+            yields: Vec::with_capacity(CONTACT_CAPACITY),
+            splats: Vec::with_capacity(2 * CONTACT_CAPACITY),
             thickness_bound: f64::INFINITY,
             steps_since_bound: 0,
         }

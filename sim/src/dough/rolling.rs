@@ -39,6 +39,24 @@ fn ceil(x: f64) -> f64 {
     }
 }
 
+/// The largest of `values` and 0, in lanes the compiler turns into vector maxima: `f64::max`
+/// keeps NaN semantics that stop it from vectorising, and the grid holds no NaN.
+fn largest(values: &[f64]) -> f64 {
+    const LANES: usize = 8;
+    let mut lanes = [0.0f64; LANES];
+    let chunks = values.chunks_exact(LANES);
+    let rest = chunks.remainder();
+    for chunk in chunks {
+        for (m, &v) in lanes.iter_mut().zip(chunk) {
+            *m = if v > *m { v } else { *m };
+        }
+    }
+    lanes
+        .into_iter()
+        .chain(rest.iter().copied())
+        .fold(0.0, |m, v| if v > m { v } else { m })
+}
+
 /// The rolling pin as the dough sees it: a cylinder about the TCP x axis.
 struct PinGeometry {
     centre: Vector3<f64>,
@@ -228,6 +246,33 @@ impl PinGeometry {
     }
 }
 
+/// A cell under the pin's lower surface: its index in the grid, the surface point above it,
+/// and its centre's coordinates along and across the pin's axis from the pin's centre (m).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Contact {
+    cell: usize,
+    surface: SurfacePoint,
+    along: f64,
+    across: f64,
+}
+
+/// A contact cell that yields: its index, the thickness it loses (m), and its coordinates
+/// along and across the pin (m).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Yield {
+    cell: usize,
+    removed: f64,
+    along: f64,
+    across: f64,
+}
+
+/// A deposit's four cells (flat indices) and the thickness each gains (m).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Splat {
+    cells: [usize; 4],
+    gains: [f64; 4],
+}
+
 /// Extent of the contact patch in the pin's horizontal frame (m).
 struct Patch {
     along_min: f64,
@@ -268,9 +313,10 @@ impl DoughSheet {
         any.then_some((j0, j1))
     }
 
-    /// Adds `volume` (m³) at world point `p`, split bilinearly over the four nearest cell
-    /// centres. Points off the grid land on its border cells, so nothing is ever lost.
-    fn deposit(&mut self, p: Vector2<f64>, volume: f64) {
+    /// Where `volume` (m³) put at world point `p` lands: split bilinearly over the four
+    /// nearest cell centres. Points off the grid land on its border cells, so nothing is ever
+    /// lost.
+    fn splat(&self, p: Vector2<f64>, volume: f64) -> Splat {
         let max_x = (self.nx - 1) as f64;
         let max_y = (self.ny - 1) as f64;
         let fx = ((p.x - self.origin.x) / self.cell - 0.5).clamp(0.0, max_x);
@@ -284,15 +330,27 @@ impl DoughSheet {
         let (i0, j0) = (i0 as usize, j0 as usize);
         let (i1, j1) = ((i0 + 1).min(self.nx - 1), (j0 + 1).min(self.ny - 1));
         let nx = self.nx;
-        self.thickness[j0 * nx + i0] += dh * (1.0 - tx) * (1.0 - ty);
-        self.thickness[j0 * nx + i1] += dh * tx * (1.0 - ty);
-        self.thickness[j1 * nx + i0] += dh * (1.0 - tx) * ty;
-        self.thickness[j1 * nx + i1] += dh * tx * ty;
-        let bound = self.thickness[j0 * nx + i0]
-            .max(self.thickness[j0 * nx + i1])
-            .max(self.thickness[j1 * nx + i0])
-            .max(self.thickness[j1 * nx + i1]);
-        self.thickness_bound = self.thickness_bound.max(bound);
+        Splat {
+            cells: [j0 * nx + i0, j0 * nx + i1, j1 * nx + i0, j1 * nx + i1],
+            gains: [
+                dh * (1.0 - tx) * (1.0 - ty),
+                dh * tx * (1.0 - ty),
+                dh * (1.0 - tx) * ty,
+                dh * tx * ty,
+            ],
+        }
+    }
+
+    /// Lays a [`Splat`] down.
+    fn deposit(&mut self, splat: &Splat) {
+        let mut bound = self.thickness_bound;
+        for (&c, &g) in splat.cells.iter().zip(&splat.gains) {
+            self.thickness[c] += g;
+        }
+        for &c in &splat.cells {
+            bound = bound.max(self.thickness[c]);
+        }
+        self.thickness_bound = bound;
     }
 
     /// Lets dough that stands steeper than its yield stress can hold flow downhill, over the
@@ -361,7 +419,7 @@ impl ContactModel for DoughSheet {
         let centre_xy = Vector2::new(pin.centre.x, pin.centre.y);
         self.steps_since_bound += 1;
         if self.steps_since_bound >= BOUND_REFRESH_STEPS || !self.thickness_bound.is_finite() {
-            self.thickness_bound = self.thickness.iter().copied().fold(0.0, f64::max);
+            self.thickness_bound = largest(&self.thickness);
             self.steps_since_bound = 0;
         }
         // One cell's slack: a cell's centre may sit just outside the strip its area touches.
@@ -420,7 +478,12 @@ impl ContactModel for DoughSheet {
                 let nz = s.normal.z.abs().max(MIN_NORMAL_Z);
                 let h = self.thickness[j * nx + i].max(MIN_STRAIN_THICKNESS);
                 damping += law.viscosity * cell * cell / (h * nz * nz);
-                self.contacts.push((j * nx + i, s));
+                self.contacts.push(Contact {
+                    cell: j * nx + i,
+                    surface: s,
+                    along: a,
+                    across: u,
+                });
             }
         }
         if patch.along_min > patch.along_max {
@@ -445,9 +508,14 @@ impl ContactModel for DoughSheet {
         let v = tool.twist.fixed_rows::<3>(0).into_owned();
         let omega = tool.twist.fixed_rows::<3>(3).into_owned();
         let mut wrench = Wrench::zeros();
+        self.yields.clear();
         for n in 0..self.contacts.len() {
-            let (k, s) = self.contacts[n];
-            let p = self.cell_centre(k % nx, k / nx);
+            let Contact {
+                cell: k,
+                surface: s,
+                along,
+                across,
+            } = self.contacts[n];
             let h = self.thickness[k];
             let d = self.table_z + h - s.z;
             if d <= 0.0 {
@@ -472,28 +540,54 @@ impl ContactModel for DoughSheet {
             if yielded {
                 let keep = s.z - self.table_z + law.yield_stress * h_strain / law.elastic_modulus;
                 let removed = h - keep.clamp(0.0, h);
-                if removed <= 0.0 {
-                    continue;
+                if removed > 0.0 {
+                    self.yields.push(Yield {
+                        cell: k,
+                        removed,
+                        along,
+                        across,
+                    });
                 }
-                self.thickness[k] -= removed;
-                let volume = removed * cell * cell;
-                let rel = p - centre_xy;
-                let (a, u) = (rel.dot(&pin.along), rel.dot(&pin.across));
-                let u_exit = if u >= 0.0 {
-                    patch.across_max + exit
-                } else {
-                    patch.across_min - exit
-                };
-                let a_exit = if a >= along_mid {
-                    patch.along_max + exit
-                } else {
-                    patch.along_min - exit
-                };
-                let ahead = centre_xy + pin.along * a + pin.across * u_exit;
-                let beside = centre_xy + pin.along * a_exit + pin.across * u;
-                self.deposit(ahead, volume * (1.0 - aside));
-                self.deposit(beside, volume * aside);
             }
+        }
+        // Where each yielded cell's volume lands, all computed before any is laid down: the
+        // deposits then add to cells already known, instead of each waiting on its own
+        // divisions behind the previous one's stores.
+        self.splats.clear();
+        for n in 0..self.yields.len() {
+            let Yield {
+                removed,
+                along: a,
+                across: u,
+                ..
+            } = self.yields[n];
+            let volume = removed * cell * cell;
+            let u_exit = if u >= 0.0 {
+                patch.across_max + exit
+            } else {
+                patch.across_min - exit
+            };
+            let a_exit = if a >= along_mid {
+                patch.along_max + exit
+            } else {
+                patch.along_min - exit
+            };
+            let ahead = centre_xy + pin.along * a + pin.across * u_exit;
+            let beside = centre_xy + pin.along * a_exit + pin.across * u;
+            let splats = [
+                self.splat(ahead, volume * (1.0 - aside)),
+                self.splat(beside, volume * aside),
+            ];
+            self.splats.extend(splats);
+        }
+        for n in 0..self.yields.len() {
+            let Yield {
+                cell: k, removed, ..
+            } = self.yields[n];
+            self.thickness[k] -= removed;
+            let [ahead, beside] = [self.splats[2 * n], self.splats[2 * n + 1]];
+            self.deposit(&ahead);
+            self.deposit(&beside);
         }
         // Slump where the dough changed: the patch, its exits and a margin.
         let changed = Rect {
