@@ -15,7 +15,8 @@ const MIN_STRAIN_THICKNESS: f64 = 2.0e-4;
 const MIN_NORMAL_Z: f64 = 0.2;
 /// Axes within ≈ 2.6° of vertical are not modelled (a pin standing on its end).
 const MIN_AXIS_TILT: f64 = 1.0e-3;
-/// Steps between exact refreshes of the thickness bound (a scan of the whole grid).
+/// Steps that moved dough between exact refreshes of the thickness bound (a scan of the
+/// whole grid); a step that moves none leaves the bound as tight as it was.
 const BOUND_REFRESH_STEPS: u32 = 64;
 /// Cells beyond the pin's footprint that the slump relaxation visits each step.
 const SLUMP_MARGIN_CELLS: usize = 4;
@@ -36,6 +37,36 @@ fn ceil(x: f64) -> f64 {
         t + 1.0
     } else {
         t
+    }
+}
+
+/// One slump exchange between neighbouring cells `a` and `b` (see `DoughSheet::slump`): a
+/// quarter of the step the yield stress cannot hold, `hold` = σ_y·c/(ρg), moves downhill.
+fn exchange(t: &mut [f64], a: usize, b: usize, hold: f64) {
+    let (ha, hb) = (t[a], t[b]);
+    let mean = 0.5 * (ha + hb);
+    if mean <= 0.0 {
+        return;
+    }
+    // Largest step between neighbours the yield stress holds: h̄·Δh/c ≤ σ_y/ρg.
+    let allowed = hold / mean;
+    let excess = (ha - hb).abs() - allowed;
+    if excess > 0.0 {
+        let m = 0.25 * excess;
+        let (from, to) = if ha > hb { (a, b) } else { (b, a) };
+        t[from] -= m;
+        t[to] += m;
+    }
+}
+
+/// `x` clamped to `[lo, hi]` by two plain compares: `f64::clamp` also asserts lo ≤ hi and
+/// `f64::min`/`max` keep NaN rules, both paid twice per deposit; grid coordinates are finite.
+fn within(x: f64, lo: f64, hi: f64) -> f64 {
+    let x = if x < lo { lo } else { x };
+    if x > hi {
+        hi
+    } else {
+        x
     }
 }
 
@@ -267,7 +298,7 @@ pub(super) struct Yield {
 }
 
 /// A deposit's four cells (flat indices) and the thickness each gains (m).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Splat {
     cells: [usize; 4],
     gains: [f64; 4],
@@ -319,11 +350,11 @@ impl DoughSheet {
     fn splat(&self, p: Vector2<f64>, volume: f64) -> Splat {
         let max_x = (self.nx - 1) as f64;
         let max_y = (self.ny - 1) as f64;
-        let fx = ((p.x - self.origin.x) / self.cell - 0.5).clamp(0.0, max_x);
-        let fy = ((p.y - self.origin.y) / self.cell - 0.5).clamp(0.0, max_y);
+        let fx = within((p.x - self.origin.x) / self.cell - 0.5, 0.0, max_x);
+        let fy = within((p.y - self.origin.y) / self.cell - 0.5, 0.0, max_y);
         let (i0, j0) = (
-            floor(fx).min(max_x - 1.0).max(0.0),
-            floor(fy).min(max_y - 1.0).max(0.0),
+            within(floor(fx), 0.0, max_x - 1.0),
+            within(floor(fy), 0.0, max_y - 1.0),
         );
         let (tx, ty) = (fx - i0, fy - j0);
         let dh = volume / (self.cell * self.cell);
@@ -343,14 +374,9 @@ impl DoughSheet {
 
     /// Lays a [`Splat`] down.
     fn deposit(&mut self, splat: &Splat) {
-        let mut bound = self.thickness_bound;
         for (&c, &g) in splat.cells.iter().zip(&splat.gains) {
             self.thickness[c] += g;
         }
-        for &c in &splat.cells {
-            bound = bound.max(self.thickness[c]);
-        }
-        self.thickness_bound = bound;
     }
 
     /// Lets dough that stands steeper than its yield stress can hold flow downhill, over the
@@ -368,25 +394,14 @@ impl DoughSheet {
             } else {
                 (0, 0)
             };
+            let t = &mut self.thickness[..];
             for i in i0..i1 {
                 let a = j * nx + i;
-                let up = i >= above.0 && i < above.1;
-                let neighbours = [(i + 1 < i1).then_some(a + 1), up.then_some(a + nx)];
-                for b in neighbours.into_iter().flatten() {
-                    let (ha, hb) = (self.thickness[a], self.thickness[b]);
-                    let mean = 0.5 * (ha + hb);
-                    if mean <= 0.0 {
-                        continue;
-                    }
-                    // Largest step between neighbours the yield stress holds: h̄·Δh/c ≤ σ_y/ρg.
-                    let allowed = hold / mean;
-                    let excess = (ha - hb).abs() - allowed;
-                    if excess > 0.0 {
-                        let m = 0.25 * excess;
-                        let (from, to) = if ha > hb { (a, b) } else { (b, a) };
-                        self.thickness[from] -= m;
-                        self.thickness[to] += m;
-                    }
+                if i + 1 < i1 {
+                    exchange(t, a, a + 1, hold);
+                }
+                if i >= above.0 && i < above.1 {
+                    exchange(t, a, a + nx, hold);
                 }
             }
         }
@@ -417,7 +432,6 @@ impl ContactModel for DoughSheet {
             return Wrench::zeros();
         };
         let centre_xy = Vector2::new(pin.centre.x, pin.centre.y);
-        self.steps_since_bound += 1;
         if self.steps_since_bound >= BOUND_REFRESH_STEPS || !self.thickness_bound.is_finite() {
             self.thickness_bound = largest(&self.thickness);
             self.steps_since_bound = 0;
@@ -553,7 +567,7 @@ impl ContactModel for DoughSheet {
         // Where each yielded cell's volume lands, all computed before any is laid down: the
         // deposits then add to cells already known, instead of each waiting on its own
         // divisions behind the previous one's stores.
-        self.splats.clear();
+        self.splats.resize(2 * self.yields.len(), Splat::default());
         for n in 0..self.yields.len() {
             let Yield {
                 removed,
@@ -574,11 +588,8 @@ impl ContactModel for DoughSheet {
             };
             let ahead = centre_xy + pin.along * a + pin.across * u_exit;
             let beside = centre_xy + pin.along * a_exit + pin.across * u;
-            let splats = [
-                self.splat(ahead, volume * (1.0 - aside)),
-                self.splat(beside, volume * aside),
-            ];
-            self.splats.extend(splats);
+            self.splats[2 * n] = self.splat(ahead, volume * (1.0 - aside));
+            self.splats[2 * n + 1] = self.splat(beside, volume * aside);
         }
         for n in 0..self.yields.len() {
             let Yield {
@@ -589,6 +600,20 @@ impl ContactModel for DoughSheet {
             self.deposit(&ahead);
             self.deposit(&beside);
         }
+        // Deposits are the only way a cell grows beyond the bound (the slump only evens
+        // neighbours out); read back once all have landed, the cells are no longer waiting on
+        // their own stores.
+        if !self.yields.is_empty() {
+            self.steps_since_bound += 1;
+        }
+        let mut bound = self.thickness_bound;
+        for splat in &self.splats {
+            for &c in &splat.cells {
+                let t = self.thickness[c];
+                bound = if t > bound { t } else { bound };
+            }
+        }
+        self.thickness_bound = bound;
         // Slump where the dough changed: the patch, its exits and a margin.
         let changed = Rect {
             centre: centre_xy
