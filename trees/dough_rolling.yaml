@@ -25,6 +25,7 @@ blackboard:
   # The probe reads the pin's axis height: the surface it rests on is the table + one radius.
   probe_floor: 0.025
   max_thickness: 0.006     # m: thicker than this at the centre means the rolling is not done
+  out_of_strokes: false    # set when the planner finds no axis left to lengthen
 tree:
   sequence:
     - approach: { name: park_first, to: $park, tau: 3.0 }
@@ -39,11 +40,21 @@ tree:
                 target_diameter: $target_diameter
                 tolerance: $tolerance
                 deviation: $deviation
-            - sequence:
-                # A fresh frame: a stale `deviation` must never steer a stroke.
-                - plan_stroke: { name: plan, target_diameter: $target_diameter, target_thickness: $target_thickness, stroke: $stroke }
-                - subtree: { tree: roll_stroke, stroke: $stroke, height: $pin_radius, back_height: $back_height, tau: $roll_tau, park: $park }
-                - always_failure
+            - if_then_else:
+                name: stroke_or_stop
+                children:
+                  # A fresh frame: a stale `deviation` must never steer a stroke.
+                  - plan_stroke: { name: plan, target_diameter: $target_diameter, target_thickness: $target_thickness, stroke: $stroke }
+                  # Roll it, then fail, so that the loop measures again.
+                  - sequence:
+                      - subtree: { tree: roll_stroke, stroke: $stroke, height: $pin_radius, back_height: $back_height, tau: $roll_tau, park: $park }
+                      - always_failure
+                  # No stroke to plan: every axis already reaches the target, and a dough
+                  # cannot be rolled smaller. Another attempt would measure the same thing:
+                  # leave the loop, and `can_be_rolled` fails the mission with the planner's
+                  # reason (a check that is false adds none of its own).
+                  - set_blackboard: { name: give_up, key: out_of_strokes, value: true }
+    - check: { name: can_be_rolled, expr: "out_of_strokes == false" }
     - subtree:
         tree: thickness_check
         deviation: $deviation

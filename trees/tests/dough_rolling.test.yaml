@@ -89,3 +89,19 @@ cases:
     expect:
       status: failure
       ticked: { probe: 5, thin_enough: 1, park_last: 0 }
+
+  - name: a dough the planner cannot lengthen ends the loop at once, with the arm parked
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      roll: success
+      sees_workspace: success
+      done: failure
+      plan: failure
+      probe: success
+    expect:
+      status: failure
+      ticked: { done: 1, plan: 1, give_up: 1, can_be_rolled: 1, roll: 0, probe: 0, park_last: 0 }
+      trace: [ "done: failure", "plan: failure", "give_up: success", "rolling: success",
+               "can_be_rolled: failure" ]
