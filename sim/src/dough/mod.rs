@@ -83,10 +83,8 @@ pub struct DoughSheet {
     contacts: Vec<rolling::Contact>,
     /// The contact cells that yield this step and the thickness each loses (scratch).
     yields: Vec<rolling::Yield>,
-    /// Where the yielded volume lands, two deposits per yielded cell (scratch).
-    splats: Vec<rolling::Splat>,
-    /// An upper bound of every cell's thickness (m), refreshed to the exact maximum every
-    /// few steps: it narrows the strip under the pin that can touch the dough.
+    /// An upper bound of every cell's thickness (m), refreshed to the exact maximum after a
+    /// few steps that moved dough: it narrows the strip under the pin that can touch the dough.
     thickness_bound: f64,
     steps_since_bound: u32,
 }
@@ -153,7 +151,6 @@ impl DoughSheet {
             row_spans: vec![(0, 0); ny],
             contacts: Vec::with_capacity(CONTACT_CAPACITY),
             yields: Vec::with_capacity(CONTACT_CAPACITY),
-            splats: Vec::with_capacity(2 * CONTACT_CAPACITY),
             thickness_bound: f64::INFINITY,
             steps_since_bound: 0,
         }

@@ -70,8 +70,17 @@ fn within(x: f64, lo: f64, hi: f64) -> f64 {
     }
 }
 
-/// The largest of `values` and 0, in lanes the compiler turns into vector maxima: `f64::max`
-/// keeps NaN semantics that stop it from vectorising, and the grid holds no NaN.
+/// The larger of a bound and a thickness by a plain compare: `f64::max` keeps NaN rules
+/// that stop its loops from vectorising, and the grid holds no NaN.
+fn larger(m: f64, t: f64) -> f64 {
+    if t > m {
+        t
+    } else {
+        m
+    }
+}
+
+/// The largest of `values` and 0, in lanes the compiler turns into vector maxima.
 fn largest(values: &[f64]) -> f64 {
     const LANES: usize = 8;
     let mut lanes = [0.0f64; LANES];
@@ -79,13 +88,13 @@ fn largest(values: &[f64]) -> f64 {
     let rest = chunks.remainder();
     for chunk in chunks {
         for (m, &v) in lanes.iter_mut().zip(chunk) {
-            *m = if v > *m { v } else { *m };
+            *m = larger(*m, v);
         }
     }
     lanes
         .into_iter()
         .chain(rest.iter().copied())
-        .fold(0.0, |m, v| if v > m { v } else { m })
+        .fold(0.0, larger)
 }
 
 /// The rolling pin as the dough sees it: a cylinder about the TCP x axis.
@@ -297,13 +306,6 @@ pub(super) struct Yield {
     across: f64,
 }
 
-/// A deposit's four cells (flat indices) and the thickness each gains (m).
-#[derive(Clone, Copy, Debug, Default)]
-pub(super) struct Splat {
-    cells: [usize; 4],
-    gains: [f64; 4],
-}
-
 /// Extent of the contact patch in the pin's horizontal frame (m).
 struct Patch {
     along_min: f64,
@@ -344,10 +346,10 @@ impl DoughSheet {
         any.then_some((j0, j1))
     }
 
-    /// Where `volume` (m³) put at world point `p` lands: split bilinearly over the four
-    /// nearest cell centres. Points off the grid land on its border cells, so nothing is ever
-    /// lost.
-    fn splat(&self, p: Vector2<f64>, volume: f64) -> Splat {
+    /// Adds `volume` (m³) at world point `p`, split bilinearly over the four nearest cell
+    /// centres, and keeps the thickness bound above them. Points off the grid land on its
+    /// border cells, so nothing is ever lost.
+    fn deposit(&mut self, p: Vector2<f64>, volume: f64) {
         let max_x = (self.nx - 1) as f64;
         let max_y = (self.ny - 1) as f64;
         let fx = within((p.x - self.origin.x) / self.cell - 0.5, 0.0, max_x);
@@ -361,22 +363,20 @@ impl DoughSheet {
         let (i0, j0) = (i0 as usize, j0 as usize);
         let (i1, j1) = ((i0 + 1).min(self.nx - 1), (j0 + 1).min(self.ny - 1));
         let nx = self.nx;
-        Splat {
-            cells: [j0 * nx + i0, j0 * nx + i1, j1 * nx + i0, j1 * nx + i1],
-            gains: [
-                dh * (1.0 - tx) * (1.0 - ty),
-                dh * tx * (1.0 - ty),
-                dh * (1.0 - tx) * ty,
-                dh * tx * ty,
-            ],
-        }
-    }
-
-    /// Lays a [`Splat`] down.
-    fn deposit(&mut self, splat: &Splat) {
-        for (&c, &g) in splat.cells.iter().zip(&splat.gains) {
+        let cells = [j0 * nx + i0, j0 * nx + i1, j1 * nx + i0, j1 * nx + i1];
+        let gains = [
+            dh * (1.0 - tx) * (1.0 - ty),
+            dh * tx * (1.0 - ty),
+            dh * (1.0 - tx) * ty,
+            dh * tx * ty,
+        ];
+        for (&c, &g) in cells.iter().zip(&gains) {
             self.thickness[c] += g;
         }
+        let bound = cells
+            .iter()
+            .fold(self.thickness_bound, |m, &c| larger(m, self.thickness[c]));
+        self.thickness_bound = bound;
     }
 
     /// Lets dough that stands steeper than its yield stress can hold flow downhill, over the
@@ -564,17 +564,17 @@ impl ContactModel for DoughSheet {
                 }
             }
         }
-        // Where each yielded cell's volume lands, all computed before any is laid down: the
-        // deposits then add to cells already known, instead of each waiting on its own
-        // divisions behind the previous one's stores.
-        self.splats.resize(2 * self.yields.len(), Splat::default());
+        // Transport: each yielded cell's volume leaves the patch ahead of the pin and aside.
+        // Deposits land outside the patch, so the wrench above was summed over the same
+        // thicknesses as if they had been laid down cell by cell.
         for n in 0..self.yields.len() {
             let Yield {
+                cell: k,
                 removed,
                 along: a,
                 across: u,
-                ..
             } = self.yields[n];
+            self.thickness[k] -= removed;
             let volume = removed * cell * cell;
             let u_exit = if u >= 0.0 {
                 patch.across_max + exit
@@ -588,32 +588,12 @@ impl ContactModel for DoughSheet {
             };
             let ahead = centre_xy + pin.along * a + pin.across * u_exit;
             let beside = centre_xy + pin.along * a_exit + pin.across * u;
-            self.splats[2 * n] = self.splat(ahead, volume * (1.0 - aside));
-            self.splats[2 * n + 1] = self.splat(beside, volume * aside);
+            self.deposit(ahead, volume * (1.0 - aside));
+            self.deposit(beside, volume * aside);
         }
-        for n in 0..self.yields.len() {
-            let Yield {
-                cell: k, removed, ..
-            } = self.yields[n];
-            self.thickness[k] -= removed;
-            let [ahead, beside] = [self.splats[2 * n], self.splats[2 * n + 1]];
-            self.deposit(&ahead);
-            self.deposit(&beside);
-        }
-        // Deposits are the only way a cell grows beyond the bound (the slump only evens
-        // neighbours out); read back once all have landed, the cells are no longer waiting on
-        // their own stores.
         if !self.yields.is_empty() {
             self.steps_since_bound += 1;
         }
-        let mut bound = self.thickness_bound;
-        for splat in &self.splats {
-            for &c in &splat.cells {
-                let t = self.thickness[c];
-                bound = if t > bound { t } else { bound };
-            }
-        }
-        self.thickness_bound = bound;
         // Slump where the dough changed: the patch, its exits and a margin.
         let changed = Rect {
             centre: centre_xy
