@@ -53,6 +53,7 @@ fn run(dir: &Path, limit: &str, wall_time_s: f64) -> RunReport {
             sim_time_s: outcome.time,
             wall_time_s,
             metrics: Vec::new(),
+            details: Vec::new(),
         })
         .expect("report written")
 }

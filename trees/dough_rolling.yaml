@@ -26,6 +26,19 @@ blackboard:
   probe_floor: 0.025
   max_thickness: 0.006     # m: thicker than this at the centre means the rolling is not done
   out_of_strokes: false    # set when the planner finds no axis left to lengthen
+# What the run is judged by: the dough model's truth against seed 003's bounds (the camera
+# above stops at 4 % so that its own error stays inside them).
+report:
+  events: [ { node: roll_back, label: stroke } ]
+  progress: [ { label: deviation, value: $deviation.shape_error, unit: percent } ]
+  metrics:
+    - { measure: dough.shape_error, target_diameter: $target_diameter, max: 0.05 }
+    - { measure: dough.diameter, target_diameter: $target_diameter, target: $target_diameter, relative_tolerance: 0.05 }
+    - { measure: dough.thickness_mean }
+    - { measure: dough.thickness_std, max: 0.0003 }
+    - { measure: events.count, label: stroke }
+    - { measure: dough.volume_drift, abs_max: 0.01 }
+    - { measure: arm.max_force }
 tree:
   sequence:
     - approach: { name: park_first, to: $park, tau: 3.0 }

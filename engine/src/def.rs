@@ -78,4 +78,6 @@ pub struct TreeDef {
     pub subtrees: BTreeMap<String, SubtreeDef>,
     /// The file this tree was read from.
     pub source: PathBuf,
+    /// What a run of this tree is judged by (`report:`), when the file says.
+    pub report: Option<crate::yaml::report::ReportDef>,
 }

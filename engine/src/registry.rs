@@ -67,6 +67,12 @@ impl<W: 'static> Registry<W> {
         }
         let subtree = nodes::subtree::spec();
         entries.insert(subtree.kind, (subtree, Maker::Subtree));
+        // A leaf written against the public `Action` API, like the robotics crates' nodes.
+        let pop = nodes::leaf::pop_front::spec();
+        let make: Arc<ActionBuilder<W>> = Arc::new(|_: &NodeDef| {
+            Ok(Box::new(nodes::leaf::pop_front::PopFront) as Box<dyn Action<W>>)
+        });
+        entries.insert(pop.kind, (pop, Maker::Action(make)));
         Registry { entries }
     }
 

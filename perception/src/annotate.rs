@@ -34,6 +34,8 @@ pub struct Annotation<'a> {
     pub stroke: Option<&'a Stroke>,
     /// Text lines, top left (numbers, the failure reason).
     pub lines: Vec<String>,
+    /// A closed outline in image pixels (a located item).
+    pub outline: &'a [[f64; 2]],
 }
 
 /// World xy on the table → image pixels, through the inverse of the rectifying homography.
@@ -111,6 +113,11 @@ pub fn annotate(image: &Mat, a: &Annotation<'_>) -> Result<Mat, VisionError> {
                 0.15,
             )?;
         }
+    }
+    if a.outline.len() > 1 {
+        let mut polys: Vector<Vector<Point>> = Vector::new();
+        polys.push(a.outline.iter().copied().map(to_point).collect());
+        imgproc::polylines(&mut out, &polys, true, colour(RED), 2, imgproc::LINE_AA, 0)?;
     }
     for (i, line) in a.lines.iter().enumerate() {
         let org = Point::new(8, 18 + 16 * i as i32);

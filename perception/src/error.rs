@@ -19,6 +19,9 @@ pub enum VisionError {
     /// The dough already reaches the target along every direction: no stroke can help.
     #[error("no_deficit: {0}")]
     NoDeficit(String),
+    /// Nothing on the board looks like a food item.
+    #[error("no_item: {0}")]
+    NoItem(String),
     /// The frame could not be had.
     #[error("camera: {0}")]
     Camera(#[from] CameraError),
@@ -38,6 +41,7 @@ impl VisionError {
             VisionError::Occluded(_) => "occluded",
             VisionError::NoDough(_) => "no_dough",
             VisionError::NoDeficit(_) => "no_deficit",
+            VisionError::NoItem(_) => "no_item",
             VisionError::Camera(_) => "camera",
             VisionError::InvalidInput(_) => "invalid_input",
             VisionError::OpenCv(_) => "opencv",

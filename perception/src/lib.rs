@@ -7,6 +7,7 @@ pub mod deviation;
 pub mod error;
 pub mod frame_writer;
 pub mod image;
+pub mod item;
 pub mod layout;
 pub mod markers;
 pub mod measure;

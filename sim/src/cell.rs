@@ -29,6 +29,7 @@ use crate::arm::panda::ArmModel;
 use crate::cell_camera::CellCamera;
 use crate::contact::{wrench_at, ContactModel, ToolShape, ToolState, Wrench};
 use crate::dough::{DoughConfig, DoughSheet};
+use crate::food::CuttingBoard;
 use crate::safety::Safety;
 use crate::scene::Scene;
 use crate::sensors::FtSensor;
@@ -101,6 +102,8 @@ pub enum CellError {
     Dough(String),
     #[error("camera: {0}")]
     Camera(String),
+    #[error("items: {0}")]
+    Food(String),
 }
 
 /// Builds a [`Cell`] from a scene.
@@ -179,10 +182,11 @@ impl CellBuilder {
                     .friction(0.3),
             );
         }
+        let board = scene.board.map(|b| b.placed(scene.seed));
         let furniture = Furniture::insert(
             &mut physics,
             &scene.table,
-            scene.board.as_ref(),
+            board.as_ref(),
             &scene.disturbances,
         );
 
@@ -201,6 +205,19 @@ impl CellBuilder {
                 })
             }
             None => None,
+        };
+        // The scene's food lies on the board where the placement put it, after the dough.
+        let food = match (&board, scene.items.is_empty()) {
+            (Some(board), false) => {
+                let food = CuttingBoard::from_scene(board, &scene.items)
+                    .map_err(|e| CellError::Food(e.to_string()))?;
+                models.push(Box::new(food));
+                Some(ModelHandle {
+                    index: models.len() - 1,
+                    _model: PhantomData,
+                })
+            }
+            _ => None,
         };
         let camera = match &scene.camera {
             Some(config) => Some(
@@ -255,6 +272,7 @@ impl CellBuilder {
             furniture,
             models,
             dough,
+            food,
             camera,
             sensor,
             safety,
@@ -290,6 +308,8 @@ pub struct Cell {
     models: Vec<Box<dyn RegisteredModel>>,
     /// The dough of the scene's `dough:` section, among `models`.
     dough: Option<ModelHandle<DoughSheet>>,
+    /// The board's food of the scene's `items:` section, among `models`.
+    food: Option<ModelHandle<CuttingBoard>>,
     /// The scene's `camera:`, when it has one.
     camera: Option<CellCamera>,
     sensor: FtSensor,
@@ -353,6 +373,12 @@ impl Cell {
         self.contact_model(self.dough?)
     }
 
+    /// The board with the scene's food items and the cuts made in them (ground truth for
+    /// reports); `None` when the scene has no items.
+    pub fn food(&self) -> Option<&CuttingBoard> {
+        self.contact_model(self.food?)
+    }
+
     pub(crate) fn camera(&self) -> Option<&CellCamera> {
         self.camera.as_ref()
     }
@@ -400,6 +426,7 @@ impl Cell {
         self.steps += 1;
         let time = self.steps as f64 * dt;
         self.furniture.update(&mut self.physics, time);
+        self.carry_food();
         self.arm
             .watch_limits(&mut self.physics, &self.state.q, &self.state.dq, dt);
         self.physics.step();
@@ -435,6 +462,18 @@ impl Cell {
             wrench: *self.sensor.filtered(),
         };
         self.monitor();
+    }
+
+    /// The food model's board follows the furniture's board when a disturbance moves it.
+    fn carry_food(&mut self) {
+        let (Some(handle), Some(board)) = (self.food, self.furniture.board) else {
+            return;
+        };
+        if let Some(food) = self.contact_model_mut(handle) {
+            if *food.pose() != board.pose {
+                food.set_pose(board.pose);
+            }
+        }
     }
 
     /// The running generator's setpoint, or the hold setpoint; retires a generator that

@@ -8,11 +8,12 @@ use nalgebra::{Isometry3, Vector3};
 use sous_perception::{Camera, CameraError, Frame, Intrinsics, WorkspaceLayout};
 
 use crate::camera::{
-    Board, CameraModel, CameraRenderer, RenderError, SensorEffects, TableScene, ThicknessMap,
-    ToolFootprint,
+    Board, CameraModel, CameraRenderer, ItemFootprint, Outline, RenderError, SensorEffects,
+    TableScene, ThicknessMap, ToolFootprint,
 };
 use crate::cell::Cell;
 use crate::contact::ToolShape;
+use crate::food::{FoodItem, FoodShape};
 use crate::scene::{CameraConfig, Scene};
 
 /// Colour of the rolling pin (beech, BGR) and of a knife blade (steel).
@@ -89,6 +90,14 @@ impl Cell {
             drawn.thickness = board.size.z;
             scene = scene.with_board(drawn);
         }
+        if let Some(food) = self.food() {
+            let table_z = self.table().top_z;
+            for (i, item) in food.items().iter().enumerate() {
+                if let Some(pose) = food.item_pose(i) {
+                    scene = scene.with_item(item_footprint(item, &pose, table_z));
+                }
+            }
+        }
         if let Some(dough) = self.dough() {
             let map = dough.thickness_map();
             scene = scene.with_dough(ThicknessMap {
@@ -100,6 +109,41 @@ impl Cell {
             });
         }
         scene.with_tool(tool_footprint(self.tool_shape(), &self.state().tcp))
+    }
+}
+
+/// A food item seen from above: its outline's length along the item's long axis and width
+/// across it, its top above the table.
+fn item_footprint(item: &FoodItem, pose: &Isometry3<f64>, table_z: f64) -> ItemFootprint {
+    let axis = pose.rotation * Vector3::x();
+    let (width, outline) = match item.shape {
+        FoodShape::Box { size } => (size[1], Outline::Rectangle),
+        FoodShape::Cylinder { radius, .. } => (2.0 * radius, Outline::Rectangle),
+        FoodShape::Ellipsoid { semi_axes } => (2.0 * semi_axes[1], Outline::Ellipse),
+    };
+    let p = pose.translation.vector;
+    ItemFootprint {
+        centre: [p.x, p.y],
+        yaw: axis.y.atan2(axis.x),
+        size: [item.shape.length(), width],
+        top: p.z - table_z + item.shape.height(),
+        outline,
+        colour: food_colour(item.material.name),
+    }
+}
+
+/// How a food looks from above (BGR), by name; foods not listed are a neutral green-grey.
+fn food_colour(name: &str) -> [u8; 3] {
+    match name {
+        "cucumber" | "zucchini" | "old_cucumber" => [40, 110, 45],
+        "apple" | "tomato" | "old_tomato" => [40, 45, 200],
+        "potato" => [110, 170, 205],
+        "tofu" => [215, 238, 245],
+        "lemon" | "frozen_lemon" | "banana" | "old_banana" | "corn" => [50, 215, 235],
+        "carrot" | "old_carrot" | "orange" => [30, 120, 240],
+        "bread" => [80, 150, 210],
+        "cheese" | "old_cheese" => [90, 200, 240],
+        _ => [90, 140, 110],
     }
 }
 

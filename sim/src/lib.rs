@@ -3,6 +3,7 @@
 
 pub mod arm;
 pub mod bench;
+pub mod calibrate;
 pub mod camera;
 pub mod cell;
 pub mod cell_camera;
@@ -10,6 +11,7 @@ pub mod contact;
 pub mod demo;
 pub mod dough;
 pub mod food;
+pub mod locate;
 pub mod safety;
 pub mod scene;
 pub mod sensors;

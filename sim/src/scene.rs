@@ -10,6 +10,7 @@ use serde::{Deserialize, Deserializer};
 use sous_skills::{Gains, JointVector};
 
 use crate::contact::ToolShape;
+use crate::food::ItemConfig;
 use crate::safety::SafetyLimits;
 use crate::sensors::FtSensorConfig;
 
@@ -50,9 +51,10 @@ pub struct Scene {
     /// Owned by the dough model: kept as YAML for it to parse with its own types.
     #[serde(default)]
     pub dough: Option<serde_yaml::Value>,
-    /// Owned by the food model: one YAML entry per item, for it to parse.
+    /// Food items on the board (board frame); checked against the catalogue and the board
+    /// when the scene loads.
     #[serde(default)]
-    pub items: Vec<serde_yaml::Value>,
+    pub items: Vec<ItemConfig>,
 }
 
 /// A pose as position plus roll–pitch–yaw (rad, applied about fixed x, y, z in that order).
@@ -287,6 +289,56 @@ pub struct BoardConfig {
     /// Extent in x, y, z, m, each in (0, 10].
     #[serde(deserialize_with = "extent3")]
     pub size: [f64; 3],
+    /// Where the board really lies is drawn from the scene seed around `pose` (seed 000 §IV
+    /// randomises the food's position in the workspace for every trial).
+    #[serde(default)]
+    pub random_placement: Option<RandomPlacement>,
+}
+
+/// The board's random offset: uniform in ±`position` (m) along world x and y and ±`yaw`
+/// (rad) about world z, drawn once per cell from the scene seed.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomPlacement {
+    /// m, in [0, 0.3].
+    #[serde(deserialize_with = "placement_offset")]
+    pub position: f64,
+    /// rad, in [0, π].
+    #[serde(deserialize_with = "placement_yaw")]
+    pub yaw: f64,
+}
+
+/// Mixed into the scene seed for the placement draw, so that it is a stream of its own: the
+/// sensor noise seeded by the same scene seed does not shift when a scene adds a placement.
+const PLACEMENT_STREAM: u64 = 0x5EED_B0A2D;
+
+impl BoardConfig {
+    /// The board as placed for a cell seeded with `seed`: `pose` moved by the random
+    /// placement, if the scene asks for one.
+    pub fn placed(&self, seed: u64) -> BoardConfig {
+        use rand::{Rng, SeedableRng};
+        let Some(r) = self.random_placement else {
+            return *self;
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ PLACEMENT_STREAM);
+        let mut draw = |half: f64| {
+            if half > 0.0 {
+                rng.random_range(-half..=half)
+            } else {
+                0.0
+            }
+        };
+        let (dx, dy, dyaw) = (draw(r.position), draw(r.position), draw(r.yaw));
+        let mut pose = self.pose;
+        pose.position[0] += dx;
+        pose.position[1] += dy;
+        pose.rpy[2] += dyaw;
+        BoardConfig {
+            pose,
+            random_placement: None,
+            ..*self
+        }
+    }
 }
 
 /// A scripted disturbance: the board slides by `shift` (world, m) starting at `at` (s),
@@ -453,6 +505,20 @@ ranged!(focal, 0.0, 1e5, true, "focal length (px)");
 ranged!(pixel_noise, 0.0, 255.0, false, "noise_std (grey levels)");
 ranged!(blur, 0.0, 50.0, false, "blur_px (px)");
 ranged!(exposure, 0.0, 10.0, true, "exposure gain");
+ranged!(
+    placement_offset,
+    0.0,
+    0.3,
+    false,
+    "random_placement.position (m)"
+);
+ranged!(
+    placement_yaw,
+    0.0,
+    std::f64::consts::PI,
+    false,
+    "random_placement.yaw (rad)"
+);
 
 fn each<'de, D: Deserializer<'de>, const N: usize>(
     d: D,
@@ -516,7 +582,43 @@ impl Scene {
             },
         })?;
         scene.validate(file)?;
+        scene.validate_items(text, file)?;
         Ok(scene)
+    }
+
+    /// The items against the catalogue and the board (which must exist and hold them
+    /// wherever the random placement puts it: items are placed in the board frame). An error
+    /// points at the offending field's line and column.
+    fn validate_items(&self, text: &str, file: &str) -> Result<(), SceneError> {
+        if self.items.is_empty() {
+            return Ok(());
+        }
+        let at = |path: &str, message: String| match crate::locate::locate(text, path) {
+            Some((line, column)) => SceneError::Invalid {
+                file: file.to_string(),
+                line,
+                column,
+                message,
+            },
+            None => SceneError::Other {
+                file: file.to_string(),
+                message,
+            },
+        };
+        let Some(board) = &self.board else {
+            return Err(at(
+                "items",
+                "items need a `board:` to lie on (items are placed in the board frame)".into(),
+            ));
+        };
+        let half = [board.size[0] / 2.0, board.size[1] / 2.0];
+        for (i, item) in self.items.iter().enumerate() {
+            if let Err(e) = item.build(i, half) {
+                let path = e.field().unwrap_or_else(|| format!("items[{i}].food"));
+                return Err(at(&path, e.to_string()));
+            }
+        }
+        Ok(())
     }
 
     /// Reads and parses a scene file.

@@ -249,6 +249,7 @@ mod tests {
                 rpy: [0.0; 3],
             },
             size: [0.3, 0.2, 0.02],
+            random_placement: None,
         };
         let d = Disturbance {
             at: 6.0,

@@ -8,6 +8,7 @@ pub mod dmp;
 pub mod generators;
 pub mod motion;
 pub mod nodes;
+pub mod probe_reference;
 mod register;
 pub mod robot;
 

@@ -3,8 +3,8 @@
 use sous_engine::{Action, Registry, RegistryError};
 
 use crate::nodes::{
-    approach, cut, measure_thickness, probe_material, reach_until_contact, recover, retract, roll,
-    slice, SkillContext,
+    approach, cut, measure_thickness, plan_slices, probe_material, reach_until_contact, recover,
+    retract, roll, slice, to_world, SkillContext,
 };
 use crate::robot::Robot;
 
@@ -51,5 +51,7 @@ pub fn register_with<W: Robot + 'static>(
         boxed(measure_thickness::MeasureThickness::default())
     })?;
     registry.register_action(recover::spec(), |_| boxed(recover::Recover::default()))?;
+    registry.register_action(plan_slices::spec(), |_| boxed(plan_slices::PlanSlices))?;
+    registry.register_action(to_world::spec(), |_| boxed(to_world::ToWorld))?;
     Ok(())
 }

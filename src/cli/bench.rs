@@ -185,19 +185,25 @@ fn mission(args: &Args) -> CliResult {
         let out = json!({
             "benchmark": "mission",
             "tree": args.tree.display().to_string(),
-            "status": done.status.to_string(),
+            "status": done.status.as_str(),
             "sim_time_s": done.sim_time_s,
             "wall_time_s": done.wall_time_s,
             "realtime_factor": done.realtime_factor(),
-            "strokes": done.strokes,
+            "events": done.events.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
         });
         println!("{out}");
     } else {
+        let events: Vec<String> = done
+            .events
+            .iter()
+            .map(|(label, n)| format!("{n} {label}s"))
+            .collect();
         println!(
-            "mission benchmark: {} ({}, {} strokes)",
+            "mission benchmark: {} ({}{}{})",
             args.tree.display(),
-            done.status,
-            done.strokes
+            done.status.as_str(),
+            if events.is_empty() { "" } else { ", " },
+            events.join(", ")
         );
         println!(
             "  {:.1} s simulated in {:.1} s wall: {:.1}x real time (target >= 50x)",

@@ -23,7 +23,18 @@ pub fn run(args: &Args) -> CliResult {
         let result = if is_test_file(file) {
             load_test_file(file, &registry).map(|t| (t.sources, Vec::new()))
         } else {
-            yaml::load_tree(file, &registry).map(|(_, l)| (l.sources, l.warnings))
+            yaml::load_tree(file, &registry).and_then(|(_, l)| {
+                // What only the runner knows: the measures a `report:` may name.
+                let problems = super::run::report_diagnostics(l.tree.report.as_ref());
+                if problems.is_empty() {
+                    Ok((l.sources, l.warnings))
+                } else {
+                    Err(LoadFailure {
+                        diagnostics: problems,
+                        sources: l.sources,
+                    })
+                }
+            })
         };
         match result {
             Ok((sources, warnings)) => {

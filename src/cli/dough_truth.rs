@@ -3,7 +3,6 @@
 //! the rolled sheet and the volume drift. The report's metrics come from here.
 
 use sous::report::metrics::shape_error;
-use sous::report::DoughMetrics;
 use sous_perception::MEASURING_AXES;
 use sous_sim::camera::{ThicknessMap, DOUGH_EDGE_THICKNESS};
 use sous_sim::dough::DoughSheet;
@@ -35,20 +34,6 @@ pub struct DoughTruth {
     pub thickness_mean_m: f64,
     pub thickness_std_m: f64,
     pub volume_drift: f64,
-}
-
-impl DoughTruth {
-    pub fn metrics(&self, strokes: u64, max_force_n: f64) -> DoughMetrics {
-        DoughMetrics {
-            shape_error: self.shape_error,
-            diameter_m: self.diameter_m,
-            thickness_mean_m: self.thickness_mean_m,
-            thickness_std_m: self.thickness_std_m,
-            strokes,
-            volume_drift: self.volume_drift,
-            max_force_n,
-        }
-    }
 }
 
 fn map_of(dough: &DoughSheet) -> ThicknessMap {

@@ -5,6 +5,9 @@ pub mod bench;
 pub mod check;
 pub mod dmp;
 mod dough_truth;
+mod food_truth;
+pub mod materials;
+mod measures;
 pub mod run;
 pub mod schema;
 pub mod show;
@@ -53,6 +56,8 @@ pub enum Command {
     Dmp(dmp::DmpArgs),
     /// Run a mission and write its trace and report.
     Run(run::Args),
+    /// Measure the reference presses the material classifier compares against.
+    Materials(materials::Args),
 }
 
 impl Command {
@@ -68,6 +73,7 @@ impl Command {
                 Ok(Outcome::Ok)
             }
             Command::Run(args) => run::run(args),
+            Command::Materials(args) => materials::run(args),
         }
     }
 }

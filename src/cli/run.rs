@@ -1,21 +1,27 @@
 //! `sous run FILE [--scene S] [--seed N] [--out DIR]`: runs a mission on the simulated cell and
 //! writes its outputs (telemetry, trace, plots, frames, report, summary) to the out dir
 //! (default `out/<tree name>`), on failure as on success; prints a progress line as it runs.
+//! What the report measures and checks is the tree's `report:` section: this file knows no
+//! mission.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use sous::report::figures::{force_position_plot, outline_plot};
+use sous::report::figures::{force_position_plot, outline_plot, slice_thickness_plot};
 use sous::report::plots::{EventMarker, TargetCircle};
 use sous::report::{
-    DoughTargets, ExistingRun, Progress, ProgressThrottle, RunOutputs, RunResult, RunStatus,
+    ExistingRun, Metric, Progress, ProgressThrottle, RunOutputs, RunResult, RunStatus,
     TelemetrySample,
 };
+use sous_engine::yaml::report::ReportDef;
+use sous_engine::yaml::{Diagnostic, LoadFailure};
 use sous_engine::{yaml, Runner, Status, Tree, Value};
 use sous_sim::Cell;
 
 use super::dough_truth::{self, Outline};
-use super::{check, CliResult, Outcome};
+use super::measures::{self, RunRecord};
+use super::{check, food_truth, CliResult, Outcome};
 use crate::registry::{registry, world, World};
 
 #[derive(clap::Args)]
@@ -43,28 +49,34 @@ pub struct Args {
 /// Simulation seconds between two progress lines.
 const PROGRESS_PERIOD_S: f64 = 5.0;
 
-/// The node whose completion ends one rolling stroke (forward and back).
-const STROKE_END: &str = "roll_back";
-
 pub fn run(args: &Args) -> CliResult {
     let Some(done) = execute(args)? else {
         return Ok(Outcome::Failed);
     };
+    let events: Vec<String> = done
+        .events
+        .iter()
+        .map(|(label, n)| format!("{n} {label}{}", if *n == 1 { "" } else { "s" }))
+        .collect();
+    let events = if events.is_empty() {
+        String::new()
+    } else {
+        format!(", {}", events.join(", "))
+    };
     println!(
-        "{}: {} after {:.2} s simulated in {:.1} s ({:.1}× real time, {} ticks, {} strokes); outputs in {}",
+        "{}: {} after {:.2} s simulated in {:.1} s ({:.1}× real time, {} ticks{events}); outputs in {}",
         done.name,
-        done.status,
+        done.status.as_str(),
         done.sim_time_s,
         done.wall_time_s,
         done.realtime_factor(),
         done.ticks,
-        done.strokes,
         done.out.display()
     );
     for (key, value) in &done.metrics {
         println!("  {key}: {value}");
     }
-    if done.status == Status::Success {
+    if done.status == RunStatus::Success {
         Ok(Outcome::Ok)
     } else {
         if let Some(reason) = &done.reason {
@@ -77,12 +89,14 @@ pub fn run(args: &Args) -> CliResult {
 /// A finished run, its outputs written.
 pub struct Finished {
     pub name: String,
-    pub status: Status,
+    /// The run's verdict: the tree's status and the report's checks.
+    pub status: RunStatus,
     pub reason: Option<String>,
     pub sim_time_s: f64,
     pub wall_time_s: f64,
     pub ticks: u64,
-    pub strokes: u64,
+    /// How often each event of `report.events` happened.
+    pub events: Vec<(String, usize)>,
     pub out: PathBuf,
     /// Each metric's key and its value as the summary shows it.
     pub metrics: Vec<(String, String)>,
@@ -93,6 +107,23 @@ impl Finished {
     pub fn realtime_factor(&self) -> f64 {
         self.sim_time_s / self.wall_time_s.max(1e-9)
     }
+}
+
+/// The report problems only the program that runs the tree can see (an unknown measure), as
+/// diagnostics at their place in the file.
+pub fn report_diagnostics(report: Option<&ReportDef>) -> Vec<Diagnostic> {
+    report
+        .map(|r| {
+            r.metrics
+                .iter()
+                .filter_map(|m| {
+                    measures::check(m)
+                        .err()
+                        .map(|e| Diagnostic::error(&m.span, e))
+                })
+                .collect()
+        })
+        .unwrap_or_default()
 }
 
 /// Runs the mission and writes its outputs; `None` when the tree does not load (its
@@ -106,6 +137,18 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
             return Ok(None);
         }
     };
+    let problems = report_diagnostics(loaded.tree.report.as_ref());
+    if !problems.is_empty() {
+        check::report(
+            &args.file,
+            &LoadFailure {
+                diagnostics: problems,
+                sources: loaded.sources,
+            },
+        );
+        return Ok(None);
+    }
+    let report = loaded.tree.report.clone().unwrap_or_default();
     let name = loaded.tree.name.clone().unwrap_or_else(|| stem(&args.file));
     let Some(scene_file) = args.scene.clone().or_else(|| loaded.tree.scene.clone()) else {
         return Err(format!(
@@ -126,30 +169,25 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     tree.add_observer(Box::new(observer));
     let mut telemetry = outputs.telemetry(&[])?.keep_samples();
 
-    let target = blackboard_f64(&tree, "target_diameter");
     let initial_volume = cell.dough().map(|d| d.volume());
-    let mut watch = Watch::new(&cell);
+    let mut watch = Watch::new(&report, &cell);
     let mut telemetry_error = None;
     let runner = Runner::new().max_seconds(args.max_seconds)?;
     let started = Instant::now();
     let outcome = runner.run_with(&mut tree, &mut cell, |tree, cell| {
-        let node = active_node(tree);
+        let (node, kind) = active_node(tree);
         let sp = cell.setpoint().pose.translation.vector;
         let sample =
             TelemetrySample::from_robot_state(cell.state(), [sp.x, sp.y, sp.z], &node, vec![]);
         if let Err(e) = telemetry.write(&sample) {
             telemetry_error.get_or_insert(e);
         }
-        watch.after_tick(tree, cell);
+        watch.after_tick(&report, tree, cell, &kind);
         if !args.quiet && watch.throttle.due(cell.state().time) {
-            let line = Progress {
-                t: cell.state().time,
-                strokes: watch.strokes,
-                deviation: watch.deviation,
-                node: &node,
-            }
-            .line();
-            eprintln!("{line}");
+            eprintln!(
+                "{}",
+                watch.progress(&report, tree, cell.state().time, &node)
+            );
         }
     });
     sous_perception::flush_frames()?;
@@ -160,70 +198,83 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     }
     let record = telemetry.finish()?;
 
-    let events: Vec<EventMarker> = watch
-        .stroke_times
+    let markers: Vec<EventMarker> = report
+        .events
         .iter()
-        .enumerate()
-        .map(|(k, &t)| EventMarker {
-            x: t,
-            label: format!("stroke {}", k + 1),
+        .flat_map(|e| {
+            let times = watch.events.get(&e.label).cloned().unwrap_or_default();
+            EventMarker::numbered(&e.label, &times)
         })
         .collect();
     outputs.save_plot(
         "force_position",
-        &force_position_plot(&record.samples, &events).render()?,
+        &force_position_plot(&record.samples, &markers).render()?,
     )?;
+
+    let run = RunRecord {
+        cell: &cell,
+        blackboard: tree.blackboard(),
+        samples: &record.samples,
+        max_force_n: record.max_force_n,
+        initial_volume,
+        events: &watch.events,
+        running: &watch.running,
+    };
     let mut metrics = Vec::new();
-    if let (Some(dough), Some(target)) = (cell.dough(), target) {
-        let truth = dough_truth::measure(dough, target, initial_volume);
-        let outlines: Vec<Vec<[f64; 2]>> =
-            watch.outlines.iter().map(|o| o.points.clone()).collect();
-        let centre = watch.outlines.last().map_or([0.0; 2], |o| o.centroid);
-        outputs.save_plot(
-            "dough_outlines",
-            &outline_plot(
-                &outlines,
-                TargetCircle {
-                    center: centre,
-                    radius: target / 2.0,
-                },
-            )
-            .render()?,
-        )?;
-        let shape_tolerance = blackboard_f64(&tree, "tolerance").unwrap_or(0.05);
-        let dough_metrics = truth.metrics(watch.strokes, record.max_force_n);
-        metrics = dough_metrics.to_metrics(&DoughTargets {
-            diameter_m: target,
-            shape_tolerance,
-            thickness_m: None,
-            thickness_tolerance_m: None,
-            thickness_std_max_m: Some(0.0003),
-            max_strokes: None,
-            volume_drift_max: Some(0.01),
-            force_limit_n: Some(cell.scene().limits.contact_force),
-        });
+    let mut unmeasured = Vec::new();
+    for def in &report.metrics {
+        match measures::evaluate(def, &run) {
+            Ok(m) => metrics.push(m),
+            Err(e) => unmeasured.push(e),
+        }
     }
-    let report = outputs.finish(RunResult {
-        status: RunStatus::of(outcome.status),
-        reason: outcome.reason.clone(),
+    save_world_plots(
+        &mut outputs,
+        &cell,
+        &watch,
+        &metrics,
+        &report,
+        tree.blackboard(),
+    )?;
+    let details = world_details(&cell, &report, tree.blackboard());
+
+    let (status, reason) = verdict(
+        outcome.status,
+        outcome.reason.clone(),
+        &metrics,
+        &unmeasured,
+    );
+    let report_file = outputs.finish(RunResult {
+        status,
+        reason: reason.clone(),
         tree: args.file.display().to_string(),
         scene: Some(scene_file.display().to_string()),
         seed,
         sim_time_s: outcome.time,
         wall_time_s: wall,
         metrics,
+        details,
     })?;
 
     Ok(Some(Finished {
         name,
-        status: outcome.status,
-        reason: outcome.reason,
+        status,
+        reason,
         sim_time_s: outcome.time,
         wall_time_s: wall,
         ticks: outcome.ticks,
-        strokes: watch.strokes,
+        events: report
+            .events
+            .iter()
+            .map(|e| {
+                (
+                    e.label.clone(),
+                    watch.events.get(&e.label).map_or(0, Vec::len),
+                )
+            })
+            .collect(),
         out,
-        metrics: report
+        metrics: report_file
             .outcome
             .metrics
             .iter()
@@ -232,61 +283,244 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     }))
 }
 
-/// What the run keeps an eye on between ticks: strokes done (and when), the dough outline
-/// after each, and the last deviation vision measured.
+/// A run succeeds when its tree succeeded and every check the tree states holds: a tree that
+/// returns SUCCESS with a slice 3 mm off did not do what was asked.
+fn verdict(
+    root: Status,
+    reason: Option<String>,
+    metrics: &[Metric],
+    unmeasured: &[String],
+) -> (RunStatus, Option<String>) {
+    let failed: Vec<String> = metrics
+        .iter()
+        .filter(|m| m.passed() == Some(false))
+        .map(|m| {
+            format!(
+                "{} {} (target {})",
+                m.label,
+                m.display_value(),
+                m.display_target()
+            )
+        })
+        .chain(unmeasured.iter().map(|e| format!("not measured: {e}")))
+        .collect();
+    let checks = (!failed.is_empty()).then(|| {
+        format!(
+            "{} of {} checks fail: {}",
+            failed.len(),
+            metrics.iter().filter(|m| m.passed().is_some()).count() + unmeasured.len(),
+            failed.join("; ")
+        )
+    });
+    match (root == Status::Success, checks) {
+        (true, None) => (RunStatus::Success, None),
+        (true, Some(c)) => (RunStatus::Failure, Some(c)),
+        (false, c) => {
+            let why = reason.unwrap_or_else(|| format!("the tree ended {root:?}"));
+            (
+                RunStatus::Failure,
+                Some(match c {
+                    Some(c) => format!("{why}\n{c}"),
+                    None => why,
+                }),
+            )
+        }
+    }
+}
+
+/// Plots of what the scene held: the dough's outline after each event, the slices' thickness
+/// against the target the report checks.
+fn save_world_plots(
+    outputs: &mut RunOutputs,
+    cell: &Cell,
+    watch: &Watch,
+    metrics: &[Metric],
+    report: &ReportDef,
+    board: &sous_engine::Blackboard,
+) -> Result<(), Box<dyn std::error::Error>> {
+    if cell.dough().is_some() && !watch.outlines.is_empty() {
+        let target = report
+            .metrics
+            .iter()
+            .find(|m| m.measure == "dough.diameter")
+            .and_then(|m| m.params.get("target_diameter"))
+            .and_then(|p| param_f64(&p.value, board));
+        if let Some(target) = target {
+            let outlines: Vec<Vec<[f64; 2]>> =
+                watch.outlines.iter().map(|o| o.points.clone()).collect();
+            let centre = watch.outlines.last().map_or([0.0; 2], |o| o.centroid);
+            outputs.save_plot(
+                "dough_outlines",
+                &outline_plot(
+                    &outlines,
+                    TargetCircle {
+                        center: centre,
+                        radius: target / 2.0,
+                    },
+                )
+                .render()?,
+            )?;
+        }
+    }
+    if let Some(food) = cell.food() {
+        let slices = food_truth::slices(food);
+        if !slices.thickness_m.is_empty() {
+            let target = report
+                .metrics
+                .iter()
+                .find(|d| d.measure == "slices.thickness_error")
+                .and_then(|d| d.params.get("thickness"))
+                .and_then(|p| param_f64(&p.value, board));
+            let tolerance = metrics
+                .iter()
+                .find(|m| m.key == "slice_thickness_error_max_m")
+                .and_then(|m| match m.criterion {
+                    Some(sous::report::Criterion::AtMost(t)) => Some(t),
+                    _ => None,
+                });
+            let band = target.map(|t| (t, tolerance.unwrap_or(0.0)));
+            outputs.save_plot(
+                "slice_thickness",
+                &slice_thickness_plot(&slices.thickness_m, band).render()?,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// Per-slice results for `report.json` when the scene held food.
+fn world_details(
+    cell: &Cell,
+    report: &ReportDef,
+    board: &sous_engine::Blackboard,
+) -> Vec<(String, serde_json::Value)> {
+    let Some(food) = cell.food() else {
+        return Vec::new();
+    };
+    let target = report
+        .metrics
+        .iter()
+        .filter(|m| m.measure.starts_with("slices."))
+        .find_map(|m| m.params.get("thickness"))
+        .and_then(|p| param_f64(&p.value, board));
+    let slices: Vec<serde_json::Value> = food_truth::slices(food)
+        .thickness_m
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let mut m = serde_json::Map::new();
+            m.insert("index".into(), (i + 1).into());
+            m.insert("thickness_m".into(), round_um(*t));
+            if let Some(target) = target {
+                m.insert("error_m".into(), round_um(t - target));
+            }
+            serde_json::Value::Object(m)
+        })
+        .collect();
+    vec![("slices".to_string(), serde_json::Value::Array(slices))]
+}
+
+/// Metres to the micrometre: what a slice's thickness means, and stable text in the report.
+fn round_um(x: f64) -> serde_json::Value {
+    serde_json::Number::from_f64((x * 1e6).round() / 1e6)
+        .map_or(serde_json::Value::Null, Into::into)
+}
+
+fn param_f64(p: &sous_engine::ParamValue, board: &sous_engine::Blackboard) -> Option<f64> {
+    match p {
+        sous_engine::ParamValue::Literal(v) => v.as_f64(),
+        sous_engine::ParamValue::Ref { key, fields } => {
+            let mut v = board.get(key)?.clone();
+            for f in fields {
+                v = v.field(f)?;
+            }
+            v.as_f64()
+        }
+    }
+}
+
+/// What the run keeps an eye on between ticks: the events of `report.events` (and when), the
+/// dough outline after each, and how long each node kind was the active one.
 struct Watch {
-    strokes: u64,
-    stroke_times: Vec<f64>,
+    events: BTreeMap<String, Vec<f64>>,
+    /// Whether each event's node had succeeded at the last tick (an event is the edge).
+    ended: Vec<bool>,
     outlines: Vec<Outline>,
-    deviation: Option<f64>,
-    stroke_ending: bool,
+    running: BTreeMap<String, f64>,
+    last_t: f64,
     throttle: ProgressThrottle,
 }
 
 impl Watch {
-    fn new(cell: &Cell) -> Self {
+    fn new(report: &ReportDef, cell: &Cell) -> Self {
         Watch {
-            strokes: 0,
-            stroke_times: Vec::new(),
+            events: report
+                .events
+                .iter()
+                .map(|e| (e.label.clone(), Vec::new()))
+                .collect(),
+            ended: vec![false; report.events.len()],
             outlines: cell
                 .dough()
                 .and_then(dough_truth::outline)
                 .into_iter()
                 .collect(),
-            deviation: None,
-            stroke_ending: false,
+            running: BTreeMap::new(),
+            last_t: 0.0,
             throttle: ProgressThrottle::new(PROGRESS_PERIOD_S),
         }
     }
 
-    fn after_tick(&mut self, tree: &Tree<World>, cell: &Cell) {
-        let ended = tree
-            .nodes_matching(STROKE_END)
-            .any(|n| n.status == Status::Success);
-        if ended && !self.stroke_ending {
-            self.strokes += 1;
-            self.stroke_times.push(cell.state().time);
-            if let Some(o) = cell.dough().and_then(dough_truth::outline) {
-                self.outlines.push(o);
+    fn after_tick(&mut self, report: &ReportDef, tree: &Tree<World>, cell: &Cell, kind: &str) {
+        let t = cell.state().time;
+        if !kind.is_empty() {
+            *self.running.entry(kind.to_string()).or_insert(0.0) += t - self.last_t;
+        }
+        self.last_t = t;
+        for (i, e) in report.events.iter().enumerate() {
+            let ended = tree
+                .nodes_matching(&e.node)
+                .any(|n| n.status == Status::Success);
+            if ended && !self.ended[i] {
+                self.events.entry(e.label.clone()).or_default().push(t);
+                if let Some(o) = cell.dough().and_then(dough_truth::outline) {
+                    self.outlines.push(o);
+                }
             }
+            self.ended[i] = ended;
         }
-        self.stroke_ending = ended;
-        if let Some(d) = tree.blackboard().get("deviation") {
-            self.deviation = d.field("shape_error").as_ref().and_then(Value::as_f64);
+    }
+
+    fn progress(&self, report: &ReportDef, tree: &Tree<World>, t: f64, node: &str) -> String {
+        let mut items: Vec<(String, String)> = report
+            .events
+            .iter()
+            .map(|e| {
+                let n = self.events.get(&e.label).map_or(0, Vec::len);
+                (format!("{}s", e.label), Progress::count(n))
+            })
+            .collect();
+        for p in &report.progress {
+            let mut v = tree.blackboard().get(&p.key).cloned();
+            for f in &p.fields {
+                v = v.and_then(|v| v.field(f));
+            }
+            items.push((
+                p.label.clone(),
+                Progress::value(v.as_ref().and_then(Value::as_f64), &p.unit),
+            ));
         }
+        Progress { t, items, node }.line()
     }
 }
 
-/// The deepest running node (a leaf, or the control node between two leaves), else "".
-fn active_node(tree: &Tree<World>) -> String {
+/// The deepest running node (a leaf, or the control node between two leaves) and its kind,
+/// else empty strings.
+fn active_node(tree: &Tree<World>) -> (String, String) {
     tree.nodes()
         .filter(|n| n.status == Status::Running)
         .last()
-        .map_or_else(String::new, |n| n.id.to_string())
-}
-
-fn blackboard_f64(tree: &Tree<World>, key: &str) -> Option<f64> {
-    tree.blackboard().get(key).and_then(Value::as_f64)
+        .map_or_else(Default::default, |n| (n.id.to_string(), n.kind.to_string()))
 }
 
 fn stem(path: &Path) -> String {

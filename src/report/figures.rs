@@ -1,6 +1,6 @@
 //! The standard figures of a mission run, built from its telemetry and dough outlines: contact
 //! force and TCP position over time with stroke (or slice) starts marked, and the outline
-//! after each stroke over the target circle.
+//! after each stroke over the target circle, the slices' thickness against their target.
 
 use super::plots::{
     EventMarker, LinePlot, LineStyle, Outline, OutlinePlot, Panel, Series, TargetCircle, PALETTE,
@@ -42,6 +42,45 @@ pub fn force_position_plot(samples: &[TelemetrySample], events: &[EventMarker]) 
     }
     plot.events.extend_from_slice(events);
     plot
+}
+
+/// Each slice's thickness (mm) as a bar from zero, in cutting order, over the target and the
+/// tolerance band the report checks (`band` = target and tolerance, m).
+pub fn slice_thickness_plot(thickness_m: &[f64], band: Option<(f64, f64)>) -> LinePlot {
+    let mut panel = Panel::new("thickness (mm)");
+    for (k, t) in thickness_m.iter().enumerate() {
+        let x = (k + 1) as f64;
+        let label = if k == 0 { "slice" } else { "" };
+        panel = panel.series(
+            Series::new(label, &[x, x], &[0.0, t * 1000.0])
+                .color(PALETTE[0])
+                .width(14.0),
+        );
+    }
+    let n = thickness_m.len() as f64;
+    let xs = [0.5, n + 0.5];
+    let mut top = thickness_m.iter().copied().fold(0.0, f64::max);
+    if let Some((target, tolerance)) = band {
+        top = top.max(target + tolerance);
+        panel = panel.series(
+            Series::new("target", &xs, &[target * 1000.0; 2])
+                .color(PALETTE[2])
+                .width(1.5),
+        );
+        if tolerance > 0.0 {
+            for (label, y) in [("tolerance", target + tolerance), ("", target - tolerance)] {
+                panel = panel.series(
+                    Series::new(label, &xs, &[y * 1000.0; 2])
+                        .color(PALETTE[3])
+                        .style(LineStyle::Dashed)
+                        .width(1.2),
+                );
+            }
+        }
+    }
+    LinePlot::new("Slice thickness against the target", "slice")
+        .size(900, 500)
+        .panel(panel.y_range(0.0, top * 1000.0 * 1.15 + 0.1))
 }
 
 /// The outline before the first stroke (`outlines[0]`) and after each stroke (`outlines[k]`

@@ -17,6 +17,7 @@ pub enum Unit {
     Ratio,
     Newton,
     Second,
+    Joule,
     /// A count (strokes, slices).
     Count,
 }
@@ -127,6 +128,7 @@ fn display(unit: Unit, x: f64) -> String {
         Unit::Ratio => format!("{} %", number(unit, x)),
         Unit::Newton => format!("{} N", number(unit, x)),
         Unit::Second => format!("{} s", number(unit, x)),
+        Unit::Joule => format!("{} J", number(unit, x)),
     }
 }
 
@@ -139,6 +141,7 @@ fn number(unit: Unit, x: f64) -> String {
         Unit::Ratio => fixed(x * 100.0, 2),
         Unit::Newton => fixed(x, 1),
         Unit::Second => fixed(x, 3),
+        Unit::Joule => fixed(x, 3),
     }
 }
 

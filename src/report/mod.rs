@@ -31,6 +31,7 @@
 //!     sim_time_s: outcome.time,
 //!     wall_time_s: 0.0,
 //!     metrics: Vec::new(),
+//!     details: Vec::new(),
 //! })?;
 //! assert_eq!(report.outputs, ["report.json", "summary.md", "trace.jsonl"]);
 //! # std::fs::remove_dir_all(&dir).ok();
@@ -52,7 +53,7 @@ pub use metrics::{
     Unit,
 };
 pub use outputs::{ExistingRun, OutputError, RunOutputs};
-pub use progress::{Progress, ProgressObserver, ProgressThrottle};
+pub use progress::{Progress, ProgressThrottle};
 pub use summary::{RunReport, RunResult, RunStatus};
 pub use telemetry::{TelemetryError, TelemetryRecord, TelemetrySample, TelemetryWriter};
 pub use trace::{TraceError, TraceHandle, TraceObserver, TraceWriter};

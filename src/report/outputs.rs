@@ -384,6 +384,7 @@ mod tests {
             sim_time_s: t,
             wall_time_s: seed as f64 * 0.37,
             metrics,
+            details: Vec::new(),
         })
     }
 

@@ -51,6 +51,8 @@ pub struct RunResult {
     /// Wall-clock duration, s: the one field that differs between identical runs.
     pub wall_time_s: f64,
     pub metrics: Vec<Metric>,
+    /// Further results under their own keys (per-slice thicknesses), in this order.
+    pub details: Vec<(String, serde_json::Value)>,
 }
 
 /// Everything `report.json` holds.
@@ -83,6 +85,9 @@ impl Serialize for RunReport {
         m.serialize_entry("metrics", &MetricValues(&self.outcome.metrics))?;
         m.serialize_entry("targets", &MetricTargets(&self.outcome.metrics))?;
         m.serialize_entry("checks", &MetricChecks(&self.outcome.metrics))?;
+        for (key, value) in &self.outcome.details {
+            m.serialize_entry(key, value)?;
+        }
         m.serialize_entry("outputs", &self.outputs)?;
         m.end()
     }
@@ -120,8 +125,14 @@ impl RunReport {
             RunStatus::Success => ("✅", "SUCCESS"),
             RunStatus::Failure => ("❌", "FAILURE"),
         };
+        // A failure says why in the first line: a person (or a CI log) reading one line
+        // knows which check or node failed.
+        let why = match (&self.outcome.reason, self.outcome.status) {
+            (Some(reason), RunStatus::Failure) => format!(": {}", one_line(reason)),
+            _ => String::new(),
+        };
         md.push_str(&format!(
-            "# {mark} {word}: `{}` (seed {})\n\n",
+            "# {mark} {word}: `{}` (seed {}){why}\n\n",
             self.outcome.tree, self.outcome.seed
         ));
         if let Some(reason) = &self.outcome.reason {
@@ -295,6 +306,7 @@ mod tests {
                 )
                 .criterion(Criterion::AtMost(30.0)),
             ],
+            details: Vec::new(),
         };
         RunReport {
             outcome,

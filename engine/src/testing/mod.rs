@@ -180,6 +180,7 @@ impl TreeBuilder {
                 })
                 .collect(),
             source: "<test>".into(),
+            report: None,
         }
     }
 }

@@ -25,7 +25,15 @@ pub trait Catalog {
 /// The kind of the node that instantiates a subtree (`subtree: { tree: NAME, port: $ref }`).
 pub const SUBTREE_KIND: &str = "subtree";
 
-const TOP_KEYS: [&str; 6] = ["name", "scene", "blackboard", "tree", "subtrees", "include"];
+const TOP_KEYS: [&str; 7] = [
+    "name",
+    "scene",
+    "blackboard",
+    "tree",
+    "subtrees",
+    "include",
+    "report",
+];
 
 /// A tree that loaded, with the warnings found on the way and the text of every file read.
 #[derive(Debug)]
@@ -188,14 +196,21 @@ impl Loader<'_> {
             }
         };
         self.check_recursion(&uses);
-        Some(TreeDef {
+        let report = main
+            .doc
+            .get("report")
+            .map(|r| super::report::read_report(r, &blackboard, &mut self.diagnostics));
+        let tree = TreeDef {
             name,
             scene,
             blackboard,
             root: root?,
             subtrees,
             source: main.path.clone(),
-        })
+            report,
+        };
+        super::report::check_report_nodes(&tree, &mut self.diagnostics);
+        Some(tree)
     }
 
     fn check_top_keys(&mut self, top: &[(Key, Yaml)]) {
@@ -229,7 +244,7 @@ impl Loader<'_> {
         for (key, _) in top {
             match key.text.as_str() {
                 "subtrees" | "include" | "name" => {}
-                "tree" | "blackboard" | "scene" => self.error(
+                "tree" | "blackboard" | "scene" | "report" => self.error(
                     Diagnostic::warning(
                         &key.span,
                         format!("`{}` of an included file is not used", key.text),

@@ -6,6 +6,7 @@ pub mod include;
 pub mod json;
 pub mod loader;
 pub mod render;
+pub mod report;
 pub mod schema;
 pub mod spanned;
 

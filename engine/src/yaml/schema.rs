@@ -93,6 +93,32 @@ pub fn tree_schema(catalog: &dyn Catalog) -> Json {
                 "additionalProperties": literal_any(),
             },
             "tree": { "$ref": "#/$defs/node" },
+            "report": {
+                "description": "What a run is judged by: events (nodes whose successes are counted), progress values, metrics (a measure of the world with its criterion).",
+                "type": "object",
+                "properties": {
+                    "events": { "type": "array", "items": {
+                        "type": "object",
+                        "properties": { "node": { "type": "string" }, "label": { "type": "string" } },
+                        "required": ["node", "label"], "additionalProperties": false
+                    } },
+                    "progress": { "type": "array", "items": {
+                        "type": "object",
+                        "properties": {
+                            "label": { "type": "string" },
+                            "value": { "type": "string", "pattern": "^\\$" },
+                            "unit": { "enum": ["percent", "mm", "n", "s", "number"] }
+                        },
+                        "required": ["label", "value"], "additionalProperties": false
+                    } },
+                    "metrics": { "type": "array", "items": {
+                        "type": "object",
+                        "properties": { "measure": { "type": "string" } },
+                        "required": ["measure"]
+                    } }
+                },
+                "additionalProperties": false
+            },
             "subtrees": {
                 "type": "object",
                 "propertyNames": { "pattern": IDENT },

@@ -162,6 +162,7 @@ fn measure_now<W: Camera>(
         dough: observed.as_ref().ok(),
         stroke,
         lines,
+        ..Annotation::default()
     };
     record(ctx, &frame, &annotation)?;
     outcome

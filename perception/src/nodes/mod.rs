@@ -3,9 +3,11 @@
 //! pipeline's reason (`markers_not_found`, `occluded`, `no_dough`, …) when they cannot see.
 
 mod dough;
+mod item;
 mod marker;
 
 pub use dough::{DoughWithinTolerance, PlanStroke};
+pub use item::LocateItem;
 pub use marker::{BoardMoved, MarkerPose, MarkerVisible};
 
 use sous_engine::{Action, NodeSpec, Registry, RegistryError, TickContext};
@@ -31,6 +33,9 @@ pub fn register<W: Camera + 'static>(registry: &mut Registry<W>) -> Result<(), R
     })?;
     add(registry, BoardMoved::spec(), || {
         Ok(Box::new(BoardMoved::new()?))
+    })?;
+    add(registry, LocateItem::spec(), || {
+        Ok(Box::new(LocateItem::new()?))
     })?;
     Ok(())
 }

@@ -18,10 +18,34 @@ pub enum MaterialConfigError {
     Missing { field: String, when: String },
     #[error("{field} is not allowed {when}")]
     NotAllowed { field: String, when: String },
+    #[error(
+        "{field} = {value} puts the item off the board: it reaches {reach} m from its centre \
+         and the board's half side is {half} m"
+    )]
+    OffBoard {
+        field: String,
+        value: f64,
+        reach: f64,
+        half: f64,
+    },
     #[error("unknown food `{name}`; the catalogue has: {known}")]
     UnknownFood { name: String, known: String },
     #[error("{section}: {message}")]
     Parse { section: String, message: String },
+}
+
+impl MaterialConfigError {
+    /// The dotted path of the field the error is about, when it names one.
+    pub fn field(&self) -> Option<String> {
+        match self {
+            MaterialConfigError::OutOfRange { field, .. }
+            | MaterialConfigError::Missing { field, .. }
+            | MaterialConfigError::NotAllowed { field, .. }
+            | MaterialConfigError::OffBoard { field, .. } => Some(field.clone()),
+            MaterialConfigError::Parse { section, .. } => Some(section.clone()),
+            MaterialConfigError::UnknownFood { .. } => None,
+        }
+    }
 }
 
 /// Checks `lo < value <= hi` (or `lo <= value` when `lo_inclusive`), rejecting NaN and ±inf.

@@ -193,33 +193,41 @@ impl ItemConfig {
             )?;
             set("fragility", o.fragility, &mut m.fragility, 0.0, 0.95, true)?;
         }
+        // The whole footprint must lie on the board, not just the centre: a knife that
+        // cuts an overhanging end would meet no board under it.
+        let (half_length, half_width) = match shape {
+            FoodShape::Box { size } => (size[0] / 2.0, size[1] / 2.0),
+            FoodShape::Cylinder { radius, length } => (length / 2.0, radius),
+            FoodShape::Ellipsoid { semi_axes } => (semi_axes[0], semi_axes[1]),
+        };
+        let (sin, cos) = self.yaw.sin_cos();
+        let reach = [
+            half_length * cos.abs() + half_width * sin.abs(),
+            half_length * sin.abs() + half_width * cos.abs(),
+        ];
+        for axis in 0..2 {
+            let room = board_half[axis] - reach[axis];
+            if self.position[axis].abs() > room {
+                return Err(MaterialConfigError::OffBoard {
+                    field: field(&format!("position[{axis}]")),
+                    value: self.position[axis],
+                    reach: reach[axis],
+                    half: board_half[axis],
+                });
+            }
+        }
         Ok(FoodItem::new(material, shape, self.position, self.yaw))
     }
 }
 
 impl CuttingBoard {
-    /// The scene's board with its `items:` (kept as YAML by the scene loader).
+    /// The scene's board, where it lies (`pose`, after any random placement), with the
+    /// scene's `items:`.
     pub fn from_scene(
         board: &crate::scene::BoardConfig,
-        items: &[serde_yaml::Value],
+        items: &[ItemConfig],
     ) -> Result<Self, MaterialConfigError> {
-        let items = items
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                serde_yaml::from_value::<ItemConfig>(v.clone()).map_err(|e| {
-                    MaterialConfigError::Parse {
-                        section: format!("items[{i}]"),
-                        message: e.to_string(),
-                    }
-                })
-            })
-            .collect::<Result<Vec<_>, _>>()?;
-        CuttingBoard::from_config(
-            board.pose.isometry(),
-            [board.size[0], board.size[1]],
-            &items,
-        )
+        CuttingBoard::from_config(board.pose.isometry(), [board.size[0], board.size[1]], items)
     }
 
     /// A board with top surface at `pose` (full size in metres) carrying the scene's items.
@@ -276,7 +284,7 @@ mod tests {
         let board: crate::scene::BoardConfig =
             serde_yaml::from_str("pose: { position: [0.5, 0.0, 0.02] }\nsize: [0.4, 0.3, 0.02]\n")
                 .unwrap();
-        let values: Vec<serde_yaml::Value> = serde_yaml::from_str(
+        let values = items(
             "- { food: carrot, position: [0.0, 0.05] }\n- { food: tofu, position: [0.1, 0.0] }\n",
         )
         .unwrap();
@@ -285,12 +293,10 @@ mod tests {
         assert!((b.surface_height() - 0.02).abs() < 1e-12);
         let p = b.item_pose(0).unwrap().translation.vector;
         assert!((p - nalgebra::Vector3::new(0.5, 0.05, 0.02)).norm() < 1e-12);
-        let values: Vec<serde_yaml::Value> =
-            serde_yaml::from_str("- { food: carrot, position: [0.0, 0.05], angle: 1 }\n").unwrap();
-        let e = CuttingBoard::from_scene(&board, &values)
+        let e = items("- { food: carrot, position: [0.0, 0.05], angle: 1 }\n")
             .unwrap_err()
             .to_string();
-        assert!(e.starts_with("items[0]: ") && e.contains("angle"), "{e}");
+        assert!(e.contains("angle"), "{e}");
     }
 
     #[test]

@@ -430,16 +430,21 @@ impl SkillDemo {
                         Vector3::new(scene.item.x, scene.item.y, item_top + 0.002),
                         1.0,
                     ),
-                    // Oblique cut into the item, to half its height, tilting the blade 20°.
+                    // Tilt the blade 20° on the skin, then saw obliquely into the item to half
+                    // its height: an unsawn oblique push took 27 N on the simulated lemon,
+                    // within a step of the knife scene's 30 N predictive stop.
                     Segment::MinJerk {
-                        to: Vector3::new(
-                            scene.item.x,
-                            scene.item.y + 0.02,
-                            scene.board_top + 0.5 * scene.item_height,
-                        ),
+                        to: Vector3::new(scene.item.x, scene.item.y, item_top + 0.002),
                         rotate: Vector3::new(20f64.to_radians(), 0.0, 0.0),
                         press: 0.0,
-                        duration: 3.5,
+                        duration: 0.8,
+                    },
+                    Segment::Saw {
+                        stroke: edge * 0.03,
+                        cycles: 4,
+                        advance: Vector3::new(0.0, 0.02, -(0.5 * scene.item_height + 0.002)),
+                        press: 0.0,
+                        duration: 7.0,
                     },
                     Segment::Pause { duration: 0.3 },
                 ],

@@ -4,12 +4,14 @@
 pub mod approach;
 pub mod cut;
 pub mod measure_thickness;
+pub mod plan_slices;
 pub mod probe_material;
 pub mod reach_until_contact;
 pub mod recover;
 pub mod retract;
 pub mod roll;
 pub mod slice;
+pub mod to_world;
 
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use sous_engine::{PortDecl, PortError, Pose, Status, TickContext, ValueType};
@@ -78,6 +80,26 @@ fn isometry(p: &Pose) -> Isometry3<f64> {
         Translation3::new(p.position[0], p.position[1], p.position[2]),
         UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
     )
+}
+
+/// The turn about world z (rad, in (−π, π]) from the blade as demonstrated to the blade as
+/// held at `tcp` (the knife's edge is TCP x): a knife skill is demonstrated relative to its
+/// blade, so a stroke along the demonstrated edge is replayed along this one. Exactly 0 when
+/// the blade is held as demonstrated, or the skill has no orientation.
+fn blade_turn(skill: &crate::generators::FittedSkill, tcp: &Isometry3<f64>) -> f64 {
+    let Some(o) = &skill.model.orientation else {
+        return 0.0;
+    };
+    let demo = o.start_quaternion() * Vector3::x();
+    let now = tcp.rotation * Vector3::x();
+    let yaw = crate::generators::turned::yaw_between(&demo, &now);
+    // Below a tenth of a degree the turn changes nothing a cut can show; keeping it exactly
+    // zero keeps a blade held as demonstrated on the untouched path.
+    if yaw.abs() < 1e-3 {
+        return 0.0;
+    }
+    let turns = (yaw / std::f64::consts::TAU).round();
+    yaw - turns * std::f64::consts::TAU
 }
 
 /// The `tau` port every DMP skill has.

@@ -1,14 +1,17 @@
 //! `probe_material`: press the tool into the material by a set depth after contact and read
 //! its stiffness (force/indentation slope) and hardness (force at depth; seed 000's w is the
-//! force at 5 mm with a 1 cm disc).
+//! force at 5 mm with a 1 cm disc); given the width of edge in contact, name the material it
+//! feels most like (seed 001 §5.3.3) and write that material's slicing parameters.
 
 use sous_engine::{
     Action, Capability, Category, NodeSpec, PortDecl, Status, TickContext, ValueType,
 };
 
 use super::reach_until_contact::{guarded_config, start_guarded};
+use super::slice::slicing_parameters;
 use super::{invalid, or_fail, poll_motion};
 use crate::generators::{GuardedMoveConfig, ProbeReading};
+use crate::probe_reference::{ProbeReferences, SHIPPED};
 use crate::robot::Robot;
 
 pub fn spec() -> NodeSpec {
@@ -19,12 +22,55 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("max_distance", ValueType::Float, "m").default(0.2))
         .port(PortDecl::output("stiffness", ValueType::Float, "force/indentation slope, N/m"))
         .port(PortDecl::output("hardness", ValueType::Float, "force at `depth`, N"))
+        .port(PortDecl::input("width", ValueType::Float, "length of edge in contact, m (the item's width under a knife): needed to classify").optional())
+        .port(PortDecl::input("references", ValueType::String, "YAML file of reference presses (default: the shipped trees/materials/probe_reference.yaml)").optional())
+        .port(PortDecl::output("material", ValueType::String, "the material the press feels most like").optional())
+        .port(PortDecl::output("amplitude", ValueType::Float, "that material's slicing amplitude, m (seed 001 Table 6.1)").optional())
+        .port(PortDecl::output("height", ValueType::Float, "that material's slicing height, m (seed 001 Table 6.1)").optional())
         .needs(Capability::Robot)
 }
 
 #[derive(Default)]
 pub struct ProbeMaterial {
     reading: ProbeReading,
+}
+
+/// Names the material when the tree gives the width in contact, and writes its slicing
+/// parameters; a material the table marks as not sliceable fails with that reason.
+fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> Result<(), String> {
+    let Some(width) = ctx.input_opt::<f64>("width").map_err(invalid)? else {
+        return Ok(());
+    };
+    let refs = match ctx.input_opt::<String>("references").map_err(invalid)? {
+        Some(path) => {
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| format!("invalid_input: references `{path}`: {e}"))?;
+            ProbeReferences::from_yaml(&text, &path)
+        }
+        None => ProbeReferences::from_yaml(SHIPPED, "trees/materials/probe_reference.yaml"),
+    }
+    .map_err(|e| format!("invalid_input: {e}"))?;
+    let depth: f64 = ctx.input("depth").map_err(invalid)?;
+    let speed: f64 = ctx.input("speed").map_err(invalid)?;
+    if (depth - refs.depth).abs() > 1e-9 || (speed - refs.speed).abs() > 1e-9 {
+        return Err(format!(
+            "invalid_input: the references were pressed {} mm deep at {} mm/s; this press is {} mm at {} mm/s",
+            refs.depth * 1e3,
+            refs.speed * 1e3,
+            depth * 1e3,
+            speed * 1e3
+        ));
+    }
+    let (found, _) = refs
+        .classify(stiffness, hardness, width)
+        .ok_or_else(|| format!("invalid_input: cannot classify a press of {stiffness} N/m, {hardness} N over {width} m"))?;
+    let material = found.material.clone();
+    ctx.set_output("material", material.clone())
+        .map_err(invalid)?;
+    let (amplitude, height) = slicing_parameters(&material)?;
+    ctx.set_output("amplitude", amplitude).map_err(invalid)?;
+    ctx.set_output("height", height).map_err(invalid)?;
+    Ok(())
 }
 
 impl<W: Robot> Action<W> for ProbeMaterial {
@@ -48,17 +94,18 @@ impl<W: Robot> Action<W> for ProbeMaterial {
             return status;
         }
         let r = self.reading.get();
-        match (r.stiffness, r.hardness) {
-            (Some(k), Some(w)) => {
-                let written = ctx
-                    .set_output("stiffness", k)
-                    .and_then(|_| ctx.set_output("hardness", w));
-                match written {
-                    Ok(()) => Status::Success,
-                    Err(e) => ctx.fail(invalid(e)),
-                }
-            }
-            _ => ctx.fail("no_contact: the probe read no indentation"),
+        let (Some(k), Some(w)) = (r.stiffness, r.hardness) else {
+            return ctx.fail("no_contact: the probe read no indentation");
+        };
+        let written = ctx
+            .set_output("stiffness", k)
+            .and_then(|_| ctx.set_output("hardness", w));
+        if let Err(e) = written {
+            return ctx.fail(invalid(e));
+        }
+        match classify(ctx, k, w) {
+            Ok(()) => Status::Success,
+            Err(reason) => ctx.fail(reason),
         }
     }
 

@@ -7,10 +7,12 @@ use sous_engine::{
 };
 
 use super::{
-    invalid, measured, or_fail, poll_motion, read_tau, start_motion, tau_port, SkillContext,
+    blade_turn, invalid, measured, or_fail, poll_motion, read_tau, start_motion, tau_port,
+    SkillContext,
 };
 use crate::control::admittance::Admittance;
-use crate::generators::{DmpMotion, DmpMotionConfig};
+use crate::generators::turned::local_pose;
+use crate::generators::{DmpMotion, DmpMotionConfig, Turned};
 use crate::motion::Gains;
 use crate::robot::Robot;
 
@@ -104,7 +106,6 @@ impl<W: Robot> Action<W> for Slice {
             let max_force: f64 = ctx.input("max_force").map_err(invalid)?;
             let tau = read_tau(ctx)?;
             let state = measured(ctx)?;
-            let goal = state.tcp.translation.vector - Vector3::new(0.0, 0.0, height);
             let config = DmpMotionConfig {
                 tau,
                 max_force,
@@ -122,10 +123,23 @@ impl<W: Robot> Action<W> for Slice {
             } else {
                 0.0
             };
-            let motion = DmpMotion::new(skill, &state.tcp, goal, Some(state.tcp.rotation), config)
+            // The stroke saws along the blade: replay the demonstration turned from the
+            // demonstrated blade onto this one (a no-op for a blade held as demonstrated).
+            let yaw = blade_turn(&skill, &state.tcp);
+            let from = if yaw == 0.0 {
+                state.tcp
+            } else {
+                local_pose(yaw, &state.tcp)
+            };
+            let goal = from.translation.vector - Vector3::new(0.0, 0.0, height);
+            let motion = DmpMotion::new(skill, &from, goal, Some(from.rotation), config)
                 .map_err(|e| format!("invalid_input: {e}"))?
                 .with_forcing_scale("x", scale);
-            Ok(start_motion(ctx, Box::new(motion)))
+            if yaw == 0.0 {
+                Ok(start_motion(ctx, Box::new(motion)))
+            } else {
+                Ok(start_motion(ctx, Box::new(Turned::new(motion, yaw))))
+            }
         })
     }
 

@@ -3,5 +3,6 @@
 
 pub(crate) mod always;
 pub(crate) mod check;
+pub(crate) mod pop_front;
 pub(crate) mod set_blackboard;
 pub(crate) mod wait;

@@ -1,0 +1,95 @@
+//! `sous materials calibrate`: measures the reference presses `probe_material` classifies
+//! against, one catalogue food at a time on the simulated arm, and writes them as the YAML
+//! table the node reads (`trees/materials/probe_reference.yaml` ships one made this way).
+
+use std::path::PathBuf;
+
+use sous_sim::calibrate::{reference_press, Press};
+use sous_sim::food::catalogue;
+use sous_sim::Scene;
+
+use super::{CliResult, Outcome};
+
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: MaterialsCommand,
+}
+
+#[derive(clap::Subcommand)]
+pub enum MaterialsCommand {
+    /// Measure the knife press on catalogue foods and write the reference table.
+    Calibrate {
+        /// A knife scene with a board (the item is laid on it).
+        #[arg(long, default_value = "trees/scenes/arm_knife.yaml")]
+        scene: PathBuf,
+        /// Foods to measure, comma-separated (default: every catalogue food).
+        #[arg(long, value_delimiter = ',')]
+        foods: Vec<String>,
+        /// Indentation after contact, m (the tree's `probe_material` depth).
+        #[arg(long, default_value_t = 0.0015)]
+        depth: f64,
+        /// Probe speed, m/s (the tree's `probe_material` speed).
+        #[arg(long, default_value_t = 0.005)]
+        speed: f64,
+        /// Output file (default: stdout).
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+    },
+}
+
+pub fn run(args: &Args) -> CliResult {
+    let MaterialsCommand::Calibrate {
+        scene,
+        foods,
+        depth,
+        speed,
+        output,
+    } = &args.command;
+    let base = Scene::load(scene)?;
+    let foods: Vec<String> = if foods.is_empty() {
+        catalogue::CATALOGUE
+            .iter()
+            .map(|e| e.material.name.to_string())
+            .collect()
+    } else {
+        foods.clone()
+    };
+    let press = Press {
+        depth: *depth,
+        speed: *speed,
+        ..Press::default()
+    };
+    let mut text = format!(
+        "# Reference knife presses for `probe_material`'s classifier, per metre of edge in contact:\n\
+         # {} mm past contact at {} mm/s on one catalogue item of each food, laid across the blade of\n\
+         # `{}`. Made by `sous materials calibrate`; re-measure for another knife or other foods.\n\
+         depth: {depth}\nspeed: {speed}\nmaterials:\n",
+        depth * 1e3,
+        speed * 1e3,
+        scene.display()
+    );
+    let mut failed = 0;
+    for (i, food) in foods.iter().enumerate() {
+        eprintln!("[{}/{}] {food}", i + 1, foods.len());
+        match reference_press(base.clone(), food, press) {
+            Ok(r) => text.push_str(&format!(
+                "  - {{ material: {}, stiffness_per_m: {:.4e}, hardness_per_m: {:.4e} }}\n",
+                r.material, r.stiffness_per_m, r.hardness_per_m
+            )),
+            Err(e) => {
+                eprintln!("error: {e}");
+                failed += 1;
+            }
+        }
+    }
+    match output {
+        Some(path) => std::fs::write(path, text)?,
+        None => print!("{text}"),
+    }
+    Ok(if failed == 0 {
+        Outcome::Ok
+    } else {
+        Outcome::Failed
+    })
+}

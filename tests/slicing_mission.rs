@@ -1,0 +1,242 @@
+//! The slicing mission through the `sous` binary on the simulated cell: a cucumber on a board
+//! placed at random is cut into five 1 cm slices within ±1.5 mm (judged on the food model's
+//! truth), a material the table cannot slice fails cleanly with the arm parked, a run whose
+//! tree succeeds but whose checks fail is a failure that names the check, and scene errors
+//! point at their line.
+
+use std::fs;
+use std::path::Path;
+use std::process::Command;
+
+mod common;
+use common::OutDir;
+
+fn sous(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sous"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the sous binary runs")
+}
+
+fn report(dir: &Path) -> serde_json::Value {
+    let text = fs::read_to_string(dir.join("report.json")).expect("report.json written");
+    serde_json::from_str(&text).expect("report.json is JSON")
+}
+
+fn run_slicing(out: &Path, scene: &str, seed: &str) -> std::process::Output {
+    sous(&[
+        "run",
+        "trees/slicing.yaml",
+        "--scene",
+        scene,
+        "--seed",
+        seed,
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ])
+}
+
+/// The TCP height in the last telemetry row, m.
+fn last_tcp_z(dir: &Path) -> f64 {
+    let csv = fs::read_to_string(dir.join("telemetry.csv")).expect("telemetry");
+    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
+    let z = header
+        .iter()
+        .position(|h| *h == "tcp_z_m")
+        .expect("tcp_z_m");
+    let last: Vec<&str> = csv.lines().last().expect("rows").split(',').collect();
+    last[z].parse().expect("a number")
+}
+
+#[test]
+fn a_cucumber_is_cut_into_five_slices_within_tolerance_and_the_run_repeats_exactly() {
+    let (a, b) = (OutDir::new("slicing-a"), OutDir::new("slicing-b"));
+    let run = run_slicing(&a, "trees/scenes/slicing_cucumber.yaml", "3");
+    let r = report(&a);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}\n{}",
+        String::from_utf8_lossy(&run.stderr),
+        serde_json::to_string_pretty(&r).unwrap_or_default()
+    );
+    assert_eq!(r["status"], "success");
+    assert_eq!(r["metrics"]["slices_requested"], 5);
+    assert_eq!(r["metrics"]["slices_cut"], 5);
+    let slices = r["slices"].as_array().expect("per-slice results");
+    assert_eq!(slices.len(), 5);
+    for s in slices {
+        let e = s["error_m"].as_f64().expect("error_m");
+        assert!(e.abs() <= 0.0015, "slice {s}");
+    }
+    let max_force = r["metrics"]["max_force_n"].as_f64().expect("max force");
+    assert!(
+        max_force > 1.0 && max_force < 30.0,
+        "max force {max_force} N"
+    );
+    assert!(r["metrics"]["energy_j"].as_f64().expect("energy") > 0.0);
+    assert!(r["metrics"]["cut_time_s"].as_f64().expect("cut time") > 0.0);
+    for f in [
+        "plots/slice_thickness.png",
+        "plots/force_position.png",
+        "summary.md",
+    ] {
+        assert!(a.join(f).is_file(), "{f} missing");
+    }
+    assert!((last_tcp_z(&a) - 0.30).abs() < 0.01, "the knife is parked");
+
+    run_slicing(&b, "trees/scenes/slicing_cucumber.yaml", "3");
+    for f in ["trace.jsonl", "telemetry.csv"] {
+        assert_eq!(
+            fs::read(a.join(f)).expect("a"),
+            fs::read(b.join(f)).expect("b"),
+            "{f} differs between two runs of the same seed"
+        );
+    }
+}
+
+#[test]
+fn a_material_that_cannot_be_sliced_fails_with_its_reason_and_the_knife_parked_clear() {
+    let out = OutDir::new("slicing-corn");
+    let run = run_slicing(&out, "trees/scenes/slicing_corn.yaml", "1");
+    assert_eq!(run.status.code(), Some(1));
+    let r = report(&out);
+    assert_eq!(r["status"], "failure");
+    let reason = r["reason"].as_str().expect("a reason");
+    assert!(reason.contains("not_sliceable"), "{reason}");
+    assert_eq!(r["metrics"]["slices_cut"], 0);
+    let md = fs::read_to_string(out.join("summary.md")).expect("summary");
+    assert!(
+        md.lines().next().unwrap_or("").contains("not_sliceable"),
+        "{md}"
+    );
+    assert!(last_tcp_z(&out) > 0.05, "the knife was left in the item");
+}
+
+#[test]
+fn a_tree_that_succeeds_with_a_failing_check_is_a_failure_that_names_the_check() {
+    let dir = OutDir::new("slicing-check");
+    fs::create_dir_all(&*dir).expect("dir");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/arm_knife.yaml");
+    let tree = dir.join("wait.yaml");
+    fs::write(
+        &tree,
+        format!(
+            "scene: {}\nblackboard: {{ bound: 0.5 }}\nreport:\n  metrics:\n    - {{ measure: arm.max_force, max: $bound }}\n    - {{ measure: arm.energy, min: 1.0 }}\ntree:\n  wait: {{ seconds: 0.2 }}\n",
+            scene.display()
+        ),
+    )
+    .expect("tree");
+    let out = dir.join("out");
+    let run = sous(&[
+        "run",
+        tree.to_str().expect("utf-8"),
+        "--quiet",
+        "--out",
+        out.to_str().expect("utf-8"),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let r = report(&out);
+    assert_eq!(r["status"], "failure");
+    assert_eq!(r["checks"]["energy_j"], "fail");
+    let md = fs::read_to_string(out.join("summary.md")).expect("summary");
+    let first = md.lines().next().unwrap_or("");
+    assert!(
+        first.starts_with("# ❌ FAILURE")
+            && first.contains("energy")
+            && first.contains("1 of 2 checks fail"),
+        "{first}"
+    );
+}
+
+#[test]
+fn a_report_naming_a_missing_node_or_measure_is_refused_with_its_place() {
+    let dir = OutDir::new("slicing-report-errors");
+    fs::create_dir_all(&*dir).expect("dir");
+    let tree = dir.join("bad.yaml");
+    fs::write(
+        &tree,
+        "report:\n  events: [ { node: cut_dnoe, label: slice } ]\n  metrics:\n    - { measure: slices.cutt }\ntree:\n  sequence:\n    - wait: { name: cut_done, seconds: 0.1 }\n",
+    )
+    .expect("tree");
+    let check = sous(&["check", tree.to_str().expect("utf-8")]);
+    assert_eq!(check.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&check.stderr);
+    assert!(
+        err.contains("bad.yaml:2:") && err.contains("did you mean `cut_done`"),
+        "{err}"
+    );
+    // The engine's error stops the load before the measure is looked at; fixed, the measure's turn.
+    fs::write(
+        &tree,
+        "report:\n  metrics:\n    - { measure: slices.cutt }\ntree:\n  wait: { seconds: 0.1 }\n",
+    )
+    .expect("tree");
+    let check = sous(&["check", tree.to_str().expect("utf-8")]);
+    assert_eq!(check.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&check.stderr);
+    assert!(
+        err.contains("bad.yaml:3:") && err.contains("did you mean `slices.cut`"),
+        "{err}"
+    );
+}
+
+#[test]
+fn scene_item_errors_point_at_their_line_and_column() {
+    let dir = OutDir::new("slicing-scene-errors");
+    fs::create_dir_all(&*dir).expect("dir");
+    let good = fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/slicing_cucumber.yaml"),
+    )
+    .expect("scene");
+    let line_of = |text: &str, needle: &str| {
+        text.lines()
+            .position(|l| l.contains(needle))
+            .expect("needle")
+            + 1
+    };
+    for (bad, needle, message) in [
+        (
+            good.replace(
+                "food: cucumber, position: [-0.05, 0.0]",
+                "food: cucumbr, position: [-0.05, 0.0]",
+            ),
+            "cucumbr",
+            "unknown food `cucumbr`",
+        ),
+        (
+            good.replace(
+                "position: [-0.05, 0.0], yaw: 1.5708",
+                "position: [-0.05, 0.09], yaw: 1.5708",
+            ),
+            "0.09",
+            "off the board",
+        ),
+        (
+            good.replace("yaw: 1.5708 }", "yaw: 1.5708, size: { length: .nan } }"),
+            ".nan",
+            "size.length",
+        ),
+    ] {
+        let scene = dir.join("scene.yaml");
+        fs::write(&scene, &bad).expect("scene");
+        let run = sous(&[
+            "run",
+            "trees/slicing.yaml",
+            "--scene",
+            scene.to_str().expect("utf-8"),
+            "--quiet",
+            "--out",
+            dir.join("out").to_str().expect("utf-8"),
+        ]);
+        assert_ne!(run.status.code(), Some(0));
+        let err = String::from_utf8_lossy(&run.stderr);
+        let line = line_of(&bad, needle);
+        assert!(
+            err.contains(&format!("scene.yaml:{line}:")) && err.contains(message),
+            "{message}: {err}"
+        );
+    }
+}

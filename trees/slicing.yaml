@@ -1,0 +1,108 @@
+# Slicing (seeds 000 and 001): cut the item on the board into `slices` slices of `thickness`.
+# Park out of the camera's view → find the board by its marker and the item on it by vision →
+# plan the cuts (a first one trims the item's end, then one per slice) → press the knife once
+# into the item beyond the last cut to judge the material (seed 001: slicing amplitude and
+# height per material) → for each cut: the board's marker again (the plan is kept relative to
+# the board, so a board moved mid-mission is followed), above the cut, down until contact, saw
+# with the slicing skill until the event monitor says the knife is through, lift → park.
+# Units: metres, newtons, seconds; world frame, z up.
+name: slicing
+scene: scenes/slicing_cucumber.yaml
+blackboard:
+  slices: 5
+  thickness: 0.01            # m
+  tolerance: 0.0015          # m: every slice within ±1.5 mm is what the report checks
+  # Out of the camera's view, so the arm never hides the board from it; knife pointing down.
+  park: { position: [0.45, 0.42, 0.30], orientation: [0.0, 1.0, 0.0, 0.0] }
+  board_marker: 7
+  max_force: 28.0            # N: the skills stop below the cell's 30 N limit
+report:
+  events: [ { node: cut_done, label: slice } ]
+  metrics:
+    - { measure: slices.requested, slices: $slices }
+    - { measure: slices.cut, slices: $slices }
+    - { measure: slices.thickness_error, thickness: $thickness, max: $tolerance }
+    - { measure: slices.thickness_mean, target: $thickness, tolerance: $tolerance }
+    - { measure: slices.thickness_std }
+    - { measure: slices.heel }
+    - { measure: arm.max_force }
+    - { measure: arm.energy }
+    - { measure: time.running, kind: slice, key: cut_time_s, label_text: cutting time }
+tree:
+  sequence:
+    - approach: { name: park_first, to: $park, tau: 3.0 }
+    - marker_pose: { name: find_board, id: $board_marker, pose: $board }
+    - locate_item: { name: find_item, id: $board_marker, item: $item }
+    - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at }
+    - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, amplitude: $amplitude, height: $height }
+    - repeat:
+        name: slicing
+        count: $cut_count
+        child:
+          sequence:
+            - pop_front: { name: next_cut, queue: $cuts, value: $cut }
+            - subtree: { tree: cut_one, cut: $cut, board: $board, board_marker: $board_marker, park: $park, amplitude: $amplitude, height: $height, max_force: $max_force }
+    - approach: { name: park_last, to: $park, tau: 3.0 }
+subtrees:
+  # One press of the knife into the item, where no slice will be cut; the slicing amplitude
+  # and height of the material it feels like (seed 001, Table 6.1).
+  judge_material:
+    ports: { at: in, board: in, item: in, amplitude: out, height: out }
+    tree:
+      sequence:
+        - to_world: { name: probe_point, pose: $at, frame: $board, world: $probe_world }
+        - approach: { name: above_probe, to: $probe_world, height: 0.06, tau: 2.0 }
+        - probe_material: { name: press, depth: 0.0015, speed: 0.005, width: $item.width, stiffness: $stiffness, hardness: $hardness, material: $material, amplitude: $amplitude, height: $height }
+        - retract: { name: probe_lift, height: 0.06 }
+  # One cut: above it, down to the item, saw until the event monitor says through, lift. A
+  # knife that slips along the item's skin would not cut where planned: lift and try that cut
+  # again. A stop (the force limit) clears, lifts and fails the mission with its reason.
+  cut_one:
+    ports: { cut: in, board: inout, board_marker: in, park: in, amplitude: in, height: in, max_force: in }
+    tree:
+      fallback:
+        - retry:
+            name: cut_attempts
+            attempts: 3
+            child:
+              sequence:
+                - fallback:
+                    name: see_board
+                    children:
+                      - marker_pose: { name: board_now, id: $board_marker, pose: $board }
+                      # The arm hides the marker: park out of the camera's view and look again.
+                      - sequence:
+                          - approach: { name: park_to_see, to: $park, tau: 2.5 }
+                          - marker_pose: { name: board_again, id: $board_marker, pose: $board }
+                - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
+                - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
+                - parallel:
+                    name: watched_cut
+                    success_count: 1
+                    children:
+                      # Force and motion alone say what the knife is doing (seed 001 §5.3.2).
+                      - monitor_cut: { name: monitor, event: $event }
+                      - sequence:
+                          - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.1, contact: $contact }
+                          - reactive_sequence:
+                              name: sawing
+                              children:
+                                # A knife slipping along the skin would not cut where planned.
+                                - inverter: { child: { cut_event: { name: slipping, is: slipping, event: $event } } }
+                                - reactive_fallback:
+                                    name: until_through
+                                    children:
+                                      - cut_event: { name: through, is: through, event: $event }
+                                      # Slicing actions, each `height` deeper, until through;
+                                      # still not through after them, the cut fails.
+                                      - sequence:
+                                          - repeat:
+                                              name: strokes
+                                              count: 6
+                                              child: { slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force } }
+                                          - always_failure: { name: not_through }
+                - retract: { name: cut_done, height: 0.06, tau: 1.5 }
+        - sequence:
+            - recover: { name: recover_stop }
+            - retract: { name: lift_after_failure, height: 0.08 }
+            - always_failure

@@ -1,0 +1,138 @@
+# Tree tests of the slicing mission: its decisions with vision, the probe, the knife and the
+# event monitor mocked.
+tree: ../slicing.yaml
+cases:
+  - name: each cut saws until the monitor says through, then the next cut is taken from the plan
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      monitor: running
+      touch: success
+      slipping: failure
+      stroke: running
+      through: [failure, success, failure, success]
+    expect:
+      status: success
+      ticked: { next_cut: 2, above_cut: 2, stroke: 2, cut_done: 2, recover_stop: 0, park_last: 1 }
+      halted: [stroke, monitor]
+      blackboard: { cuts: [], amplitude: 0.069 }
+
+  - name: a cut not yet through is sawn on before the knife lifts
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      monitor: running
+      touch: success
+      slipping: failure
+      stroke: running
+      through: [failure, failure, failure, success, failure, success]
+    expect:
+      status: success
+      ticked: { stroke: 4, cut_done: 2, lift_after_failure: 0 }
+
+  - name: a knife that slips lifts and takes the same cut again
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      monitor: running
+      touch: success
+      slipping: [success, failure]
+      stroke: running
+      through: [failure, success, failure, success]
+    expect:
+      status: success
+      ticked: { next_cut: 2, above_cut: 3, touch: 3, cut_done: 2 }
+
+  - name: a cut still not through after its strokes fails the mission
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      monitor: running
+      touch: success
+      slipping: failure
+      stroke: success
+      through: failure
+    expect:
+      status: failure
+      ticked: { not_through: 3, recover_stop: 1, park_last: 0 }
+
+  - name: a force-limit stop clears the stop, lifts the knife and fails the mission
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      monitor: running
+      touch: success
+      slipping: failure
+      stroke: failure
+      through: failure
+    expect:
+      status: failure
+      ticked: { next_cut: 1, recover_stop: 1, lift_after_failure: 1, cut_done: 0, park_last: 0 }
+
+  - name: a material that cannot be sliced stops the mission before any cut
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: failure
+      board_now: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      monitor: running
+      touch: success
+      slipping: failure
+      stroke: running
+      through: [failure, success, failure, success]
+    expect:
+      status: failure
+      ticked: { above_cut: 0, stroke: 0, park_last: 0 }
+
+  - name: an item too short for the slices asked is refused before the knife moves to it
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: failure
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { board: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      monitor: running
+      touch: success
+      slipping: failure
+      stroke: running
+      through: [failure, success, failure, success]
+    expect:
+      status: failure
+      ticked: { above_probe: 0, above_cut: 0 }
