@@ -1,26 +1,9 @@
 //! The tick context a leaf node gets: the world, the simulation time, and typed access to its
 //! ports (resolved through the node's bindings to literals or blackboard entries).
 
-use crate::tree::NodePorts;
-use crate::value::{FromValue, Value, ValueType};
-
-/// Why a port read or write failed. These are bugs in a tree that load-time checks could not
-/// catch (an entry nobody wrote yet, a value of the wrong type written by another node).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PortError {
-    #[error("port `{port}` is not declared by this node")]
-    Undeclared { port: String },
-    #[error("port `{port}` has no value: blackboard entry `{key}` was never written")]
-    Missing { port: String, key: String },
-    #[error("port `{port}` expects {expected}, found {found}")]
-    WrongType {
-        port: String,
-        expected: ValueType,
-        found: String,
-    },
-    #[error("port `{port}` is an input and cannot be written")]
-    NotWritable { port: String },
-}
+use crate::bindings::NodePorts;
+pub use crate::ports::PortError;
+use crate::value::{FromValue, Value};
 
 /// How a context reaches the ports of the node being ticked. The tree implements it over the
 /// node's bindings and its scope's blackboard; tests of single nodes can implement it on a map.

@@ -2,11 +2,13 @@
 //! nothing of robots, cameras or physics.
 
 pub mod bench;
+mod bindings;
 pub mod blackboard;
 pub mod clock;
 pub mod context;
 pub mod def;
 pub mod node;
+mod node_cx;
 mod nodes;
 pub mod observer;
 pub mod ports;
@@ -14,6 +16,7 @@ pub mod registry;
 pub mod runner;
 pub mod status;
 pub mod testing;
+mod tick;
 pub mod tree;
 pub mod value;
 pub mod world;

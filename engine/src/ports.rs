@@ -3,6 +3,24 @@
 
 use crate::value::{Value, ValueType};
 
+/// Why a port read or write failed. These are bugs in a tree that load-time checks could not
+/// catch (an entry nobody wrote yet, a value of the wrong type written by another node).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PortError {
+    #[error("port `{port}` is not declared by this node")]
+    Undeclared { port: String },
+    #[error("port `{port}` has no value: blackboard entry `{key}` was never written")]
+    Missing { port: String, key: String },
+    #[error("port `{port}` expects {expected}, found {found}")]
+    WrongType {
+        port: String,
+        expected: ValueType,
+        found: String,
+    },
+    #[error("port `{port}` is an input and cannot be written")]
+    NotWritable { port: String },
+}
+
 /// Which way data flows through a port.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PortDirection {

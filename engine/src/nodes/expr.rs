@@ -10,7 +10,7 @@ use evalexpr::{
 };
 
 use crate::blackboard::Slot;
-use crate::tree::{BuildCx, NodeCx};
+use crate::node_cx::{BuildCx, NodeCx};
 use crate::value::Value;
 
 struct Variable {

@@ -1,5 +1,5 @@
-//! The built-in node kinds (one a file, as in BehaviorTree.CPP) and the trait the tree core
-//! drives them through. Each file holds the node's `NodeSpec` (the data `sous schema` and the
+//! The built-in node kinds (one a file, as in BehaviorTree.CPP) driven by the tree core through
+//! `node_cx::Behavior`. Each file holds the node's `NodeSpec` (the data `sous schema` and the
 //! loader read) beside its behaviour.
 //!
 //! Semantics are BehaviorTree.CPP v4's. Where they differ, on purpose (each file says why):
@@ -21,20 +21,8 @@ pub(crate) mod subtree;
 
 use crate::def::NodeDef;
 use crate::node::NodeSpec;
+use crate::node_cx::{Behavior, BuildCx, NodeCx};
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
-
-/// How the core ticks and halts a node. The core does the bookkeeping common to all kinds:
-/// status transitions, resetting children when the node completes, halting running children
-/// before the node itself, calling `halt` only when the node was Running.
-pub(crate) trait Behavior<W>: Send {
-    fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status;
-
-    /// The node was Running and is halted; its children are already halted.
-    fn halt(&mut self, cx: &mut NodeCx<'_, '_, W>) {
-        let _ = cx;
-    }
-}
 
 pub(crate) type BuiltinBuilder<W> =
     fn(&NodeDef, &mut BuildCx<'_>) -> Result<Box<dyn Behavior<W>>, String>;

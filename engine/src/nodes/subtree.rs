@@ -2,10 +2,10 @@
 //! with the ports given here remapped (`subtree: { tree: roll_stroke, stroke: $stroke }`).
 
 use crate::node::{Category, NodeSpec};
-use crate::nodes::Behavior;
+use crate::node_cx::Behavior;
+use crate::node_cx::NodeCx;
 use crate::ports::PortDecl;
 use crate::status::Status;
-use crate::tree::NodeCx;
 use crate::value::ValueType;
 
 pub(crate) fn spec() -> NodeSpec {

@@ -2,9 +2,10 @@
 //! ticked in order until one returns the status that ends the composite early (failure for a
 //! sequence, success for a fallback), the other outcome letting the next child go.
 
-use crate::nodes::Behavior;
+use crate::node_cx::Behavior;
+use crate::node_cx::NodeCx;
 use crate::status::Status;
-use crate::tree::{NodeCx, FORGET_NOTHING};
+use crate::tick::FORGET_NOTHING;
 
 /// Which child outcome lets an ordered composite go on: a sequence goes on after a success,
 /// a fallback after a failure. A child left Idle counts as a failure.
@@ -105,55 +106,42 @@ pub(crate) struct Reactive(pub(crate) Order);
 
 impl<W> Behavior<W> for Reactive {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
+        let order = self.0;
+        let goes_on = order.exhausted();
         // Unobserved, a child that lets the composite go on (with the status the composite
         // gives when every child went by) is put back to Idle at once instead of once a later
         // child runs: the statuses end up the same, nobody hears the order, and the earlier
-        // children need no second visit. Each case gets its own copy of the loop, with the
-        // order and the status to forget as constants: the loop runs a leaf per turn, and a
-        // register freed there saves a reload around every leaf's call.
-        match (self.0, cx.unobserved()) {
-            (Order::Sequence, true) => tick_reactive(cx, Order::Sequence, true),
-            (Order::Sequence, false) => tick_reactive(cx, Order::Sequence, false),
-            (Order::Fallback, true) => tick_reactive(cx, Order::Fallback, true),
-            (Order::Fallback, false) => tick_reactive(cx, Order::Fallback, false),
-        }
-    }
-}
-
-#[inline(always)]
-fn tick_reactive<W>(cx: &mut NodeCx<'_, '_, W>, order: Order, forgets: bool) -> Status {
-    let goes_on = order.exhausted();
-    let forget = if forgets { goes_on } else { FORGET_NOTHING };
-    // Counted only on the rare skip, so that the common turn stores nothing.
-    let mut skipped = 0;
-    for index in 0..cx.child_count() {
-        let status = cx.tick_child_forgetting(index, forget);
-        // The common outcome first, so that it costs one test.
-        if status == goes_on {
-            continue;
-        }
-        match idle_fails(status) {
-            Status::Running => {
-                // As BT.CPP: every other child goes back to Idle, so a later child that
-                // was running is halted and earlier ones start afresh next tick.
-                if forgets {
-                    cx.halt_children_after(index);
-                } else {
-                    cx.halt_children_except(index);
+        // children need no second visit.
+        let forgets = cx.unobserved();
+        let forget = if forgets { goes_on } else { FORGET_NOTHING };
+        let mut skipped = 0;
+        for index in 0..cx.child_count() {
+            let status = cx.tick_child_forgetting(index, forget);
+            match idle_fails(status) {
+                s if s == goes_on => {}
+                Status::Running => {
+                    // As BT.CPP: every other child goes back to Idle, so a later child that
+                    // was running is halted and earlier ones start afresh next tick (the
+                    // earlier ones are already Idle when forgotten).
+                    if forgets {
+                        cx.halt_children_after(index);
+                    } else {
+                        cx.halt_children_except(index);
+                    }
+                    return Status::Running;
                 }
-                return Status::Running;
+                Status::Skipped => {
+                    skipped += 1;
+                    cx.halt_child(index);
+                }
+                s if order.stops_at(s) => return s,
+                _ => {}
             }
-            Status::Skipped => {
-                skipped += 1;
-                cx.halt_child(index);
-            }
-            s if order.stops_at(s) => return s,
-            _ => {}
         }
-    }
-    if skipped == cx.child_count() {
-        Status::Skipped
-    } else {
-        order.exhausted()
+        if skipped == cx.child_count() {
+            Status::Skipped
+        } else {
+            order.exhausted()
+        }
     }
 }

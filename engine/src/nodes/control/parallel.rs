@@ -4,10 +4,11 @@
 
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::nodes::{expect_children, Behavior};
+use crate::node_cx::Behavior;
+use crate::node_cx::{BuildCx, NodeCx};
+use crate::nodes::expect_children;
 use crate::ports::PortDecl;
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
 use crate::value::ValueType;
 
 pub(crate) fn spec() -> NodeSpec {

@@ -5,8 +5,9 @@
 use super::ordered::{Order, Ordered};
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::nodes::{expect_children, Behavior};
-use crate::tree::BuildCx;
+use crate::node_cx::Behavior;
+use crate::node_cx::BuildCx;
+use crate::nodes::expect_children;
 
 pub(crate) fn spec() -> NodeSpec {
     NodeSpec::new(

@@ -4,10 +4,10 @@
 
 use crate::def::{NodeDef, ParamValue};
 use crate::node::{Category, NodeSpec};
-use crate::nodes::Behavior;
+use crate::node_cx::Behavior;
+use crate::node_cx::{BuildCx, NodeCx};
 use crate::ports::PortDecl;
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
 use crate::value::{Value, ValueType};
 
 pub(crate) fn spec() -> NodeSpec {

@@ -3,10 +3,10 @@
 
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
+use crate::node_cx::Behavior;
+use crate::node_cx::{BuildCx, NodeCx};
 use crate::nodes::decorator::expect_child;
-use crate::nodes::Behavior;
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
 
 pub(crate) fn spec() -> NodeSpec {
     NodeSpec::new(

@@ -21,7 +21,7 @@ pub(crate) fn expect_child(def: &NodeDef) -> Result<(), String> {
 
 /// Reads an `int` parameter that is either −1 ("forever") or at least `min`.
 pub(crate) fn count_param<W>(
-    cx: &crate::tree::NodeCx<'_, '_, W>,
+    cx: &crate::node_cx::NodeCx<'_, '_, W>,
     port: &str,
     min: i64,
 ) -> Result<i64, String> {
@@ -39,7 +39,7 @@ pub(crate) fn count_param<W>(
 }
 
 /// Reads a `seconds` parameter: finite and not negative.
-pub(crate) fn seconds_param<W>(cx: &crate::tree::NodeCx<'_, '_, W>) -> Result<f64, String> {
+pub(crate) fn seconds_param<W>(cx: &crate::node_cx::NodeCx<'_, '_, W>) -> Result<f64, String> {
     let seconds = cx
         .input::<f64>("seconds")
         .map_err(|e| e.to_string())?

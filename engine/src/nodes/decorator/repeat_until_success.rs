@@ -4,11 +4,11 @@
 
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
+use crate::node_cx::Behavior;
+use crate::node_cx::{BuildCx, NodeCx};
 use crate::nodes::decorator::{count_param, expect_child};
-use crate::nodes::Behavior;
 use crate::ports::PortDecl;
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
 use crate::value::ValueType;
 
 pub(crate) fn spec() -> NodeSpec {

@@ -2,9 +2,10 @@
 
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::nodes::{expect_children, Behavior};
+use crate::node_cx::Behavior;
+use crate::node_cx::{BuildCx, NodeCx};
+use crate::nodes::expect_children;
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
 
 pub(crate) fn success_spec() -> NodeSpec {
     NodeSpec::new("always_success", Category::Action, "Succeeds at once.")

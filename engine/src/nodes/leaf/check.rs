@@ -3,11 +3,12 @@
 
 use crate::def::{NodeDef, ParamValue};
 use crate::node::{Category, NodeSpec};
+use crate::node_cx::Behavior;
+use crate::node_cx::{BuildCx, NodeCx};
+use crate::nodes::expect_children;
 use crate::nodes::expr::Expression;
-use crate::nodes::{expect_children, Behavior};
 use crate::ports::PortDecl;
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
 use crate::value::{Value, ValueType};
 
 pub(crate) fn spec() -> NodeSpec {

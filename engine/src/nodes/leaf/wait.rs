@@ -2,11 +2,12 @@
 
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
+use crate::node_cx::Behavior;
+use crate::node_cx::{BuildCx, NodeCx};
 use crate::nodes::decorator::seconds_param;
-use crate::nodes::{expect_children, Behavior, TIME_EPSILON};
+use crate::nodes::{expect_children, TIME_EPSILON};
 use crate::ports::PortDecl;
 use crate::status::Status;
-use crate::tree::{BuildCx, NodeCx};
 use crate::value::ValueType;
 
 pub(crate) fn spec() -> NodeSpec {

@@ -1,0 +1,359 @@
+//! What a built tree's nodes read and write besides their own slot: the board (time,
+//! blackboard, observers, ids, port bindings) and how a port bound to a literal or an entry
+//! is read and written. Leaves reach it through [`NodePorts`]; built-ins through `NodeCx`.
+
+use crate::blackboard::{Blackboard, Slot as EntrySlot, TypeMismatch};
+use crate::observer::{BlackboardWrite, Observer};
+use crate::ports::{PortDecl, PortDirection, PortError};
+use crate::value::Value;
+
+/// The leaf failure that ended the latest activation of the root, with its reason.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    pub node: String,
+    pub reason: String,
+}
+
+/// What a port of one node is bound to.
+#[derive(Debug, Clone)]
+pub(crate) enum Binding {
+    /// Unset optional port without default.
+    Unset,
+    Literal(Value),
+    Entry {
+        slot: EntrySlot,
+        fields: Box<[String]>,
+    },
+}
+
+#[derive(Debug, Clone)]
+pub(crate) struct PortBinding {
+    pub(crate) decl: PortDecl,
+    pub(crate) binding: Binding,
+}
+
+/// A node's rows in one of the tree's tables.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Run {
+    pub(crate) start: u32,
+    pub(crate) len: u32,
+}
+
+impl Run {
+    /// The run of `len` rows that starts at the end of `table` (pushed next).
+    pub(crate) fn at_end<T>(table: &[T], len: usize) -> Run {
+        Run {
+            start: table.len() as u32,
+            len: len as u32,
+        }
+    }
+
+    pub(crate) fn is_empty(self) -> bool {
+        self.len == 0
+    }
+
+    pub(crate) fn of<T>(self, table: &[T]) -> &[T] {
+        let start = self.start as usize;
+        &table[start..start + self.len as usize]
+    }
+}
+
+/// Where a node's rows are in the board's tables: what a leaf's context points to.
+pub(crate) struct Place {
+    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
+    pub(crate) index: u32,
+    /// The node's bindings in [`Board::ports`].
+    pub(crate) ports: Run,
+}
+
+/// What a leaf's context reaches, owned by the tree so that a context borrows all of it with
+/// one pointer.
+pub(crate) struct Board {
+    /// Simulation time of the current tick or halt (s).
+    pub(crate) time: f64,
+    pub(crate) blackboard: Blackboard,
+    pub(crate) observers: Vec<Box<dyn Observer>>,
+    pub(crate) failure: Option<Failure>,
+    /// Each node's name, or its path when unnamed, by pre-order position.
+    pub(crate) ids: Vec<Box<str>>,
+    pub(crate) ports: Vec<PortBinding>,
+}
+
+impl Board {
+    /// Writes an entry and tells the observers, if any.
+    pub(crate) fn write_entry(
+        &mut self,
+        slot: EntrySlot,
+        value: Value,
+    ) -> Result<(), TypeMismatch> {
+        write_entry(
+            &mut self.blackboard,
+            &mut self.observers,
+            self.time,
+            slot,
+            value,
+        )
+    }
+
+    /// Reads port `port` of the node whose bindings are `ports`.
+    pub(crate) fn read_port(&self, ports: Run, port: &str) -> Result<Option<Value>, PortError> {
+        read_port(ports.of(&self.ports), &self.blackboard, port)
+    }
+}
+
+/// Writes an entry at `time` and tells the observers, if any.
+pub(crate) fn write_entry(
+    blackboard: &mut Blackboard,
+    observers: &mut [Box<dyn Observer>],
+    time: f64,
+    slot: EntrySlot,
+    value: Value,
+) -> Result<(), TypeMismatch> {
+    blackboard.write(slot, value)?;
+    if !observers.is_empty() {
+        let (scope, key) = blackboard.describe(slot);
+        if let Some(value) = blackboard.value(slot) {
+            let write = BlackboardWrite {
+                time,
+                scope,
+                key,
+                value,
+            };
+            for observer in observers.iter_mut() {
+                observer.on_blackboard_write(&write);
+            }
+        }
+    }
+    Ok(())
+}
+
+fn find_port<'p>(ports: &'p [PortBinding], port: &str) -> Result<&'p PortBinding, PortError> {
+    ports
+        .iter()
+        .find(|p| p.decl.name == port)
+        .ok_or_else(|| PortError::Undeclared {
+            port: port.to_string(),
+        })
+}
+
+fn read_port(
+    ports: &[PortBinding],
+    blackboard: &Blackboard,
+    port: &str,
+) -> Result<Option<Value>, PortError> {
+    let bound = find_port(ports, port)?;
+    let value = match &bound.binding {
+        Binding::Unset => return Ok(None),
+        Binding::Literal(v) => v.clone(),
+        Binding::Entry { slot, fields } => {
+            let missing = || PortError::Missing {
+                port: port.to_string(),
+                key: blackboard.describe(*slot).1.to_string(),
+            };
+            let whole = blackboard.value(*slot).ok_or_else(missing)?;
+            let mut value = whole.clone();
+            for field in fields.iter() {
+                value = value.field(field).ok_or_else(|| PortError::Missing {
+                    port: port.to_string(),
+                    key: format!("{}.{}", blackboard.describe(*slot).1, fields.join(".")),
+                })?;
+            }
+            value
+        }
+    };
+    if value.value_type() == bound.decl.ty {
+        return Ok(Some(value));
+    }
+    match value.coerce(bound.decl.ty) {
+        Some(v) => Ok(Some(v)),
+        None => Err(PortError::WrongType {
+            port: port.to_string(),
+            expected: bound.decl.ty,
+            found: value.to_string(),
+        }),
+    }
+}
+
+fn write_port(
+    ports: &[PortBinding],
+    blackboard: &mut Blackboard,
+    observers: &mut [Box<dyn Observer>],
+    time: f64,
+    port: &str,
+    value: Value,
+) -> Result<(), PortError> {
+    let bound = find_port(ports, port)?;
+    if bound.decl.direction == PortDirection::In {
+        return Err(PortError::NotWritable {
+            port: port.to_string(),
+        });
+    }
+    match &bound.binding {
+        Binding::Unset => Ok(()),
+        Binding::Literal(_) => Err(PortError::NotWritable {
+            port: port.to_string(),
+        }),
+        Binding::Entry { slot, .. } => {
+            let value = match value.coerce(bound.decl.ty) {
+                Some(v) => v,
+                None => {
+                    return Err(PortError::WrongType {
+                        port: port.to_string(),
+                        expected: bound.decl.ty,
+                        found: value.to_string(),
+                    })
+                }
+            };
+            write_entry(blackboard, observers, time, *slot, value).map_err(|e| {
+                PortError::WrongType {
+                    port: port.to_string(),
+                    expected: e.expected,
+                    found: e.found,
+                }
+            })
+        }
+    }
+}
+
+/// What a leaf's [`TickContext`](crate::TickContext) reaches in the tree during one call: the
+/// board, and where the node's name and bindings are in it (resolved only when used, which
+/// most ticks do not).
+pub(crate) struct NodePorts<'a> {
+    board: &'a mut Board,
+    place: &'a Place,
+}
+
+impl<'a> NodePorts<'a> {
+    pub(crate) fn new(board: &'a mut Board, place: &'a Place) -> Self {
+        NodePorts { board, place }
+    }
+
+    pub(crate) fn time(&self) -> f64 {
+        self.board.time
+    }
+
+    pub(crate) fn node_name(&self) -> &str {
+        &self.board.ids[self.place.index as usize]
+    }
+
+    pub(crate) fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
+        self.board.read_port(self.place.ports, port)
+    }
+
+    pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
+        let board = &mut *self.board;
+        write_port(
+            self.place.ports.of(&board.ports),
+            &mut board.blackboard,
+            &mut board.observers,
+            board.time,
+            port,
+            value,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::observer::Transition;
+    use crate::value::ValueType;
+    use std::sync::{Arc, Mutex};
+
+    /// Records blackboard writes as `key=value`.
+    struct Writes(Arc<Mutex<Vec<String>>>);
+
+    impl Observer for Writes {
+        fn on_transition(&mut self, _: &Transition<'_>) {}
+        fn on_blackboard_write(&mut self, write: &BlackboardWrite<'_>) {
+            if let Ok(mut seen) = self.0.lock() {
+                seen.push(format!("{}={}", write.key, write.value));
+            }
+        }
+    }
+
+    /// A board with one node whose ports are `gain` (in, float, literal 2), `target` (in,
+    /// float, entry `t`), `out` (out, int, entry `o`) and `spare` (out, unset).
+    fn board() -> (Board, Place, Arc<Mutex<Vec<String>>>) {
+        let mut blackboard = Blackboard::new();
+        let t = blackboard.slot(0, "t");
+        let o = blackboard.slot(0, "o");
+        let bind = |decl: PortDecl, binding| PortBinding { decl, binding };
+        let ports = vec![
+            bind(
+                PortDecl::input("gain", ValueType::Float, ""),
+                Binding::Literal(Value::Int(2)),
+            ),
+            bind(
+                PortDecl::input("target", ValueType::Float, ""),
+                Binding::Entry {
+                    slot: t,
+                    fields: Box::new([]),
+                },
+            ),
+            bind(
+                PortDecl::output("out", ValueType::Int, ""),
+                Binding::Entry {
+                    slot: o,
+                    fields: Box::new([]),
+                },
+            ),
+            bind(
+                PortDecl::output("spare", ValueType::Int, ""),
+                Binding::Unset,
+            ),
+        ];
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let place = Place {
+            index: 0,
+            ports: Run::at_end(&[] as &[u8], ports.len()),
+        };
+        let board = Board {
+            time: 0.5,
+            blackboard,
+            observers: vec![Box::new(Writes(Arc::clone(&seen)))],
+            failure: None,
+            ids: vec!["probe".into()],
+            ports,
+        };
+        (board, place, seen)
+    }
+
+    #[test]
+    fn a_port_reads_its_literal_coerced_or_its_entry_once_written() {
+        let (mut board, place, _) = board();
+        let node = NodePorts::new(&mut board, &place);
+        assert_eq!((node.time(), node.node_name()), (0.5, "probe"));
+        assert_eq!(node.read("gain"), Ok(Some(Value::Float(2.0))));
+        assert!(matches!(node.read("target"), Err(PortError::Missing { key, .. }) if key == "t"));
+        assert_eq!(node.read("spare"), Ok(None));
+        assert!(matches!(
+            node.read("nope"),
+            Err(PortError::Undeclared { .. })
+        ));
+        let slot = board.blackboard.slot(0, "t");
+        board.write_entry(slot, Value::Float(0.25)).unwrap();
+        assert_eq!(
+            board.read_port(place.ports, "target"),
+            Ok(Some(Value::Float(0.25)))
+        );
+    }
+
+    #[test]
+    fn a_port_write_reaches_its_entry_and_the_observers() {
+        let (mut board, place, seen) = board();
+        let mut node = NodePorts::new(&mut board, &place);
+        assert_eq!(node.write("out", Value::Int(3)), Ok(()));
+        assert_eq!(node.write("spare", Value::Int(4)), Ok(()));
+        assert!(matches!(
+            node.write("gain", Value::Int(1)),
+            Err(PortError::NotWritable { .. })
+        ));
+        assert!(matches!(
+            node.write("out", Value::String("x".into())),
+            Err(PortError::WrongType { .. })
+        ));
+        assert_eq!(board.blackboard.get("o"), Some(&Value::Int(3)));
+        assert_eq!(*seen.lock().unwrap(), vec!["o=3"]);
+    }
+}

@@ -1,0 +1,218 @@
+//! A built-in node's context: the arena slot a node lives in, the [`Behavior`] the core drives
+//! built-ins through, and what a built-in sees while it is built ([`BuildCx`]) and ticked
+//! ([`NodeCx`]). The three refer to each other, so they live in one module; the walk that
+//! ticks and halts children is in `tick`.
+
+use crate::bindings::{Board, Place, Run};
+use crate::blackboard::{Blackboard, Slot as EntrySlot, TypeMismatch};
+use crate::def::Span;
+use crate::node::{Action, Category};
+use crate::ports::PortError;
+use crate::status::Status;
+use crate::value::{FromValue, Value};
+
+/// How the core ticks and halts a built-in node. The core does the bookkeeping common to all
+/// kinds: status transitions, resetting children when the node completes, halting running
+/// children before the node itself, calling `halt` only when the node was Running.
+pub(crate) trait Behavior<W>: Send {
+    fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status;
+
+    /// The node was Running and is halted; its children are already halted.
+    fn halt(&mut self, cx: &mut NodeCx<'_, '_, W>) {
+        let _ = cx;
+    }
+}
+
+/// One node of the arena: what a tick touches, in one cache line (the arena of a large tree
+/// outgrows the L1 cache at two lines a node). What a tick only reads lives in tables of the
+/// tree (ids and ports in its [`Board`], child offsets beside it), reached through the counts
+/// and positions kept here.
+#[repr(align(64))]
+pub(crate) struct Slot<W> {
+    pub(crate) status: Status,
+    pub(crate) place: Place,
+    /// The node's children, as offsets from this slot, in [`Env::offsets`].
+    pub(crate) offsets: Run,
+    pub(crate) behavior: Kind<W>,
+    pub(crate) ticks: u64,
+    pub(crate) meta: Box<NodeMeta>,
+}
+
+const _: () = assert!(
+    std::mem::size_of::<Slot<()>>() == 64,
+    "a slot is one cache line"
+);
+
+impl<W> Slot<W> {
+    pub(crate) fn id<'b>(&self, board: &'b Board) -> &'b str {
+        &board.ids[self.place.index as usize]
+    }
+}
+
+/// How a node behaves: a built-in driven through [`Behavior`], or a user action called
+/// directly (one indirection and one dynamic call per tick, as a hand-written loop would).
+pub(crate) enum Kind<W> {
+    Builtin(Box<dyn Behavior<W>>),
+    Action {
+        action: Box<dyn Action<W>>,
+        /// Conditions must answer at once; Running from one is a failure.
+        condition: bool,
+    },
+}
+
+impl<W> Kind<W> {
+    pub(crate) fn action(action: Box<dyn Action<W>>, category: Category) -> Self {
+        Kind::Action {
+            action,
+            condition: category == Category::Condition,
+        }
+    }
+}
+
+/// What a node is, for lookups, observers and messages; not read by ticking.
+pub(crate) struct NodeMeta {
+    pub(crate) kind: String,
+    pub(crate) name: Option<String>,
+    pub(crate) path: String,
+    pub(crate) span: Span,
+    pub(crate) depth: u32,
+    pub(crate) mocked: bool,
+    /// Number of slots of this node's subtree, itself included.
+    pub(crate) len: u32,
+    /// Times the node was halted while Running.
+    pub(crate) halts: u64,
+}
+
+/// Everything a tick needs besides the arena.
+pub(crate) struct Env<'e, W> {
+    pub(crate) world: &'e mut W,
+    pub(crate) board: &'e mut Board,
+    /// Every composite's child offsets, in pre-order: read by the core while it ticks and
+    /// halts, so kept out of the board that leaves borrow mutably.
+    pub(crate) offsets: &'e [u32],
+}
+
+/// What a built-in node sees while it is ticked or halted: its children, its ports, the
+/// blackboard and the clock. Ticking and halting children is done by the core (`tick`).
+pub(crate) struct NodeCx<'a, 'e, W> {
+    /// The node's status before this tick: Idle on the first tick of an activation.
+    pub(crate) prev: Status,
+    pub(crate) ports: Run,
+    pub(crate) offsets: &'a [u32],
+    pub(crate) children: &'a mut [Slot<W>],
+    pub(crate) env: &'a mut Env<'e, W>,
+    /// The reason given to [`NodeCx::fail`], taken by the core when the call is over.
+    pub(crate) reason: Option<String>,
+}
+
+impl<W> NodeCx<'_, '_, W> {
+    pub(crate) fn child_count(&self) -> usize {
+        self.offsets.len()
+    }
+
+    /// Where child `index` starts in `children`; its descendants follow it.
+    pub(crate) fn child_start(&self, index: usize) -> usize {
+        self.offsets[index] as usize - 1
+    }
+
+    pub(crate) fn child_status(&self, index: usize) -> Status {
+        self.children[self.child_start(index)].status
+    }
+
+    /// Whether no observer hears transitions: then only where the children's statuses end
+    /// up is seen, not the order in which they changed within the tick.
+    pub(crate) fn unobserved(&self) -> bool {
+        self.env.board.observers.is_empty()
+    }
+
+    /// Simulation time in seconds.
+    pub(crate) fn time(&self) -> f64 {
+        self.env.board.time
+    }
+
+    /// Reads a port of this node as `T`; `None` when unset.
+    pub(crate) fn input<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
+        match self.env.board.read_port(self.ports, port)? {
+            None => Ok(None),
+            Some(v) => T::from_value(&v)
+                .map(Some)
+                .ok_or_else(|| PortError::WrongType {
+                    port: port.to_string(),
+                    expected: T::TYPE,
+                    found: v.to_string(),
+                }),
+        }
+    }
+
+    /// Records why this node fails and returns Failure, so that the reason reaches the trace
+    /// and the report: `return cx.fail("timed out")`.
+    pub(crate) fn fail(&mut self, reason: impl Into<String>) -> Status {
+        self.reason = Some(reason.into());
+        Status::Failure
+    }
+
+    pub(crate) fn entry(&self, slot: EntrySlot) -> Option<&Value> {
+        self.env.board.blackboard.value(slot)
+    }
+
+    pub(crate) fn entry_name(&self, slot: EntrySlot) -> &str {
+        self.env.board.blackboard.describe(slot).1
+    }
+
+    pub(crate) fn write_entry(
+        &mut self,
+        slot: EntrySlot,
+        value: Value,
+    ) -> Result<(), TypeMismatch> {
+        self.env.board.write_entry(slot, value)
+    }
+}
+
+/// Resolves names to blackboard slots while built-in nodes are built.
+pub(crate) struct BuildCx<'a> {
+    pub(crate) blackboard: &'a mut Blackboard,
+    pub(crate) scope: usize,
+}
+
+impl BuildCx<'_> {
+    /// The slot of `key` in the node's scope.
+    pub(crate) fn slot(&mut self, key: &str) -> EntrySlot {
+        self.blackboard.slot(self.scope, key)
+    }
+
+    /// The slot of `key` for a node that writes it; refused for a subtree's input port.
+    pub(crate) fn slot_for_write(&mut self, key: &str) -> Result<EntrySlot, String> {
+        if self.blackboard.is_input(self.scope, key) {
+            return Err(input_port_message(key));
+        }
+        Ok(self.slot(key))
+    }
+}
+
+/// Why a node may not write `key` inside a subtree.
+pub(crate) fn input_port_message(key: &str) -> String {
+    format!("`{key}` is an input port of this subtree: it can be read here, not written")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_build_context_refuses_writes_to_a_subtree_input() {
+        let mut blackboard = Blackboard::new();
+        let outer = blackboard.slot(0, "t");
+        let inner = blackboard.add_scope("sub");
+        blackboard.alias(inner, "target", outer, true);
+        let mut cx = BuildCx {
+            blackboard: &mut blackboard,
+            scope: inner,
+        };
+        assert_eq!(cx.slot("target"), outer);
+        assert_eq!(
+            cx.slot_for_write("target"),
+            Err(input_port_message("target"))
+        );
+        assert!(cx.slot_for_write("other").is_ok());
+    }
+}
