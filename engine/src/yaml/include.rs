@@ -6,7 +6,6 @@ use std::sync::Arc;
 
 use crate::def::Span;
 use crate::yaml::diagnostics::{Diagnostic, Sources};
-use crate::yaml::loader::SourceDoc;
 use crate::yaml::spanned::{self, Yaml, YamlData};
 
 /// Larger files are refused before they are read: no tree is that big.
@@ -225,4 +224,16 @@ fn normal(path: &Path) -> PathBuf {
         }
     }
     out
+}
+
+/// A document read from a file, with the file's display name and directory.
+pub struct SourceDoc {
+    pub doc: Yaml,
+    pub path: PathBuf,
+}
+
+impl SourceDoc {
+    pub fn file(&self) -> Arc<str> {
+        self.doc.span.file.clone()
+    }
 }

@@ -6,10 +6,13 @@ use std::path::{Path, PathBuf};
 
 use super::*;
 use crate::clock::Clock;
+use crate::def::ParamValue;
 use crate::node::{Action, Category, NodeSpec, TickContext};
 use crate::ports::PortDecl;
+use crate::ports::PortDirection;
 use crate::registry::Registry;
 use crate::status::Status;
+use crate::value::ValueType;
 use crate::yaml::include::FileReader;
 
 struct Idle;

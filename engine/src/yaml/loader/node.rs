@@ -1,0 +1,463 @@
+//! Reading one node: its kind, name, parameters (each checked against the port it binds) and
+//! children, as its category asks.
+
+use std::collections::BTreeMap;
+
+use super::words::{
+    example, invalid_ref, literal, parse_ref, quoted, shape, type_hint, type_words,
+};
+use super::{Loader, TreeCx, SUBTREE_KIND};
+use crate::def::{NodeDef, Param, ParamValue, Span};
+use crate::node::{Category, NodeSpec};
+use crate::ports::PortDirection;
+use crate::value::ValueType;
+use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
+use crate::yaml::spanned::{Key, Yaml, YamlData};
+
+/// The port a parameter binds, as the checks of its value need it.
+pub(super) struct PortTarget<'a> {
+    pub(super) name: &'a str,
+    pub(super) direction: PortDirection,
+    pub(super) ty: ValueType,
+    /// How messages name the node: `` `roll` `` or ``subtree `roll_stroke` ``.
+    pub(super) owner: &'a str,
+}
+
+impl Loader<'_> {
+    /// Reads one node at `path`; `None` when it is too broken to describe.
+    pub(super) fn node(&mut self, v: &Yaml, path: &str, cx: &mut TreeCx<'_>) -> Option<NodeDef> {
+        let (key, value) = match &v.data {
+            YamlData::String(kind) => (
+                Key {
+                    text: kind.clone(),
+                    span: v.span.clone(),
+                },
+                None,
+            ),
+            YamlData::Map(entries) if entries.len() == 1 => {
+                let (k, val) = &entries[0];
+                (k.clone(), Some(val))
+            }
+            YamlData::Map(entries) if entries.is_empty() => {
+                self.error(
+                    Diagnostic::error(&v.span, "empty node: expected a node kind")
+                        .with_hint("write a kind, e.g. `always_success` or `wait: { seconds: 1 }`"),
+                );
+                return None;
+            }
+            YamlData::Map(entries) => {
+                self.two_keys(entries);
+                return None;
+            }
+            _ => {
+                self.error(
+                    Diagnostic::error(&v.span, format!("expected a node; found {}", v.describe()))
+                        .with_hint("a node is a kind (`retract`) or a map `kind: parameters`"),
+                );
+                return None;
+            }
+        };
+        let kind = key.text.clone();
+        let path = format!("{path}/{kind}");
+        if kind == SUBTREE_KIND {
+            return self.subtree_node(&key, value, path, cx);
+        }
+        let Some(spec) = self.catalog.spec(&kind) else {
+            self.unknown_kind(&key);
+            return None;
+        };
+        let spec = spec.clone();
+        let mut def = NodeDef {
+            kind: kind.clone(),
+            name: None,
+            path: path.clone(),
+            params: BTreeMap::new(),
+            children: Vec::new(),
+            span: key.span.clone(),
+        };
+        let mut child: Option<&Yaml> = None;
+        let mut children: Option<(&Span, &Yaml)> = None;
+        // Ports written in the file, valid or not: a bad value is not also a missing port.
+        let mut given: Vec<&str> = Vec::new();
+        match value.map(|v| &v.data) {
+            None | Some(YamlData::Null) => {}
+            Some(YamlData::Seq(_)) if spec.category == Category::Control => {
+                children = value.map(|v| (&v.span, v));
+            }
+            Some(YamlData::Map(entries)) => {
+                for (k, pv) in entries {
+                    match k.text.as_str() {
+                        "name" => def.name = self.node_name(pv, cx),
+                        "child" => child = Some(pv),
+                        "children" => children = Some((&k.span, pv)),
+                        _ => {
+                            given.push(&k.text);
+                            self.param(&mut def, &spec, k, pv, cx)
+                        }
+                    }
+                }
+            }
+            Some(_) => {
+                let v = value?;
+                self.error(
+                    Diagnostic::error(
+                        &v.span,
+                        format!(
+                            "`{kind}` expects {}; found {}",
+                            shape(spec.category),
+                            v.describe()
+                        ),
+                    )
+                    .with_hint(example(&spec)),
+                );
+                return None;
+            }
+        }
+        match spec.category {
+            Category::Control => {
+                if let Some(c) = child {
+                    self.error(
+                        Diagnostic::error(
+                            &c.span,
+                            format!("`{kind}` is a control node: it takes `children`, not `child`"),
+                        )
+                        .with_hint(example(&spec)),
+                    );
+                }
+                match children {
+                    Some((
+                        _,
+                        Yaml {
+                            data: YamlData::Seq(items),
+                            ..
+                        },
+                    )) if !items.is_empty() => {
+                        // Paths index children only where there is a choice (as the engine's
+                        // test builders do): `tree/sequence[1]/fallback/roll`.
+                        let single = items.len() == 1;
+                        for (i, item) in items.iter().enumerate() {
+                            let child_path = if single {
+                                path.clone()
+                            } else {
+                                format!("{path}[{i}]")
+                            };
+                            if let Some(c) = self.node(item, &child_path, cx) {
+                                def.children.push(c);
+                            }
+                        }
+                    }
+                    Some((
+                        _,
+                        list @ Yaml {
+                            data: YamlData::Seq(_),
+                            ..
+                        },
+                    )) => self.error(
+                        Diagnostic::error(
+                            &list.span,
+                            format!("control node `{kind}` has no children"),
+                        )
+                        .with_hint("give it at least one child node in the list"),
+                    ),
+                    Some((_, other)) => self.error(
+                        Diagnostic::error(
+                            &other.span,
+                            format!(
+                                "`children` must be a list of nodes; found {}",
+                                other.describe()
+                            ),
+                        )
+                        .with_hint(example(&spec)),
+                    ),
+                    None => self.error(
+                        Diagnostic::error(
+                            &key.span,
+                            format!("control node `{kind}` has no children"),
+                        )
+                        .with_hint(example(&spec)),
+                    ),
+                }
+            }
+            Category::Decorator => {
+                if let Some((span, _)) = children {
+                    self.error(
+                        Diagnostic::error(
+                            span,
+                            format!("decorator `{kind}` takes one `child`, not `children`"),
+                        )
+                        .with_hint(example(&spec)),
+                    );
+                }
+                match child {
+                    Some(c) => {
+                        if let Some(c) = self.node(c, &path, cx) {
+                            def.children.push(c);
+                        }
+                    }
+                    None if children.is_none() => self.error(
+                        Diagnostic::error(&key.span, format!("decorator `{kind}` has no `child`"))
+                            .with_hint(example(&spec)),
+                    ),
+                    None => {}
+                }
+            }
+            Category::Action | Category::Condition => {
+                for (span, what) in child
+                    .map(|c| (&c.span, "child"))
+                    .into_iter()
+                    .chain(children.map(|(s, _)| (s, "children")))
+                {
+                    self.error(
+                        Diagnostic::error(
+                            span,
+                            format!("`{kind}` is a leaf node and takes no `{what}`"),
+                        )
+                        .with_hint("only control nodes have `children` and decorators a `child`"),
+                    );
+                }
+            }
+        }
+        for port in &spec.ports {
+            if port.required && port.default.is_none() && !given.contains(&port.name) {
+                let d = Diagnostic::error(
+                    &key.span,
+                    format!("`{kind}` is missing its port `{}`", port.name),
+                );
+                self.error(d.with_hint(format!(
+                    "`{}` ({}, {}): {}",
+                    port.name,
+                    port.direction.as_str(),
+                    port.ty,
+                    port.doc
+                )));
+            }
+        }
+        Some(def)
+    }
+
+    /// A map node with several keys: say which fix applies.
+    fn two_keys(&mut self, entries: &[(Key, Yaml)]) {
+        let names: Vec<&str> = entries.iter().map(|(k, _)| k.text.as_str()).collect();
+        let kinds: Vec<&str> = names
+            .iter()
+            .copied()
+            .filter(|n| *n == SUBTREE_KIND || self.catalog.spec(n).is_some())
+            .collect();
+        let hint = match kinds.as_slice() {
+            [kind] => format!(
+                "parameters belong inside the node: `{kind}: {{ {} }}`",
+                names
+                    .iter()
+                    .filter(|n| *n != kind)
+                    .map(|n| format!("{n}: …"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            [] => "a node is a map with exactly one key, its kind".to_string(),
+            _ => {
+                "put each node in its own list item (`- kind: …`) under a control node".to_string()
+            }
+        };
+        self.error(
+            Diagnostic::error(
+                &entries[1].0.span,
+                format!(
+                    "a node has exactly one kind, but this map has {} keys: {}",
+                    names.len(),
+                    quoted(names.iter().copied())
+                ),
+            )
+            .with_hint(hint),
+        );
+    }
+
+    fn unknown_kind(&mut self, key: &Key) {
+        let mut kinds = self.catalog.kinds();
+        if !kinds.contains(&SUBTREE_KIND) {
+            kinds.push(SUBTREE_KIND);
+        }
+        let hint = did_you_mean(&key.text, kinds.iter().copied())
+            .unwrap_or_else(|| "`sous schema` lists every node kind and its ports".to_string());
+        self.error(
+            Diagnostic::error(&key.span, format!("unknown node kind `{}`", key.text))
+                .with_hint(hint),
+        );
+    }
+
+    pub(super) fn node_name(&mut self, v: &Yaml, cx: &mut TreeCx<'_>) -> Option<String> {
+        let Some(name) = v.as_str() else {
+            self.error(Diagnostic::error(
+                &v.span,
+                format!("`name` must be a string; found {}", v.describe()),
+            ));
+            return None;
+        };
+        if name.is_empty() {
+            self.error(Diagnostic::error(&v.span, "`name` is empty"));
+            return None;
+        }
+        if let Some(first) = cx.names.get(name) {
+            let first = first.clone();
+            self.error(
+                Diagnostic::error(&v.span, format!("duplicate node name `{name}`"))
+                    .with_note(&first, "first used here")
+                    .with_hint(
+                        "names address nodes in traces and tests, so each is unique in its tree",
+                    ),
+            );
+            return None;
+        }
+        cx.names.insert(name.to_string(), v.span.clone());
+        Some(name.to_string())
+    }
+
+    /// One parameter of a registered node kind.
+    fn param(&mut self, def: &mut NodeDef, spec: &NodeSpec, key: &Key, v: &Yaml, cx: &TreeCx<'_>) {
+        let Some(port) = spec.find_port(&key.text) else {
+            let names = spec.ports.iter().map(|p| p.name);
+            let hint = did_you_mean(&key.text, names.clone()).unwrap_or_else(|| {
+                if spec.ports.is_empty() {
+                    format!("`{}` has no ports", spec.kind)
+                } else {
+                    format!("`{}` has the ports {}", spec.kind, quoted(names))
+                }
+            });
+            self.error(
+                Diagnostic::error(
+                    &key.span,
+                    format!("unknown port `{}` of `{}`", key.text, spec.kind),
+                )
+                .with_hint(hint),
+            );
+            return;
+        };
+        let owner = format!("`{}`", spec.kind);
+        let target = PortTarget {
+            name: &key.text,
+            direction: port.direction,
+            ty: port.ty,
+            owner: &owner,
+        };
+        if let Some(value) = self.binding(v, &target, cx) {
+            def.params.insert(
+                key.text.clone(),
+                Param {
+                    value,
+                    span: v.span.clone(),
+                },
+            );
+        }
+    }
+
+    /// The value bound to a port: a checked `$` reference or a literal of the port's type.
+    pub(super) fn binding(
+        &mut self,
+        v: &Yaml,
+        target: &PortTarget<'_>,
+        cx: &TreeCx<'_>,
+    ) -> Option<ParamValue> {
+        let PortTarget {
+            name: port,
+            direction,
+            ty,
+            owner,
+        } = *target;
+        if let Some(s) = v.as_str() {
+            if s.starts_with('$') && !s.starts_with("$$") {
+                return match parse_ref(s) {
+                    Some((key, fields)) => {
+                        if cx.main {
+                            self.check_ref_type(v, target, &key, &fields, cx);
+                        }
+                        Some(ParamValue::Ref { key, fields })
+                    }
+                    None => {
+                        self.error(invalid_ref(&v.span, s));
+                        None
+                    }
+                };
+            }
+        }
+        if direction != PortDirection::In {
+            self.error(
+                Diagnostic::error(
+                    &v.span,
+                    format!(
+                        "port `{port}` of {owner} is an {} port and needs a blackboard reference; found {}",
+                        if direction == PortDirection::Out { "output" } else { "in-out" },
+                        v.describe()
+                    ),
+                )
+                .with_hint(format!("write `{port}: ${port}` to name the entry it writes")),
+            );
+            return None;
+        }
+        let value = match literal(v) {
+            Ok(value) => value,
+            Err(d) => {
+                self.error(d);
+                return None;
+            }
+        };
+        match value.coerce(ty) {
+            Some(coerced) => Some(ParamValue::Literal(coerced)),
+            None => {
+                self.error(
+                    Diagnostic::error(
+                        &v.span,
+                        format!(
+                            "port `{port}` of {owner} expects {}; found {}",
+                            type_words(ty),
+                            v.describe()
+                        ),
+                    )
+                    .with_hint(type_hint(ty)),
+                );
+                None
+            }
+        }
+    }
+
+    /// A reference to an initial blackboard entry must fit the port it feeds.
+    fn check_ref_type(
+        &mut self,
+        v: &Yaml,
+        target: &PortTarget<'_>,
+        key: &str,
+        fields: &[String],
+        cx: &TreeCx<'_>,
+    ) {
+        let PortTarget {
+            name: port,
+            ty,
+            owner,
+            ..
+        } = *target;
+        let Some(mut value) = cx.blackboard.get(key).cloned() else {
+            return;
+        };
+        for field in fields {
+            match value.field(field) {
+                Some(inner) => value = inner,
+                None => {
+                    self.error(Diagnostic::error(
+                        &v.span,
+                        format!("blackboard entry `{key}` has no field `{field}`"),
+                    ));
+                    return;
+                }
+            }
+        }
+        if !value.conforms_to(ty) {
+            self.error(Diagnostic::error(
+                &v.span,
+                format!(
+                    "port `{port}` of {owner} expects {}, but `{}` starts as {} `{value}`",
+                    type_words(ty),
+                    v.as_str().unwrap_or(key),
+                    value.value_type()
+                ),
+            ));
+        }
+    }
+}
