@@ -6,6 +6,7 @@ pub mod control;
 pub mod demo;
 pub mod dmp;
 pub mod generators;
+pub mod materials;
 pub mod motion;
 pub mod nodes;
 mod register;

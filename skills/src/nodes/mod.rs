@@ -100,19 +100,33 @@ fn read_tau<W>(ctx: &TickContext<'_, W>) -> Result<f64, String> {
     }
 }
 
-/// The skill library nodes read their models from, and the base config of their motions.
+/// The skill library nodes read their models from, the base config of their motions, and
+/// the slicing-parameter table `slice` reads a `material`'s amplitude and height from when
+/// the node names no table file of its own.
 #[derive(Clone, Debug)]
 pub struct SkillContext {
     pub library: std::sync::Arc<SkillLibrary>,
     pub base: DmpMotionConfig,
+    pub materials: std::sync::Arc<crate::materials::SlicingTable>,
 }
 
 impl SkillContext {
-    /// The library of the shipped demonstrations with default motion settings.
+    /// The library of the shipped demonstrations with default motion settings and the
+    /// built-in copy of `trees/materials/slicing.yaml`.
     pub fn shipped() -> Self {
         SkillContext {
             library: SkillLibrary::shipped(),
             base: DmpMotionConfig::default(),
+            materials: crate::materials::SlicingTable::embedded(),
         }
+    }
+
+    /// The same skills with the slicing table of another file (errors at file:line:column).
+    pub fn with_materials_file(
+        mut self,
+        path: &std::path::Path,
+    ) -> Result<Self, crate::materials::MaterialsError> {
+        self.materials = std::sync::Arc::new(crate::materials::SlicingTable::load(path)?);
+        Ok(self)
     }
 }

@@ -1,5 +1,9 @@
 //! `slice`: one slicing action of seed 001: the learned sawing stroke with its x amplitude
-//! and downward height set per material (Table 6.1), from where the knife is.
+//! and downward height set per material (Table 6.1, read from the editable slicing table of
+//! `materials.rs`), from where the knife is.
+
+use std::path::Path;
+use std::sync::Arc;
 
 use nalgebra::Vector3;
 use sous_engine::{
@@ -11,65 +15,25 @@ use super::{
 };
 use crate::control::admittance::Admittance;
 use crate::generators::{DmpMotion, DmpMotionConfig};
+use crate::materials::SlicingTable;
 use crate::motion::Gains;
 use crate::robot::Robot;
 
-/// Seed 001, Table 6.1: slicing amplitude and height per food item, cm (`None`: the item
-/// could not be sliced).
-pub const SLICING_PARAMETERS: [(&str, Option<(f64, f64)>); 25] = [
-    ("apple", Some((5.5, 2.0))),
-    ("banana", Some((4.2, 2.0))),
-    ("bell_pepper", Some((5.5, 2.0))),
-    ("bread", Some((8.0, 1.0))),
-    ("broccoli", Some((7.0, 2.0))),
-    ("corn", None),
-    ("cucumber", Some((6.9, 4.0))),
-    ("frozen_lemon", Some((6.0, 1.5))),
-    ("kiwi", Some((4.2, 2.0))),
-    ("lemon", Some((6.0, 2.5))),
-    ("old_banana", Some((4.2, 1.5))),
-    ("old_carrot", Some((3.3, 2.0))),
-    ("old_celery", Some((6.0, 2.0))),
-    ("old_cheese", Some((6.0, 3.0))),
-    ("old_cucumber", Some((6.9, 2.0))),
-    ("old_tomato", Some((6.0, 1.5))),
-    ("old_watermelon", Some((7.0, 1.5))),
-    ("onion", Some((5.0, 2.0))),
-    ("orange", Some((5.0, 2.0))),
-    ("portobello_mushroom", Some((8.0, 0.75))),
-    ("potato", Some((6.0, 3.0))),
-    ("spaghetti_squash", None),
-    ("tofu", Some((0.0, 5.0))),
-    ("tomato", Some((6.4, 2.5))),
-    ("zucchini", Some((5.0, 2.5))),
-];
-
-/// Amplitude and height (m) for a material of Table 6.1.
+/// Amplitude and height (m) of a material in the built-in copy of the slicing table
+/// (`trees/materials/slicing.yaml`, seed 001 Table 6.1); the error starts with its failure
+/// code (`not_sliceable`, `invalid_input`).
 pub fn slicing_parameters(material: &str) -> Result<(f64, f64), String> {
-    match SLICING_PARAMETERS
-        .iter()
-        .find(|(name, _)| *name == material)
-    {
-        Some((_, Some((a, h)))) => Ok((a / 100.0, h / 100.0)),
-        Some((_, None)) => Err(format!(
-            "not_sliceable: seed 001 could not slice {material}"
-        )),
-        None => Err(format!(
-            "invalid_input: unknown material `{material}` (known: {})",
-            SLICING_PARAMETERS
-                .iter()
-                .map(|(n, _)| *n)
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
-    }
+    SlicingTable::embedded()
+        .parameters(material)
+        .map_err(|e| e.to_string())
 }
 
 pub fn spec() -> NodeSpec {
     NodeSpec::new("slice", Category::Action, "One slicing action (seed 001): the learned sawing stroke with `amplitude` along x and `height` down, or the values of `material` from seed 001's Table 6.1.")
         .port(PortDecl::input("amplitude", ValueType::Float, "sawing stroke length along x, m (default: the demonstration's)").optional())
         .port(PortDecl::input("height", ValueType::Float, "downward displacement of one action, m").default(0.015))
-        .port(PortDecl::input("material", ValueType::String, "take amplitude and height from seed 001 Table 6.1 (`apple`, `cucumber`, …)").optional())
+        .port(PortDecl::input("material", ValueType::String, "take amplitude and height from the slicing table (seed 001 Table 6.1: `apple`, `cucumber`, …)").optional())
+        .port(PortDecl::input("materials", ValueType::String, "slicing-table YAML file to read `material` from (default: the skills' table, built in from trees/materials/slicing.yaml)").optional())
         .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0))
         .port(tau_port())
         .needs(Capability::Robot)
@@ -88,7 +52,16 @@ impl<W: Robot> Action<W> for Slice {
                 .get("slice")
                 .map_err(|e| format!("no_demo: {e}"))?;
             let (amplitude, height) = match ctx.input_opt::<String>("material").map_err(invalid)? {
-                Some(m) => slicing_parameters(&m)?,
+                Some(m) => {
+                    let table = match ctx.input_opt::<String>("materials").map_err(invalid)? {
+                        Some(path) => Arc::new(
+                            SlicingTable::load(Path::new(&path))
+                                .map_err(|e| format!("invalid_input: {e}"))?,
+                        ),
+                        None => self.skills.materials.clone(),
+                    };
+                    table.parameters(&m).map_err(|e| e.to_string())?
+                }
                 None => (
                     ctx.input_opt::<f64>("amplitude")
                         .map_err(invalid)?
@@ -145,6 +118,7 @@ mod tests {
     #[test]
     fn table_6_1_values_in_metres() {
         assert_eq!(slicing_parameters("cucumber").unwrap(), (0.069, 0.04));
+        assert_eq!(slicing_parameters("tofu").unwrap(), (0.0, 0.05));
         assert!(slicing_parameters("corn")
             .unwrap_err()
             .starts_with("not_sliceable"));
