@@ -457,9 +457,11 @@ mod tests {
         let e = error_of("materials:\n  pear: { amplitude: 0.05, height: 0 }\n");
         assert!(at(&e).2.contains("height must be in (0, 0.15)"), "{e}");
 
+        // Errors of a whole entry point at the start of its map (serde_yaml's position of
+        // the mapping being read), and name the field.
         let e = error_of("materials:\n  pear:\n    amplitude: 0.05\n    hieght: 0.02\n");
         let (line, _, message) = at(&e);
-        assert_eq!(line, 4, "{e}");
+        assert_eq!(line, 3, "{e}");
         assert!(message.contains("unknown field `hieght`"), "{e}");
 
         let e = error_of("materials:\n  pear: { amplitude: 0.05 }\n");
