@@ -104,7 +104,8 @@ impl Cell {
 }
 
 /// The tool's silhouette from above: the pin's length × diameter with its top at the axis
-/// plus one radius; the blade's length × thickness with its top `height` above the edge.
+/// plus one radius; the blade's length × thickness with its top `height` above the edge; the
+/// probe's disc with the top of its rod.
 fn tool_footprint(shape: ToolShape, tcp: &Isometry3<f64>) -> ToolFootprint {
     let axis = tcp.rotation * Vector3::x();
     let yaw = axis.y.atan2(axis.x);
@@ -126,6 +127,13 @@ fn tool_footprint(shape: ToolShape, tcp: &Isometry3<f64>) -> ToolFootprint {
             yaw,
             length,
             width: thickness,
+            colour: BLADE_COLOUR,
+        },
+        ToolShape::DiscProbe { diameter, length } => ToolFootprint {
+            centre: [p.x, p.y, p.z + length],
+            yaw,
+            length: diameter,
+            width: diameter,
             colour: BLADE_COLOUR,
         },
     }

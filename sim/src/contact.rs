@@ -6,7 +6,7 @@ use nalgebra::{Isometry3, Vector3, Vector6};
 
 /// Geometry of the tool on the flange, in the tool-centre-point (TCP) frame.
 ///
-/// Conventions (both tools): the TCP frame's z axis points from the flange towards the work
+/// Conventions (every tool): the TCP frame's z axis points from the flange towards the work
 /// (down when the tool is vertical over the table), x is the tool's long axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ToolShape {
@@ -20,6 +20,10 @@ pub enum ToolShape {
         height: f64,
         thickness: f64,
     },
+    /// A flat disc of `diameter` whose face lies in the TCP x–y plane at the TCP, facing
+    /// +z (the work), on a rod of the same diameter rising `length` towards the flange (−z):
+    /// seed 000's 1 cm hardness probe. Metres.
+    DiscProbe { diameter: f64, length: f64 },
 }
 
 /// The tool's state during one control step, as a material model sees it. World frame.

@@ -35,7 +35,7 @@ pub struct Scene {
     #[serde(default)]
     pub seed: u64,
     pub arm: ArmConfig,
-    /// `tool: { rolling_pin: {…} }` or `tool: { knife: {…} }`.
+    /// `tool: { rolling_pin: {…} }`, `tool: { knife: {…} }` or `tool: { disc_probe: {…} }`.
     #[serde(with = "serde_yaml::with::singleton_map")]
     pub tool: ToolConfig,
     pub ft_sensor: FtSensorSection,
@@ -143,6 +143,22 @@ pub enum ToolConfig {
         #[serde(deserialize_with = "offset")]
         offset: f64,
     },
+    /// Seed 000's hardness probe: a flat disc (`diameter`, 1 cm in the paper) on a rod of
+    /// `length` (default 5 cm).
+    DiscProbe {
+        #[serde(deserialize_with = "length")]
+        diameter: f64,
+        #[serde(default = "default_probe_length", deserialize_with = "length")]
+        length: f64,
+        #[serde(deserialize_with = "tool_mass")]
+        mass: f64,
+        #[serde(deserialize_with = "offset")]
+        offset: f64,
+    },
+}
+
+fn default_probe_length() -> f64 {
+    0.05
 }
 
 impl ToolConfig {
@@ -161,18 +177,25 @@ impl ToolConfig {
                 height,
                 thickness,
             },
+            ToolConfig::DiscProbe {
+                diameter, length, ..
+            } => ToolShape::DiscProbe { diameter, length },
         }
     }
 
     pub fn mass(&self) -> f64 {
         match *self {
-            ToolConfig::RollingPin { mass, .. } | ToolConfig::Knife { mass, .. } => mass,
+            ToolConfig::RollingPin { mass, .. }
+            | ToolConfig::Knife { mass, .. }
+            | ToolConfig::DiscProbe { mass, .. } => mass,
         }
     }
 
     pub fn offset(&self) -> f64 {
         match *self {
-            ToolConfig::RollingPin { offset, .. } | ToolConfig::Knife { offset, .. } => offset,
+            ToolConfig::RollingPin { offset, .. }
+            | ToolConfig::Knife { offset, .. }
+            | ToolConfig::DiscProbe { offset, .. } => offset,
         }
     }
 }
@@ -598,6 +621,23 @@ mod tests {
             .unwrap()
             + 1;
         assert!(e.contains(&format!(":{line}:")), "wrong line in {e}");
+    }
+
+    #[test]
+    fn the_shipped_probe_scene_loads_with_a_one_centimetre_disc() {
+        let text = include_str!("../../trees/scenes/probe_disc.yaml");
+        let s = Scene::from_yaml(text, "probe_disc.yaml").expect("probe scene");
+        assert_eq!(
+            s.tool.shape(),
+            ToolShape::DiscProbe {
+                diameter: 0.01,
+                length: 0.05
+            }
+        );
+        let e = error_of(&text.replace("diameter: 0.01", "diameter: -0.01"));
+        assert!(e.contains("tool dimension (m) must be in (0, 2]"), "{e}");
+        let e = error_of(&text.replace("diameter: 0.01", "diametre: 0.01"));
+        assert!(e.contains("unknown field `diametre`"), "{e}");
     }
 
     #[test]

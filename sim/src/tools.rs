@@ -1,4 +1,4 @@
-//! Tools on the flange: the rolling pin and the knife of `contact.rs`, with their mass, where
+//! Tools on the flange: the rolling pin, the knife and the disc probe of `contact.rs`, with their mass, where
 //! the TCP sits relative to the flange, and the Rapier collider that lets them touch the table.
 
 use nalgebra::{Isometry3, Matrix3, UnitQuaternion, Vector3};
@@ -38,6 +38,12 @@ impl Tool {
             ),
             // The blade rises from its edge (z = 0) towards the flange (−z).
             ToolShape::Knife { height, .. } => Isometry3::translation(0.0, 0.0, -height / 2.0),
+            // The rod rises from the disc's face (z = 0) towards the flange; Rapier
+            // cylinders run along y, turned onto TCP z.
+            ToolShape::DiscProbe { length, .. } => Isometry3::from_parts(
+                Vector3::new(0.0, 0.0, -length / 2.0).into(),
+                UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+            ),
         }
     }
 
@@ -59,12 +65,21 @@ impl Tool {
                 Matrix3::from_diagonal(&Vector3::new(y * y + z * z, x * x + z * z, x * x + y * y))
                     * (m / 12.0)
             }
+            ToolShape::DiscProbe { diameter, length } => {
+                let r = diameter / 2.0;
+                let axial = 0.5 * m * r * r;
+                let trans = m * (3.0 * r * r + length * length) / 12.0;
+                Matrix3::from_diagonal(&Vector3::new(trans, trans, axial))
+            }
         };
-        // The pin's inertia above is already in TCP axes (axis along x).
+        // The pin's and the probe's inertias above are already in TCP axes.
         let solid = self.tcp_in_flange
             * match self.shape {
                 ToolShape::RollingPin { .. } => Isometry3::identity(),
                 ToolShape::Knife { .. } => self.solid_in_tcp(),
+                ToolShape::DiscProbe { length, .. } => {
+                    Isometry3::translation(0.0, 0.0, -length / 2.0)
+                }
             };
         let r = solid.rotation.to_rotation_matrix();
         LinkInertia {
@@ -85,6 +100,9 @@ impl Tool {
                 height,
                 thickness,
             } => SharedShape::cuboid(length / 2.0, thickness / 2.0, height / 2.0),
+            ToolShape::DiscProbe { diameter, length } => {
+                SharedShape::cylinder(length / 2.0, diameter / 2.0)
+            }
         };
         let pose = flange_in_body * self.tcp_in_flange * self.solid_in_tcp();
         ColliderBuilder::new(shape)
@@ -96,11 +114,12 @@ impl Tool {
     }
 
     /// Distance from the TCP down to the tool's lowest point when the TCP z axis points down
-    /// (the pin's radius; zero for a knife, whose edge is at the TCP).
+    /// (the pin's radius; zero for a knife, whose edge is at the TCP, and for the disc probe,
+    /// whose face is).
     pub fn reach_below_tcp(&self) -> f64 {
         match self.shape {
             ToolShape::RollingPin { radius, .. } => radius,
-            ToolShape::Knife { .. } => 0.0,
+            ToolShape::Knife { .. } | ToolShape::DiscProbe { .. } => 0.0,
         }
     }
 }
@@ -124,5 +143,23 @@ mod tests {
         assert!((i.com - Vector3::new(0.0, 0.0, 0.1)).norm() < 1e-15);
         assert!((i.inertia[(0, 0)] - 0.5 * 0.5 * 0.02 * 0.02).abs() < 1e-15);
         assert!((i.inertia[(1, 1)] - 0.5 * (3.0 * 0.0004 + 0.09) / 12.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn probe_rod_rises_from_its_face_towards_the_flange() {
+        let t = Tool::new(
+            ToolShape::DiscProbe {
+                diameter: 0.01,
+                length: 0.06,
+            },
+            0.1,
+            0.12,
+        );
+        let i = t.inertia_in_flange();
+        // The rod's centre is half its length above the face at the TCP.
+        assert!((i.com - Vector3::new(0.0, 0.0, 0.09)).norm() < 1e-15);
+        assert!((i.inertia[(2, 2)] - 0.5 * 0.1 * 0.005 * 0.005).abs() < 1e-15);
+        assert!((i.inertia[(0, 0)] - 0.1 * (3.0 * 0.005 * 0.005 + 0.0036) / 12.0).abs() < 1e-15);
+        assert_eq!(t.reach_below_tcp(), 0.0);
     }
 }

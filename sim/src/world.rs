@@ -155,7 +155,8 @@ impl Furniture {
 
     /// Contact wrench of the table and board top faces on the tool (world, about the TCP):
     /// Hunt–Crossley normal force and regularised Coulomb friction at points along the tool's
-    /// lowest line (the pin's bottom generatrix, the knife's edge).
+    /// lowest line (the pin's bottom generatrix, the knife's edge, a diameter of the disc
+    /// probe's face).
     pub fn tool_contact(&self, tool: &ToolState) -> Wrench {
         let tcp = tool.pose.translation.vector;
         let v = tool.twist.fixed_rows::<3>(0).into_owned();
@@ -173,6 +174,7 @@ impl Furniture {
                 (length / 2.0, low)
             }
             ToolShape::Knife { length, .. } => (length / 2.0, Vector3::zeros()),
+            ToolShape::DiscProbe { diameter, .. } => (diameter / 2.0, Vector3::zeros()),
         };
         let k = SURFACE_STIFFNESS / CONTACT_SAMPLES as f64;
         let mut wrench = Wrench::zeros();
