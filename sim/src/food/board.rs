@@ -83,6 +83,11 @@ impl CuttingBoard {
         &self.items
     }
 
+    /// The items, to change (e.g. a test giving one a skin).
+    pub fn items_mut(&mut self) -> &mut [FoodItem] {
+        &mut self.items
+    }
+
     /// World pose of item `index`'s frame (origin on the board under its centre, z up).
     pub fn item_pose(&self, index: usize) -> Option<Isometry3<f64>> {
         self.items
@@ -145,18 +150,29 @@ fn item_offset(item: &FoodItem) -> Isometry3<f64> {
 }
 
 impl ContactModel for CuttingBoard {
-    /// The knife against the board and every item on it, in the items' fixed order. The
-    /// items stay where they were placed on the board (no sliding, tipping or falling
-    /// slices). A rolling pin does not touch the board model.
+    /// The knife against the board and every item on it, in the items' fixed order; the
+    /// disc probe against the items (its contact with the board's surface is the
+    /// furniture's, `world.rs`). The items stay where they were placed on the board (no
+    /// sliding, tipping or falling slices). A rolling pin does not touch the board model.
     fn step(&mut self, tool: &ToolState, _dt: f64) -> Wrench {
-        let ToolShape::Knife { length, .. } = tool.shape else {
-            return Wrench::zeros();
-        };
-        let mut wrench = self.board_wrench(tool, length);
-        for item in &mut self.items {
-            let pose = self.pose * item_offset(item);
-            wrench += item.knife_step(tool, &pose, &self.law);
+        match tool.shape {
+            ToolShape::Knife { length, .. } => {
+                let mut wrench = self.board_wrench(tool, length);
+                for item in &mut self.items {
+                    let pose = self.pose * item_offset(item);
+                    wrench += item.knife_step(tool, &pose, &self.law);
+                }
+                wrench
+            }
+            ToolShape::DiscProbe { .. } => {
+                let mut wrench = Wrench::zeros();
+                for item in &mut self.items {
+                    let pose = self.pose * item_offset(item);
+                    wrench += item.probe_step(tool, &pose);
+                }
+                wrench
+            }
+            ToolShape::RollingPin { .. } => Wrench::zeros(),
         }
-        wrench
     }
 }

@@ -1,6 +1,7 @@
 //! The knife cutting one food item: elastic press until a crack forms, then fracture at the
 //! toughness (lowered by slicing, Atkins' slice/push ratio) plus friction on the blade
-//! flanks; the crack front advances with the edge until it reaches the board.
+//! flanks; the crack front advances with the edge until it reaches the board. A skin
+//! (rind, peel, crust) is a tougher outer layer the crack must get through first.
 
 use super::{Cut, FoodItem};
 use crate::contact::{wrench_at, ToolShape, ToolState, Wrench};
@@ -168,15 +169,45 @@ impl FoodItem {
             let running = m.fracture_toughness / (1.0 + xi * xi);
             let front = cut.front.unwrap_or(d.top);
             let load = stiffness * (front - d.z);
-            let threshold = if cut.front.is_some() {
-                running
-            } else {
-                running / (1.0 - m.fragility)
-            };
-            if load > threshold {
-                // The crack runs until the edge is back at the running load: the force
-                // drops from the onset peak to the plateau when the first crack forms.
-                cut.front = Some(d.z + running / stiffness);
+            match m.skin {
+                None => {
+                    let threshold = if cut.front.is_some() {
+                        running
+                    } else {
+                        running / (1.0 - m.fragility)
+                    };
+                    if load > threshold {
+                        // The crack runs until the edge is back at the running load: the
+                        // force drops from the onset peak to the plateau when the first
+                        // crack forms.
+                        cut.front = Some(d.z + running / stiffness);
+                    }
+                }
+                Some(skin) => {
+                    // The same, layer by layer: the crack front in the skin (the outer
+                    // `thickness` under the surface above the deepest sample) runs at the
+                    // skin's toughness, below it at the flesh's. A crack that gets through
+                    // the skin runs on until the edge is back at the flesh's running load,
+                    // so the force drops again when the rind gives (seed 001 §5.3.2: the
+                    // tough skin of a watermelon is what the knife fights).
+                    let slowdown = 1.0 + xi * xi;
+                    let here = m.toughness_at(d.top - front) / slowdown;
+                    let threshold = if cut.front.is_some() {
+                        here
+                    } else {
+                        here / (1.0 - m.fragility)
+                    };
+                    if load > threshold {
+                        let in_skin = d.z + m.toughness_at(0.0) / slowdown / stiffness;
+                        let next =
+                            if d.top - front < skin.thickness && d.top - in_skin < skin.thickness {
+                                in_skin
+                            } else {
+                                d.z + running / stiffness
+                            };
+                        cut.front = Some(next.min(front));
+                    }
+                }
             }
             if cut.front.is_some() && lowest <= law.through_clearance {
                 cut.through = true;
@@ -364,6 +395,26 @@ mod tests {
         assert!(at(0.0002) < 10.0, "{}", at(0.0002));
         assert!(at(-0.001) > 200.0, "{}", at(-0.001));
         assert!(at(-0.001) > 20.0 * at(0.0002));
+    }
+
+    #[test]
+    fn a_rind_raises_the_onset_and_the_force_drops_once_through_it() {
+        let mut plain = block("apple");
+        let mut rind = block("apple");
+        rind.items_mut()[0].material.skin = Some(crate::food::Skin {
+            thickness: 0.003,
+            toughness_factor: 3.0,
+        });
+        let fp = plunge(&mut plain, 0.0, 0.045, 0.025, 0.01, 0.0);
+        let fr = plunge(&mut rind, 0.0, 0.045, 0.025, 0.01, 0.0);
+        let peak = |f: &[(f64, f64)]| f.iter().map(|p| p.1).fold(0.0, f64::max);
+        // Onset: 3 × G_c/(1 − fragility) × 60 mm = 3 × 20 N = 60 N, after ≈ 3.2 mm.
+        assert!((peak(&fr) - 60.0).abs() < 2.0, "rind peak {}", peak(&fr));
+        assert!((peak(&fp) - 20.0).abs() < 0.8, "plain peak {}", peak(&fp));
+        // Once the crack is below the rind both run on the flesh: the same plateau.
+        let (lp, lr) = (fp.last().unwrap().1, fr.last().unwrap().1);
+        assert!((lp - lr).abs() < 0.05 * lp, "plain {lp} rind {lr}");
+        assert!(rind.items()[0].cut_depth() > 0.01);
     }
 
     #[test]

@@ -1,17 +1,22 @@
 //! Food items on the cutting board: their materials (catalogue), shapes, and the state of the
 //! cuts made in them. The knife's cutting mechanics are in `cutting.rs`, the board that
 //! carries the items and stops the knife in `board.rs`, the `items:` scene section in
-//! `config.rs`.
+//! `config.rs`, the flat-disc probe's contact in `probe.rs` and the simulated hardness
+//! measurement on the arm in `hardness.rs`.
 
 mod board;
 pub mod catalogue;
 pub mod config;
 mod cutting;
+pub mod hardness;
+pub mod probe;
 
 pub use board::{BoardContact, CuttingBoard};
 pub use catalogue::{CatalogueEntry, CATALOGUE};
 pub use config::{ItemConfig, MaterialOverride, SizeOverride};
 pub use cutting::CuttingLaw;
+pub use hardness::{measure_hardness, HardnessError, HardnessMeasurement};
+pub use probe::FlatPunch;
 
 /// Mechanical figures of one food (SI units; sources in [`catalogue::CATALOGUE`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,6 +35,22 @@ pub struct FoodMaterial {
     pub compressive_strength: f64,
     /// Relative drop of the knife's line load when the first crack forms, in [0, 1).
     pub fragility: f64,
+    /// A tougher outer layer (rind, peel, crust); `None`: the flesh reaches the surface, or
+    /// a thin soft skin is lumped into the flesh's figures (tomato).
+    pub skin: Option<Skin>,
+}
+
+/// A skin layer: the outer `thickness` of the item, measured down from its top surface
+/// along the board normal, fractures at `toughness_factor` × the flesh's G_c. Only the
+/// toughness changes (stiffness, strength and friction are the flesh's): a rind is mostly
+/// harder to *cut through*, which is what the knife and the disc's rim crack feel.
+/// Assumption: a layered solid with a sharp boundary, no source for the sharpness.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Skin {
+    /// m.
+    pub thickness: f64,
+    /// Skin G_c / flesh G_c (≥ 1 for a rind; dimensionless).
+    pub toughness_factor: f64,
 }
 
 impl FoodMaterial {
@@ -41,15 +62,23 @@ impl FoodMaterial {
     /// Seed 000's reference hardness w: the force to press the food 5 mm with a flat disc
     /// of 1 cm diameter (N). Elastic flat punch on a half-space (Boussinesq):
     /// F = 2·a·E*·δ, unless the punch crushes in first, at F = σ_c·πa² + G_c·2πa (crushing
-    /// under the face plus a crack around its rim, Atkins' puncture energy balance).
-    /// Seed 000 gives the definition, not the values per food: these follow from the
-    /// catalogue figures.
+    /// under the face plus a crack around its rim, Atkins' puncture energy balance); with a
+    /// skin, the rim crack runs at the skin's toughness until the punch has crushed through
+    /// it. Seed 000 gives the definition, not the values per food: these follow from the
+    /// catalogue figures through [`FlatPunch::quasi_static_force`], the closed form of the
+    /// law the simulated probe presses with (`probe.rs`, measured by `hardness.rs`).
     pub fn hardness_w(&self) -> f64 {
-        let (a, depth) = (0.005, 0.005);
-        let elastic = 2.0 * a * self.plane_strain_modulus() * depth;
-        let crush = self.compressive_strength * std::f64::consts::PI * a * a
-            + self.fracture_toughness * 2.0 * std::f64::consts::PI * a;
-        elastic.min(crush)
+        FlatPunch::SEED_000.quasi_static_force(self, FlatPunch::SEED_000_DEPTH)
+    }
+
+    /// Fracture toughness of the layer at `depth_below_top` under the item's top (J/m²).
+    pub fn toughness_at(&self, depth_below_top: f64) -> f64 {
+        match self.skin {
+            Some(s) if depth_below_top < s.thickness => {
+                self.fracture_toughness * s.toughness_factor
+            }
+            _ => self.fracture_toughness,
+        }
     }
 }
 
@@ -139,6 +168,8 @@ pub struct FoodItem {
     cuts: Vec<Cut>,
     /// The cut whose crack the blade was in at the last knife step, while it stays in the item.
     in_kerf: Option<usize>,
+    /// Dents the flat-disc probe crushed into the item (`probe.rs`).
+    dents: Vec<probe::Dent>,
 }
 
 /// Cuts an item keeps without reallocating; more only allocate when a cut starts.
@@ -153,6 +184,7 @@ impl FoodItem {
             yaw,
             cuts: Vec::with_capacity(CUT_CAPACITY),
             in_kerf: None,
+            dents: Vec::new(),
         }
     }
 
