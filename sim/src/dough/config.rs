@@ -18,8 +18,16 @@ pub enum MaterialConfigError {
     Missing { field: String, when: String },
     #[error("{field} is not allowed {when}")]
     NotAllowed { field: String, when: String },
-    #[error("unknown food `{name}`; the catalogue has: {known}")]
-    UnknownFood { name: String, known: String },
+    /// `hint` is empty or " (did you mean `…`?)".
+    #[error("unknown food `{name}`{hint}; the catalogue has: {known}")]
+    UnknownFood {
+        name: String,
+        hint: String,
+        known: String,
+    },
+    /// A value that is in range on its own but not with the others (an item off the board).
+    #[error("{field}: {message}")]
+    Invalid { field: String, message: String },
     #[error("{section}: {message}")]
     Parse { section: String, message: String },
 }

@@ -1,7 +1,7 @@
 //! The `items:` scene section: which catalogue food, where on the board, and size overrides,
 //! validated with the offending field named; and the board built from it.
 
-use super::{catalogue, CuttingBoard, FoodItem, FoodShape};
+use super::{catalogue, CuttingBoard, FoodItem, FoodShape, Skin};
 use crate::dough::config::{check_range, MaterialConfigError};
 use nalgebra::Isometry3;
 use serde::Deserialize;
@@ -45,6 +45,10 @@ pub struct MaterialOverride {
     pub friction: Option<f64>,
     pub compressive_strength: Option<f64>,
     pub fragility: Option<f64>,
+    /// m, in (0, 0.05]: the outer layer's thickness ([`super::Skin`]).
+    pub skin_thickness: Option<f64>,
+    /// Skin G_c / flesh G_c, in [1, 100].
+    pub skin_toughness_factor: Option<f64>,
 }
 
 /// Size overrides, full lengths in metres. Which fields apply depends on the food's shape:
@@ -73,6 +77,11 @@ impl ItemConfig {
         let entry =
             catalogue::lookup(&self.food).ok_or_else(|| MaterialConfigError::UnknownFood {
                 name: self.food.clone(),
+                hint: sous_engine::yaml::diagnostics::did_you_mean(
+                    &self.food,
+                    catalogue::CATALOGUE.iter().map(|e| e.material.name),
+                )
+                .map_or_else(String::new, |h| format!(" ({h})")),
                 known: catalogue::names(),
             })?;
         check_range(
@@ -192,9 +201,112 @@ impl ItemConfig {
                 false,
             )?;
             set("fragility", o.fragility, &mut m.fragility, 0.0, 0.95, true)?;
+            if o.skin_thickness.is_some() || o.skin_toughness_factor.is_some() {
+                let (thickness, factor) = match (m.skin, o.skin_thickness, o.skin_toughness_factor)
+                {
+                    (Some(s), t, f) => (t.unwrap_or(s.thickness), f.unwrap_or(s.toughness_factor)),
+                    (None, Some(t), Some(f)) => (t, f),
+                    (None, None, _) => {
+                        return Err(MaterialConfigError::Missing {
+                            field: field("material.skin_thickness"),
+                            when: format!(
+                                "to give {} (no skin in the catalogue) a skin",
+                                self.food
+                            ),
+                        })
+                    }
+                    (None, _, None) => {
+                        return Err(MaterialConfigError::Missing {
+                            field: field("material.skin_toughness_factor"),
+                            when: format!(
+                                "to give {} (no skin in the catalogue) a skin",
+                                self.food
+                            ),
+                        })
+                    }
+                };
+                m.skin = Some(Skin {
+                    thickness: check_range(
+                        &field("material.skin_thickness"),
+                        thickness,
+                        0.0,
+                        0.05,
+                        false,
+                    )?,
+                    toughness_factor: check_range(
+                        &field("material.skin_toughness_factor"),
+                        factor,
+                        1.0,
+                        100.0,
+                        true,
+                    )?,
+                });
+            }
         }
+        check_on_board(
+            &field("position"),
+            &shape,
+            self.position,
+            self.yaw,
+            board_half,
+        )?;
         Ok(FoodItem::new(material, shape, self.position, self.yaw))
     }
+}
+
+/// Refuses an item whose footprint reaches past the board's edge: the board carries the
+/// item and stops the knife under it, so an overhanging part would float (the food model
+/// has no sagging or falling items).
+fn check_on_board(
+    field: &str,
+    shape: &FoodShape,
+    position: [f64; 2],
+    yaw: f64,
+    board_half: [f64; 2],
+) -> Result<(), MaterialConfigError> {
+    let (c, s) = (yaw.cos().abs(), yaw.sin().abs());
+    // Half extents of the footprint along board x and y.
+    let (hx, hy) = match *shape {
+        FoodShape::Box { size } => {
+            let (a, b) = (size[0] / 2.0, size[1] / 2.0);
+            (a * c + b * s, a * s + b * c)
+        }
+        FoodShape::Cylinder { radius, length } => {
+            let (a, b) = (length / 2.0, radius);
+            (a * c + b * s, a * s + b * c)
+        }
+        // The rotated ellipse's bounding box.
+        FoodShape::Ellipsoid { semi_axes } => {
+            let (a, b) = (semi_axes[0], semi_axes[1]);
+            ((a * c).hypot(b * s), (a * s).hypot(b * c))
+        }
+    };
+    // A micrometre of slack, so an item laid edge to edge with the board is accepted.
+    const SLACK: f64 = 1e-6;
+    let over_x = position[0].abs() + hx - board_half[0];
+    let over_y = position[1].abs() + hy - board_half[1];
+    if over_x > SLACK || over_y > SLACK {
+        let (axis, over) = if over_x >= over_y {
+            ("x", over_x)
+        } else {
+            ("y", over_y)
+        };
+        return Err(MaterialConfigError::Invalid {
+            field: field.to_string(),
+            message: format!(
+                "the item reaches {:.1} mm past the board's edge along board {axis} \
+                 (footprint ±{:.1} × ±{:.1} mm at [{}, {}] on a {:.0} × {:.0} mm board)",
+                over * 1e3,
+                hx * 1e3,
+                hy * 1e3,
+                position[0],
+                position[1],
+                board_half[0] * 2e3,
+                board_half[1] * 2e3
+            ),
+        });
+    }
+    Ok(())
 }
 
 impl CuttingBoard {
@@ -329,5 +441,110 @@ mod tests {
         assert!(e.contains("hardness"), "{e}");
         let e = board("- { food: tofu, position: [0, 0], size: { radius: 0.02 } }\n");
         assert!(e.contains("items[0].size.radius is not allowed"), "{e}");
+    }
+
+    fn refused(yaml: &str) -> String {
+        let parsed = items(yaml).expect("parses");
+        CuttingBoard::from_config(Isometry3::identity(), [0.4, 0.3], &parsed)
+            .map(|_| ())
+            .expect_err("refused")
+            .to_string()
+    }
+
+    #[test]
+    fn an_unknown_food_gets_the_closest_names() {
+        let e = refused("- { food: cucmber, position: [0, 0] }\n");
+        assert!(
+            e.starts_with("unknown food `cucmber` (did you mean `cucumber`") && e.contains("tofu"),
+            "{e}"
+        );
+        let e = refused("- { food: old_tomatoe, position: [0, 0] }\n");
+        assert!(e.contains("did you mean `old_tomato`"), "{e}");
+        // Nothing close: no hint, the whole list.
+        let e = refused("- { food: xyzzy, position: [0, 0] }\n");
+        assert!(!e.contains("did you mean") && e.contains("zucchini"), "{e}");
+    }
+
+    #[test]
+    fn negative_zero_nan_and_infinite_sizes_and_poses_are_refused() {
+        for (yaml, field) in [
+            ("size: { length: -0.1 }", "items[0].size.length"),
+            ("size: { length: 0 }", "items[0].size.length"),
+            ("size: { width: .nan }", "items[0].size.width"),
+            ("size: { height: .inf }", "items[0].size.height"),
+            ("size: { height: 0.6 }", "items[0].size.height"),
+        ] {
+            let e = refused(&format!("- {{ food: tofu, position: [0, 0], {yaml} }}\n"));
+            assert!(
+                e.starts_with(field) && e.contains("out of range"),
+                "{yaml}: {e}"
+            );
+        }
+        let e = refused("- { food: cucumber, position: [0, 0], size: { radius: -0.01 } }\n");
+        assert!(e.starts_with("items[0].size.radius"), "{e}");
+        let e = refused("- { food: cucumber, position: [.nan, 0] }\n");
+        assert!(e.starts_with("items[0].position[0]"), "{e}");
+        let e = refused("- { food: cucumber, position: [0, 0], yaw: .nan }\n");
+        assert!(e.starts_with("items[0].yaw"), "{e}");
+        let e = refused("- { food: tofu, position: [0, 0], material: { youngs_modulus: -3 } }\n");
+        assert!(e.starts_with("items[0].material.youngs_modulus"), "{e}");
+    }
+
+    #[test]
+    fn an_item_reaching_past_the_board_edge_is_refused_whatever_its_yaw() {
+        // A 20 cm cucumber centred 5 cm from the edge of a 40 cm board: 5 cm over.
+        let e = refused("- { food: cucumber, position: [0.15, 0] }\n");
+        assert!(
+            e.starts_with(
+                "items[0].position: the item reaches 50.0 mm past the board's edge along board x"
+            ),
+            "{e}"
+        );
+        // Turned across the board it fits along x but not along y (30 cm wide board).
+        let e = refused("- { food: cucumber, position: [0.15, 0.06], yaw: 1.5707963 }\n");
+        assert!(e.contains("along board y"), "{e}");
+        let ok = items("- { food: cucumber, position: [0.15, 0.0], yaw: 1.5707963 }\n").unwrap();
+        assert!(CuttingBoard::from_config(Isometry3::identity(), [0.4, 0.3], &ok).is_ok());
+        // A box turned 45° needs its diagonal: tofu 10 × 7 cm spans ±6.0 cm.
+        let e = refused("- { food: tofu, position: [0.15, 0], yaw: 0.7853982 }\n");
+        assert!(e.contains("past the board's edge along board x"), "{e}");
+        // An ellipsoid's bounding box: an apple (±4 cm) right at the edge fits.
+        let ok = items("- { food: apple, position: [0.16, 0.11] }\n").unwrap();
+        assert!(CuttingBoard::from_config(Isometry3::identity(), [0.4, 0.3], &ok).is_ok());
+        let e = refused("- { food: apple, position: [0.1605, 0] }\n");
+        assert!(e.contains("0.5 mm past"), "{e}");
+    }
+
+    #[test]
+    fn skins_can_be_given_changed_and_are_checked() {
+        let c = items("- { food: apple, position: [0, 0], material: { skin_thickness: 0.002, skin_toughness_factor: 3 } }\n- { food: watermelon, position: [0, 0.05], material: { skin_toughness_factor: 2 } }\n").unwrap();
+        let b = CuttingBoard::from_config(Isometry3::identity(), [0.4, 0.3], &c).unwrap();
+        assert_eq!(
+            b.items()[0].material.skin,
+            Some(Skin {
+                thickness: 0.002,
+                toughness_factor: 3.0
+            })
+        );
+        assert_eq!(
+            b.items()[1].material.skin,
+            Some(Skin {
+                thickness: 0.003,
+                toughness_factor: 2.0
+            })
+        );
+        let e =
+            refused("- { food: apple, position: [0, 0], material: { skin_thickness: 0.002 } }\n");
+        assert!(
+            e.starts_with("items[0].material.skin_toughness_factor is required"),
+            "{e}"
+        );
+        let e = refused(
+            "- { food: orange, position: [0, 0], material: { skin_toughness_factor: 0.5 } }\n",
+        );
+        assert!(
+            e.starts_with("items[0].material.skin_toughness_factor = 0.5 is out of range"),
+            "{e}"
+        );
     }
 }
