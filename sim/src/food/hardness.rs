@@ -63,7 +63,7 @@ pub struct ProbeProcedure {
     /// Time to move from the arm's start over the item, s.
     pub move_time: f64,
     /// Setpoint speed while seeking contact, m/s (slow: the contact point is read while
-    /// the F/T filter lags by 1/(2π f_c) ≈ 5 ms, i.e. 10 µm at 2 mm/s).
+    /// the F/T filter lags by 1/(2π f_c) ≈ 5 ms, i.e. 20 µm at 4 mm/s, 0.4 % of 5 mm).
     pub seek_speed: f64,
     /// Filtered force that counts as contact, N (3 σ of the filtered noise is ≈ 0.05 N).
     pub trigger: f64,
@@ -71,6 +71,8 @@ pub struct ProbeProcedure {
     /// contact height (toe compensation, as ASTM D695 does for compression curves), N.
     pub toe_end: f64,
     /// Proportional gain from depth error to setpoint speed, 1/s, and the speed's cap, m/s.
+    /// The press must not overshoot: a crushed dent backed off to the depth unloads
+    /// elastically and reads low (8/s and 8 mm/s read potato 3 % low, kiwi 10 %).
     pub depth_gain: f64,
     pub max_speed: f64,
     /// The depth counts as held within this of its target, m…
@@ -88,9 +90,9 @@ impl Default for ProbeProcedure {
     fn default() -> Self {
         ProbeProcedure {
             depth: super::FlatPunch::SEED_000_DEPTH,
-            clearance: 0.004,
+            clearance: 0.003,
             move_time: 2.0,
-            seek_speed: 0.002,
+            seek_speed: 0.004,
             trigger: 0.1,
             toe_end: 0.4,
             depth_gain: 4.0,
@@ -358,11 +360,28 @@ mod tests {
     #[test]
     fn measured_hardness_matches_the_formula_for_every_catalogue_food() {
         let scene = probe_scene();
+        // One cell per food, independent: two threads halve the wall time.
+        let half = CATALOGUE.len() / 2;
+        let measured: Vec<_> = std::thread::scope(|s| {
+            let run = |foods: &'static [crate::food::CatalogueEntry]| {
+                let scene = &scene;
+                s.spawn(move || {
+                    foods
+                        .iter()
+                        .map(|e| (e, measure_hardness(scene, e.material.name)))
+                        .collect::<Vec<_>>()
+                })
+            };
+            let (a, b) = (run(&CATALOGUE[..half]), run(&CATALOGUE[half..]));
+            let mut all = a.join().expect("thread");
+            all.extend(b.join().expect("thread"));
+            all
+        });
         let mut failures = Vec::new();
-        for entry in CATALOGUE.iter() {
+        for (entry, result) in measured {
             let name = entry.material.name;
             let formula = entry.material.hardness_w();
-            match measure_hardness(&scene, name) {
+            match result {
                 Ok(m) => {
                     if (m.w - formula).abs() > REL * formula + ABS {
                         failures.push(format!(
