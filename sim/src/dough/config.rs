@@ -18,18 +18,16 @@ pub enum MaterialConfigError {
     Missing { field: String, when: String },
     #[error("{field} is not allowed {when}")]
     NotAllowed { field: String, when: String },
-    #[error(
-        "{field} = {value} puts the item off the board: it reaches {reach} m from its centre \
-         and the board's half side is {half} m"
-    )]
-    OffBoard {
-        field: String,
-        value: f64,
-        reach: f64,
-        half: f64,
+    /// `hint` is empty or " (did you mean `…`?)".
+    #[error("unknown food `{name}`{hint}; the catalogue has: {known}")]
+    UnknownFood {
+        name: String,
+        hint: String,
+        known: String,
     },
-    #[error("unknown food `{name}`; the catalogue has: {known}")]
-    UnknownFood { name: String, known: String },
+    /// A value that is in range on its own but not with the others (an item off the board).
+    #[error("{field}: {message}")]
+    Invalid { field: String, message: String },
     #[error("{section}: {message}")]
     Parse { section: String, message: String },
 }
@@ -41,7 +39,7 @@ impl MaterialConfigError {
             MaterialConfigError::OutOfRange { field, .. }
             | MaterialConfigError::Missing { field, .. }
             | MaterialConfigError::NotAllowed { field, .. }
-            | MaterialConfigError::OffBoard { field, .. } => Some(field.clone()),
+            | MaterialConfigError::Invalid { field, .. } => Some(field.clone()),
             MaterialConfigError::Parse { section, .. } => Some(section.clone()),
             MaterialConfigError::UnknownFood { .. } => None,
         }
