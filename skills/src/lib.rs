@@ -5,6 +5,7 @@ pub mod bench;
 pub mod control;
 pub mod demo;
 pub mod dmp;
+pub mod events;
 pub mod generators;
 pub mod motion;
 pub mod nodes;
