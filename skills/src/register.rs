@@ -3,13 +3,14 @@
 use sous_engine::{Action, Registry, RegistryError};
 
 use crate::nodes::{
-    approach, cut, measure_thickness, probe_material, reach_until_contact, recover, retract, roll,
-    slice, SkillContext,
+    approach, cut, cut_event, measure_thickness, monitor_cut, probe_material, reach_until_contact,
+    recover, retract, roll, slice, SkillContext,
 };
 use crate::robot::Robot;
 
 /// Registers the skill nodes (approach, retract, roll, cut, slice, reach_until_contact,
-/// probe_material, measure_thickness, recover) with the shipped demonstrations as their models.
+/// probe_material, measure_thickness, recover, and the cut event monitor: monitor_cut,
+/// cut_event) with the shipped demonstrations as their models.
 pub fn register<W: Robot + 'static>(registry: &mut Registry<W>) -> Result<(), RegistryError> {
     register_with(registry, SkillContext::shipped())
 }
@@ -51,5 +52,9 @@ pub fn register_with<W: Robot + 'static>(
         boxed(measure_thickness::MeasureThickness::default())
     })?;
     registry.register_action(recover::spec(), |_| boxed(recover::Recover::default()))?;
+    registry.register_action(monitor_cut::spec(), |_| {
+        boxed(monitor_cut::MonitorCut::default())
+    })?;
+    registry.register_action(cut_event::spec(), |_| boxed(cut_event::CutEventCondition))?;
     Ok(())
 }

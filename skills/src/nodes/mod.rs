@@ -3,7 +3,9 @@
 
 pub mod approach;
 pub mod cut;
+pub mod cut_event;
 pub mod measure_thickness;
+pub mod monitor_cut;
 pub mod probe_material;
 pub mod reach_until_contact;
 pub mod recover;
