@@ -348,6 +348,13 @@ impl Cell {
             .downcast_mut()
     }
 
+    /// What the knife really did in the last control step, from the first contact model that
+    /// knows (the cutting board and its food), or `None` when the cell holds none. Ground
+    /// truth for the event monitor; nothing a skill may read.
+    pub fn cut_event_truth(&self) -> Option<sous_skills::events::CutEvent> {
+        self.models.iter().find_map(|m| m.cut_event())
+    }
+
     /// The dough of the scene's `dough:` section (ground truth for reports).
     pub fn dough(&self) -> Option<&DoughSheet> {
         self.contact_model(self.dough?)

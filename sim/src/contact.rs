@@ -3,6 +3,7 @@
 //! model returns to the tool body. Models update their own state (rolled dough, cut depth).
 
 use nalgebra::{Isometry3, Vector3, Vector6};
+use sous_skills::events::CutEvent;
 
 /// Geometry of the tool on the flange, in the tool-centre-point (TCP) frame.
 ///
@@ -41,6 +42,12 @@ pub trait ContactModel: Send {
     /// Advances the material by `dt` seconds under the tool's motion and returns the reaction
     /// wrench on the tool (zero when not in contact).
     fn step(&mut self, tool: &ToolState, dt: f64) -> Wrench;
+
+    /// The cutting event the last step really was, for a model that knows (the cutting
+    /// board with its food); `None` for the others. Ground truth for the event monitor.
+    fn cut_event(&self) -> Option<CutEvent> {
+        None
+    }
 }
 
 /// The force `f` applied at point `p` (world) as a wrench about `tcp` (world).

@@ -1,9 +1,10 @@
 //! The cutting board as a contact model: it carries the food items (they move with it when
 //! the board is moved mid-mission) and stops the knife at its surface with a stiff contact.
 
-use super::{CuttingLaw, FoodItem};
+use super::{CutTruth, CuttingLaw, FoodItem};
 use crate::contact::{wrench_at, ContactModel, ToolShape, ToolState, Wrench};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use sous_skills::events::CutEvent;
 
 /// Knife-on-board contact: a penalty spring with damping at each end of the part of the edge
 /// over the board. Assumptions: k = 1·10⁵ N/m per end is far stiffer than the arm's
@@ -36,6 +37,8 @@ pub struct CuttingBoard {
     items: Vec<FoodItem>,
     law: CuttingLaw,
     contact: BoardContact,
+    /// The event label of the last knife step (ground truth for the event monitor).
+    truth: CutTruth,
 }
 
 impl CuttingBoard {
@@ -47,6 +50,7 @@ impl CuttingBoard {
             items: Vec::new(),
             law: CuttingLaw::default(),
             contact: BoardContact::default(),
+            truth: CutTruth::default(),
         }
     }
 
@@ -63,6 +67,16 @@ impl CuttingBoard {
     pub fn with_contact(mut self, contact: BoardContact) -> Self {
         self.contact = contact;
         self
+    }
+
+    pub fn with_truth(mut self, truth: CutTruth) -> Self {
+        self.truth = truth;
+        self
+    }
+
+    /// What really happened in the last knife step (see [`CutTruth::label`]).
+    pub fn cut_event_truth(&self) -> CutEvent {
+        self.truth.event()
     }
 
     /// Moves the board (and the items on it) to a new pose of its top surface.
@@ -148,15 +162,25 @@ impl ContactModel for CuttingBoard {
     /// The knife against the board and every item on it, in the items' fixed order. The
     /// items stay where they were placed on the board (no sliding, tipping or falling
     /// slices). A rolling pin does not touch the board model.
-    fn step(&mut self, tool: &ToolState, _dt: f64) -> Wrench {
+    fn step(&mut self, tool: &ToolState, dt: f64) -> Wrench {
         let ToolShape::Knife { length, .. } = tool.shape else {
             return Wrench::zeros();
         };
-        let mut wrench = self.board_wrench(tool, length);
+        let board = self.board_wrench(tool, length);
+        let mut wrench = board;
         for item in &mut self.items {
             let pose = self.pose * item_offset(item);
             wrench += item.knife_step(tool, &pose, &self.law);
         }
+        self.truth.label(
+            dt,
+            board.fixed_rows::<3>(0).norm(),
+            self.items.iter().map(FoodItem::knife_contact),
+        );
         wrench
+    }
+
+    fn cut_event(&self) -> Option<CutEvent> {
+        Some(self.truth.event())
     }
 }

@@ -39,6 +39,27 @@ impl Default for CuttingLaw {
     }
 }
 
+/// What the knife did to one item in one knife step: the facts the event ground truth
+/// (`truth.rs`) is read from. SI units.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct KnifeContact {
+    /// Part of the edge is inside the item's footprint and below its surface.
+    pub engaged: bool,
+    /// Magnitude of the force the item exerts on the knife, N.
+    pub force: f64,
+    /// How far the crack front of the blade's cut ran down in this step, m (a new crack
+    /// counts from the item's top).
+    pub advance: f64,
+    /// Line load at the deepest edge sample over the food's toughness G_c (1/m · m = –):
+    /// how hard the edge presses the flesh ahead of it, as a fraction of what drives a crack
+    /// by pushing alone.
+    pub bite: f64,
+    /// Speed of the deepest edge sample along the edge, m/s.
+    pub edge_speed: f64,
+    /// The blade's cut has gone through to the board.
+    pub through: bool,
+}
+
 /// Points along the cutting edge at which the item is sampled: the contact length is exact
 /// to one spacing (1.6 mm on a 20 cm blade).
 const EDGE_SAMPLES: usize = 128;
@@ -118,6 +139,7 @@ impl FoodItem {
         }
         if engaged == 0 {
             self.in_kerf = None;
+            self.contact = KnifeContact::default();
             return Wrench::zeros();
         }
         let dl = length / EDGE_SAMPLES as f64;
@@ -149,6 +171,11 @@ impl FoodItem {
         let m = self.material;
         let stiffness = law.edge_stiffness_factor * m.plane_strain_modulus();
         let cut = &mut self.cuts[index];
+        let front_before = cut.front.unwrap_or(cut.top);
+        let mut contact = KnifeContact {
+            engaged: true,
+            ..KnifeContact::default()
+        };
 
         // Slice/push ratio at the deepest sample decides whether and where the crack runs.
         let rate = |p: &Point3<f64>| v + omega.cross(&(p.coords - tcp));
@@ -163,6 +190,16 @@ impl FoodItem {
             let push = u.dot(&push_dir).max(law.creep_speed);
             (u.dot(&edge_dir).abs() / push).min(MAX_SLICE_PUSH)
         };
+        if let Some(d) = deepest {
+            let u = rate(&d.world);
+            contact.edge_speed = u.dot(&edge_dir).abs();
+            let front = cut.front.unwrap_or(d.top);
+            contact.bite = if cut.through {
+                0.0
+            } else {
+                stiffness * (front - d.z).max(0.0) / m.fracture_toughness
+            };
+        }
         if let (Some(d), false) = (deepest, cut.through) {
             let xi = xi_at(&rate(&d.world));
             let running = m.fracture_toughness / (1.0 + xi * xi);
@@ -210,6 +247,10 @@ impl FoodItem {
             }
             wrench += wrench_at(&tcp, &s.world.coords, &f);
         }
+        contact.advance = (front_before - cut.front.unwrap_or(cut.top)).max(0.0);
+        contact.through = cut.through;
+        contact.force = wrench.fixed_rows::<3>(0).norm();
+        self.contact = contact;
         wrench
     }
 }

@@ -7,11 +7,13 @@ mod board;
 pub mod catalogue;
 pub mod config;
 mod cutting;
+pub mod truth;
 
 pub use board::{BoardContact, CuttingBoard};
 pub use catalogue::{CatalogueEntry, CATALOGUE};
 pub use config::{ItemConfig, MaterialOverride, SizeOverride};
-pub use cutting::CuttingLaw;
+pub use cutting::{CuttingLaw, KnifeContact};
+pub use truth::{CutTruth, TruthThresholds};
 
 /// Mechanical figures of one food (SI units; sources in [`catalogue::CATALOGUE`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -139,6 +141,8 @@ pub struct FoodItem {
     cuts: Vec<Cut>,
     /// The cut whose crack the blade was in at the last knife step, while it stays in the item.
     in_kerf: Option<usize>,
+    /// What the knife did to this item in the last knife step (ground truth for events).
+    contact: KnifeContact,
 }
 
 /// Cuts an item keeps without reallocating; more only allocate when a cut starts.
@@ -153,7 +157,13 @@ impl FoodItem {
             yaw,
             cuts: Vec::with_capacity(CUT_CAPACITY),
             in_kerf: None,
+            contact: KnifeContact::default(),
         }
+    }
+
+    /// What the knife did to this item in the last knife step.
+    pub fn knife_contact(&self) -> &KnifeContact {
+        &self.contact
     }
 
     /// Every cut made so far, in the order they were started.

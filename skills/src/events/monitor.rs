@@ -1,22 +1,31 @@
 //! The cutting event monitor: classifies each robot-state sample as one of the six
 //! [`CutEvent`]s from the F/T wrench and the TCP motion alone, with a small state machine
-//! (what was touched first, whether a cut ran) and a dwell so the report does not chatter.
+//! (what was touched first, whether a crack ran) and a dwell so the report does not chatter.
 //!
-//! Signals, per sample (world frame, knife edge = TCP x, push direction n = TCP z):
-//! - push force F_n = −f·n (the resistance against the push) and the edge force F_e = f·e;
-//! - progress s = p·n (how far the TCP has gone along the push);
-//! - over a window of `window` seconds inside the current contact: Δs and ΔF_n, which give
-//!   the contact's apparent stiffness ΔF_n/Δs.
+//! Signals, per sample (world frame, knife edge e = TCP x, push direction n = TCP z, blade
+//! normal y = TCP y):
+//! - push force F_n = −f·n (the resistance against the push) and edge force F_e = f·e;
+//! - where along the edge the work pushes: the centre of pressure s = τ·y / F_n (a force
+//!   along the edge line at s·e has exactly that torque about the TCP);
+//! - the depth of the edge at that place along the push direction of the first touch: the
+//!   TCP's progress corrected for the blade's rotation (a knife resting on one end of its
+//!   edge pivots on the compliant wrist, its TCP dipping while the edge stays) and for a
+//!   tilted blade sliding along its edge (which lowers the edge there at constant TCP
+//!   height);
+//! - over a window of `window` seconds inside the current contact: that depth's change and
+//!   the change of F_n, whose ratio is the contact's apparent stiffness;
+//! - the rate at which the knife reaches new depth, smoothed over a sawing stroke.
 //!
 //! Reasoning (seed 001 §5.3.2; the figures come from the food and board models in `sim`):
 //! - Contact is a force magnitude threshold with hysteresis.
 //! - The board is stiff (≈ 2·10⁵ N/m: the edge stops within 0.1 mm under 20 N), food is
 //!   soft (the edge presses a few 10³ N/m, at most ≈ 3·10⁴ N/m for a carrot's full width):
-//!   a force that changes by newtons while the knife barely moves is the board.
-//! - An elastic press (touching the item, or a crack arrested at a sawing stroke's reversal)
-//!   makes the force grow with progress; a running crack lets the knife advance with the
-//!   force bounded (its plateau is the fracture toughness times the edge in contact), so
-//!   progress without force growth is slicing.
+//!   a push force that rises by a newton while the edge has stopped is the board.
+//! - An elastic press makes the force grow with progress; a crack running lets the knife
+//!   advance with the force bounded (its plateau is the toughness times the edge in
+//!   contact): progress without force growth is a crack, and from then on the knife is
+//!   slicing while it keeps advancing at the time scale of a stroke (a sawn crack runs in
+//!   bursts at the stroke reversals, the knife riding in its kerf in between).
 //! - Rubbing without biting (slipping, scraping the item) moves the blade along its edge
 //!   without progress, and the force is friction along the edge with little to hold the
 //!   push: the board, with friction ≤ 0.4 of its normal force, never looks like that.
@@ -35,7 +44,7 @@ use crate::robot::RobotState;
 /// catalogue foods; a real sensor with more noise raises the force thresholds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventMonitorConfig {
-    /// Contact starts when the force magnitude exceeds this, N: 10 σ of the filtered sensor
+    /// Contact starts when the force magnitude exceeds this, N: 8 σ of the filtered sensor
     /// noise (0.05 N per axis through the 30 Hz filter at 1 kHz is 0.015 N).
     pub contact_force: f64,
     /// Contact ends when the force magnitude falls below this, N (hysteresis: the force
@@ -45,8 +54,9 @@ pub struct EventMonitorConfig {
     /// mechanical time constant √(m/K) ≈ 40 ms: over a shorter window a force drop (a crack
     /// running) looks stiff because the arm's inertia has not let the knife follow yet.
     pub window: f64,
-    /// Progress along the push over the window that counts as advancing, m (0.1 mm in
-    /// 40 ms is 2.5 mm/s, slower than any cut and far above the TCP jitter of a held pose).
+    /// Progress along the push over the window that counts as advancing, m, with the edge
+    /// still moving at this per window (0.1 mm in 40 ms is 2.5 mm/s, slower than any cut
+    /// and far above the TCP jitter of a held pose).
     pub min_progress: f64,
     /// Rise of the push force over the window below which no stiffness is read, N (≫ the
     /// filtered noise; an arm pressing on at 1.5·10³ N/m × 6 mm/s adds 0.36 N in 40 ms).
@@ -55,7 +65,7 @@ pub struct EventMonitorConfig {
     /// stiffest food (≈ 3·10⁴ N/m, a carrot's full width elastically) and the board
     /// (≈ 2·10⁵ N/m), about their geometric mean.
     pub board_stiffness: f64,
-    /// Progress counts as slicing only while the force grows by less than this per metre,
+    /// Progress shows a crack only while the force grows by less than this per metre,
     /// N/m: above the flank friction a deepening kerf adds (≈ 2·10² N/m for an apple), below
     /// the elastic press of produce (≥ 10³ N/m past the first 0.1 mm).
     pub slicing_stiffness: f64,
@@ -63,16 +73,37 @@ pub struct EventMonitorConfig {
     /// first touch (δ its depth): an elastic press grows at least as F/δ, so a soft item
     /// (tofu: 3·10² N/m) is still told from a crack running through it.
     pub elastic_fraction: f64,
-    /// A stiff reading counts only while the knife is this slow along the push, m/s: on the
+    /// A stiff reading counts only while the edge is this slow along the push, m/s: on the
     /// board it has stopped, whereas kerf friction that builds up as a paused knife starts
     /// to move (Coulomb friction: a force step over micrometres) comes with it moving.
     pub stop_speed: f64,
-    /// Edge speed above which the blade slides along its edge, m/s (a sawing stroke's
-    /// reversal dips below it for less than the dwell).
+    /// Time constant of the smoothed rate at which the knife reaches new depth, s: a quarter
+    /// second, half the period of a 2 Hz sawing stroke, over which a crack that runs in
+    /// bursts is still running.
+    pub rate_time_constant: f64,
+    /// Once a crack was seen the knife is slicing while it reaches new depth at a smoothed
+    /// rate of at least this, m/s (1 mm/s, slower than any cut)…
+    pub slicing_rate: f64,
+    /// …and until the rate falls below this, m/s.
+    pub stopped_rate: f64,
+    /// Edge speed above which the blade slides along its edge, m/s…
     pub slide_speed: f64,
+    /// …and it is still sliding this long after, s (a sawing stroke's reversal).
+    pub slide_hold: f64,
+    /// While a sliding blade moves slower than this along its edge it is reversing its
+    /// stroke, m/s, and no stiffness is read: the kerf's Coulomb friction, which follows
+    /// the direction of sliding, swings from along the edge to against the push at
+    /// constant depth, which reads like a rigid contact.
+    pub reversal_speed: f64,
+    /// A stiff reading counts only when the edge force grew by at most this multiple of the
+    /// push force's rise over the window (see `update`).
+    pub tangential_ratio: f64,
     /// The blade rubs without biting when the edge force is at least this multiple of the
     /// push force (friction carries the contact; on the board it is ≤ 0.4).
     pub slip_ratio: f64,
+    /// Largest distance of the centre of pressure from the TCP along the edge, m (half the
+    /// longest blade): a torque reading that puts it further is noise on a small F_n.
+    pub max_lever: f64,
     /// A new event is reported once it has been the candidate this long, s. `on_board` and
     /// `through` are then latched until the knife leaves the board or the item.
     pub dwell: f64,
@@ -83,8 +114,8 @@ pub struct EventMonitorConfig {
 impl Default for EventMonitorConfig {
     fn default() -> Self {
         EventMonitorConfig {
-            contact_force: 0.15,
-            release_force: 0.08,
+            contact_force: 0.12,
+            release_force: 0.06,
             window: 0.04,
             min_progress: 1.0e-4,
             min_force_step: 0.2,
@@ -92,8 +123,15 @@ impl Default for EventMonitorConfig {
             slicing_stiffness: 300.0,
             elastic_fraction: 0.5,
             stop_speed: 2.0e-3,
+            rate_time_constant: 0.25,
+            slicing_rate: 1.0e-3,
+            stopped_rate: 0.5e-3,
             slide_speed: 5.0e-3,
+            slide_hold: 0.05,
+            reversal_speed: 0.03,
+            tangential_ratio: 1.0,
             slip_ratio: 1.0,
+            max_lever: 0.15,
             dwell: 0.01,
             leave_margin: 5.0e-4,
         }
@@ -112,8 +150,13 @@ impl EventMonitorConfig {
             ("slicing_stiffness", self.slicing_stiffness),
             ("elastic_fraction", self.elastic_fraction),
             ("stop_speed", self.stop_speed),
+            ("rate_time_constant", self.rate_time_constant),
+            ("slicing_rate", self.slicing_rate),
             ("slide_speed", self.slide_speed),
+            ("reversal_speed", self.reversal_speed),
+            ("tangential_ratio", self.tangential_ratio),
             ("slip_ratio", self.slip_ratio),
+            ("max_lever", self.max_lever),
         ];
         for (name, v) in positive {
             if !(v.is_finite() && v > 0.0) {
@@ -122,6 +165,8 @@ impl EventMonitorConfig {
         }
         for (name, v) in [
             ("release_force", self.release_force),
+            ("stopped_rate", self.stopped_rate),
+            ("slide_hold", self.slide_hold),
             ("dwell", self.dwell),
             ("leave_margin", self.leave_margin),
         ] {
@@ -134,6 +179,9 @@ impl EventMonitorConfig {
                 "release_force {} N above contact_force {} N",
                 self.release_force, self.contact_force
             ));
+        }
+        if self.stopped_rate > self.slicing_rate {
+            return Err("stopped_rate must not exceed slicing_rate".into());
         }
         if self.slicing_stiffness >= self.board_stiffness {
             return Err("slicing_stiffness must be below board_stiffness".into());
@@ -153,30 +201,64 @@ pub struct MonitorReading {
     pub push_force: f64,
     /// Force along the edge, N.
     pub edge_force: f64,
+    /// Centre of pressure along the edge from the TCP, m (0 without contact).
+    pub lever: f64,
     /// Progress along the push since the first touch of the current engagement, m.
     pub depth: f64,
+    /// Smoothed rate at which the knife reaches new depth, m/s.
+    pub rate: f64,
     /// Apparent contact stiffness over the window, N/m, when one was read.
     pub stiffness: Option<f64>,
+}
+
+impl MonitorReading {
+    fn idle() -> Self {
+        MonitorReading {
+            event: CutEvent::InAir,
+            candidate: CutEvent::InAir,
+            push_force: 0.0,
+            edge_force: 0.0,
+            lever: 0.0,
+            depth: 0.0,
+            rate: 0.0,
+            stiffness: None,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug)]
 struct Sample {
     time: f64,
-    /// Progress along the push, m.
-    progress: f64,
+    /// Depth of the edge at the contact location (see `Engagement::depth`), m.
+    depth: f64,
     push_force: f64,
+    edge_force: f64,
 }
 
 /// What the knife has touched since it last came down from the air.
 #[derive(Clone, Copy, Debug, Default)]
 struct Engagement {
-    /// Progress at the last sample before the first contact (where the surface was), m.
-    touch: f64,
+    /// The push direction when the knife first touched: depths are measured along it.
+    push: Vector3<f64>,
+    /// How far the edge has gone along `push` at the place where the work pushes on it,
+    /// since the last sample before the first contact (the surface), m. That place is
+    /// fixed in the work while the blade moves: a blade sliding along its edge slides past
+    /// it, and a tilted blade that slides lowers its edge there with its TCP at one height;
+    /// a blade pivoting on one end does not move its edge there while its TCP dips.
+    depth: f64,
+    /// The deepest `depth` reached in this engagement, m: the crack front is (about) where
+    /// the edge got to, so only going deeper than this can advance it; a knife bouncing in
+    /// its kerf does not.
+    deepest: f64,
     /// An item-like reading (elastic press, cutting, rubbing) was seen.
     item: bool,
-    /// The first reading was stiff: the knife came down on the board.
+    /// Progress without force growth was seen: a crack runs in this item.
+    cracked: bool,
+    /// The smoothed progress rate says the crack is running (with hysteresis).
+    running: bool,
+    /// Reported `on_board`: the knife came down on the bare board.
     board: bool,
-    /// The board was met through an item: the cut is through.
+    /// Reported `through`: the board was met through an item.
     through: bool,
 }
 
@@ -196,8 +278,12 @@ pub struct EventMonitor {
     pending: Option<(CutEvent, f64)>,
     in_contact: bool,
     engagement: Option<Engagement>,
-    /// The last sample's time and progress (the touch point when contact starts).
-    last: Option<(f64, f64)>,
+    /// The last sample's time and TCP position (the touch point when contact starts).
+    last: Option<(f64, Vector3<f64>)>,
+    /// Smoothed rate at which the knife reaches new depth in this engagement, m/s.
+    rate: f64,
+    /// Time of the last sample at which the blade slid along its edge, s.
+    slid_at: f64,
     reading: MonitorReading,
 }
 
@@ -213,14 +299,9 @@ impl EventMonitor {
             in_contact: false,
             engagement: None,
             last: None,
-            reading: MonitorReading {
-                event: CutEvent::InAir,
-                candidate: CutEvent::InAir,
-                push_force: 0.0,
-                edge_force: 0.0,
-                depth: 0.0,
-                stiffness: None,
-            },
+            rate: 0.0,
+            slid_at: f64::NEG_INFINITY,
+            reading: MonitorReading::idle(),
         })
     }
 
@@ -240,22 +321,15 @@ impl EventMonitor {
 
     /// Forgets everything: the knife is taken to be in the air.
     pub fn reset(&mut self) {
-        let config = self.config;
         self.history.clear();
         self.event = CutEvent::InAir;
         self.pending = None;
         self.in_contact = false;
         self.engagement = None;
         self.last = None;
-        self.reading = MonitorReading {
-            event: CutEvent::InAir,
-            candidate: CutEvent::InAir,
-            push_force: 0.0,
-            edge_force: 0.0,
-            depth: 0.0,
-            stiffness: None,
-        };
-        self.config = config;
+        self.rate = 0.0;
+        self.slid_at = f64::NEG_INFINITY;
+        self.reading = MonitorReading::idle();
     }
 
     /// Classifies one sample and returns the reported event. A sample that is not newer than
@@ -271,14 +345,18 @@ impl EventMonitor {
         }
         let c = self.config;
         let edge = state.tcp.rotation * Vector3::x();
+        let normal = state.tcp.rotation * Vector3::y();
         let push = state.tcp.rotation * Vector3::z();
+        let position = state.tcp.translation.vector;
         let force = state.wrench.fixed_rows::<3>(0).into_owned();
+        let torque = state.wrench.fixed_rows::<3>(3).into_owned();
         let velocity = state.tcp_twist.fixed_rows::<3>(0).into_owned();
+        let omega = state.tcp_twist.fixed_rows::<3>(3).into_owned();
         let push_force = -force.dot(&push);
         let edge_force = force.dot(&edge);
-        let progress = state.tcp.translation.vector.dot(&push);
         let magnitude = force.norm();
-        let previous = self.last.replace((time, progress));
+        let previous = self.last.replace((time, position));
+        let dt = previous.map_or(0.0, |(t, _)| time - t);
 
         let threshold = if self.in_contact {
             c.release_force
@@ -286,61 +364,114 @@ impl EventMonitor {
             c.contact_force
         };
         let contact = magnitude > threshold;
+        // Where along the edge the work pushes (0, the TCP, when it hardly pushes).
+        let lever = if contact && push_force > c.contact_force {
+            (torque.dot(&normal) / push_force).clamp(-c.max_lever, c.max_lever)
+        } else {
+            0.0
+        };
         if contact && !self.in_contact {
-            // A new contact: its window starts here. The touch point of a new engagement is
-            // the last sample before it, where the surface was not yet pressed.
+            // A new contact: its window starts here. A new engagement starts at the last
+            // sample before it, where the surface was not yet pressed.
             self.history.clear();
             if self.engagement.is_none() {
                 self.engagement = Some(Engagement {
-                    touch: previous.map_or(progress, |(_, p)| p),
+                    push,
                     ..Engagement::default()
                 });
+                self.rate = 0.0;
             }
         }
         self.in_contact = contact;
+        let edge_speed = velocity.dot(&edge);
+        if edge_speed.abs() >= c.slide_speed {
+            self.slid_at = time;
+        }
+        let sliding = time - self.slid_at <= c.slide_hold + 1e-9;
+        let reversing = sliding && edge_speed.abs() < c.reversal_speed;
+        // Speed of the edge along the first push direction at the contact place: the TCP's,
+        // the blade's rotation about it (ω × s·e), and the slope of a tilted blade sliding
+        // past it (−(v·e)(e·n₀)).
+        let mut contact_speed = velocity.dot(&push);
+        if let Some(e) = self.engagement.as_mut() {
+            let n0 = e.push;
+            contact_speed =
+                (velocity + omega.cross(&edge) * lever).dot(&n0) - edge_speed * edge.dot(&n0);
+            let moved = previous.map_or(0.0, |(_, p)| (position - p).dot(&n0));
+            e.depth += moved + (contact_speed - velocity.dot(&n0)) * dt;
+            let deeper = (e.depth - e.deepest).max(0.0);
+            e.deepest += deeper;
+            if dt > 0.0 {
+                let alpha = 1.0 - (-dt / c.rate_time_constant).exp();
+                self.rate += (deeper / dt - self.rate) * alpha;
+            }
+        }
 
         let mut stiffness = None;
         let candidate = if contact {
+            let engagement = self.engagement.get_or_insert(Engagement {
+                push,
+                ..Engagement::default()
+            });
+            let depth = engagement.depth;
             self.history.push_back(Sample {
                 time,
-                progress,
+                depth,
                 push_force,
+                edge_force,
             });
             // Keep the newest sample at least a window old as the reference, drop older.
             while self.history.len() > 2 && self.history[1].time <= time - c.window {
                 self.history.pop_front();
             }
             let reference = (self.history.len() >= 2).then(|| self.history[0]);
-            let engagement = self.engagement.get_or_insert(Engagement {
-                touch: progress,
-                ..Engagement::default()
-            });
-            let depth = (progress - engagement.touch).max(0.0);
-            let sliding = velocity.dot(&edge).abs() >= c.slide_speed;
             let rubbing = edge_force.abs() >= c.slip_ratio * push_force.max(0.0);
-            let window = reference.map(|r| (progress - r.progress, push_force - r.push_force));
+            // Progress of the edge at the contact place over the window, and the changes of
+            // the push and edge forces.
+            let window = reference.map(|r| (depth - r.depth, push_force - r.push_force));
+            let edge_growth = reference.map_or(0.0, |r| edge_force.abs() - r.edge_force.abs());
             if let Some((ds, df)) = window {
                 if ds.abs() > 1e-9 {
                     stiffness = Some(df / ds);
                 }
             }
-            // Stiff: the push force rose by newtons while the knife barely moved, and it has
-            // stopped. Only a rise counts: a force that falls without motion is friction
-            // vanishing as the knife stops, or an arm easing off, not a harder surface.
-            let stopped = velocity.dot(&push).abs() <= c.stop_speed;
+            // Stiff: the push force rose while the edge barely moved, and it has stopped.
+            // Only a rise counts: a force that falls without motion is friction vanishing
+            // as the knife stops, or an arm easing off, not a harder surface. And only a
+            // push: a blade stuck in its kerf while the arm drags it along loads the flesh
+            // along the edge at a standstill, its friction turning between the edge and the
+            // push, whereas the board's reaction is a push with little along the edge (an
+            // edge force that falls is kerf friction fading as the blade stops sliding).
+            let stopped = contact_speed.abs() <= c.stop_speed;
             let stiff = stopped
+                && !reversing
                 && window.is_some_and(|(ds, df)| {
-                    df >= c.min_force_step && ds.abs() * c.board_stiffness <= df
+                    df >= c.min_force_step
+                        && ds.abs() * c.board_stiffness <= df
+                        && edge_growth <= c.tangential_ratio * df
                 });
-            let advancing = window.is_some_and(|(ds, _)| ds >= c.min_progress);
+            // Advancing: over the window, and still now (a force that drops after the
+            // knife has stopped is an unload, not a crack).
+            let advancing = contact_speed * c.window >= c.min_progress
+                && window.is_some_and(|(ds, _)| ds >= c.min_progress);
             let elastic = window.is_some_and(|(ds, df)| {
                 let secant = if depth > 0.0 {
                     push_force.max(0.0) / depth
                 } else {
                     f64::INFINITY
                 };
-                advancing && df >= ds * c.slicing_stiffness.min(c.elastic_fraction * secant)
+                df >= ds * c.slicing_stiffness.min(c.elastic_fraction * secant)
             });
+            if advancing {
+                engagement.item = true;
+                engagement.cracked |= !elastic;
+            }
+            engagement.running = engagement.cracked
+                && if engagement.running {
+                    self.rate >= c.stopped_rate
+                } else {
+                    self.rate >= c.slicing_rate
+                };
             if engagement.through {
                 CutEvent::Through
             } else if engagement.board {
@@ -352,19 +483,13 @@ impl EventMonitor {
                 } else {
                     CutEvent::OnBoard
                 }
-            } else if advancing {
-                engagement.item = true;
-                if elastic {
-                    CutEvent::OnItem
-                } else {
-                    CutEvent::Slicing
-                }
+            } else if engagement.running {
+                CutEvent::Slicing
             } else if sliding && rubbing {
                 engagement.item = true;
                 CutEvent::Slipping
             } else if engagement.item {
-                // Touching an item without advancing: a press, a pause in the kerf, a
-                // stroke reversing.
+                // Touching an item without a crack running: a press, a pause in the kerf.
                 CutEvent::OnItem
             } else {
                 // Nothing yet tells the board from an item (too few samples, or a contact
@@ -374,7 +499,7 @@ impl EventMonitor {
         } else {
             self.history.clear();
             match self.engagement {
-                Some(e) if progress < e.touch - c.leave_margin => {
+                Some(e) if e.depth < -c.leave_margin => {
                     // Back above where it first touched: out of the item (or off the board).
                     self.engagement = None;
                     CutEvent::InAir
@@ -395,9 +520,9 @@ impl EventMonitor {
             candidate,
             push_force,
             edge_force,
-            depth: self
-                .engagement
-                .map_or(0.0, |e| (progress - e.touch).max(0.0)),
+            lever,
+            depth: self.engagement.map_or(0.0, |e| e.depth.max(0.0)),
+            rate: self.rate,
             stiffness,
         };
         self.event
