@@ -7,13 +7,12 @@
 //! - push force F_n = −f·n (the resistance against the push) and edge force F_e = f·e;
 //! - where along the edge the work pushes: the centre of pressure s = τ·y / F_n (a force
 //!   along the edge line at s·e has exactly that torque about the TCP);
-//! - the depth of the edge at that place along the push direction of the first touch: the
+//! - the depth of the edge at that point along the push direction of the first touch: the
 //!   TCP's progress corrected for the blade's rotation (a knife resting on one end of its
-//!   edge pivots on the compliant wrist, its TCP dipping while the edge stays) and for a
-//!   tilted blade sliding along its edge (which lowers the edge there at constant TCP
-//!   height);
-//! - over a window of `window` seconds inside the current contact: that depth's change and
-//!   the change of F_n, whose ratio is the contact's apparent stiffness;
+//!   edge pivots on the compliant wrist, its TCP dipping while the edge stays);
+//! - over windows of `window` and `long_window` seconds inside the current contact: that
+//!   depth's change and the change of F_n, whose ratio is the contact's apparent
+//!   stiffness;
 //! - the rate at which the knife reaches new depth, smoothed over a sawing stroke.
 //!
 //! Reasoning (seed 001 §5.3.2; the figures come from the food and board models in `sim`):
@@ -54,6 +53,10 @@ pub struct EventMonitorConfig {
     /// mechanical time constant √(m/K) ≈ 40 ms: over a shorter window a force drop (a crack
     /// running) looks stiff because the arm's inertia has not let the knife follow yet.
     pub window: f64,
+    /// A second, longer window for the stiffness, s: an arm that comes down slowly onto the
+    /// board (a few mm/s against 1.5·10³ N/m) raises the force by a few newtons a second,
+    /// less than `min_force_step` in the short window.
+    pub long_window: f64,
     /// Progress along the push over the window that counts as advancing, m, with the edge
     /// still moving at this per window (0.1 mm in 40 ms is 2.5 mm/s, slower than any cut
     /// and far above the TCP jitter of a held pose).
@@ -90,11 +93,14 @@ pub struct EventMonitorConfig {
     pub slide_speed: f64,
     /// …and it is still sliding this long after, s (a sawing stroke's reversal).
     pub slide_hold: f64,
-    /// While a sliding blade moves slower than this along its edge it is reversing its
-    /// stroke, m/s, and no stiffness is read: the kerf's Coulomb friction, which follows
-    /// the direction of sliding, swings from along the edge to against the push at
-    /// constant depth, which reads like a rigid contact.
+    /// A blade that slid faster than this along its edge, m/s, and is now slower is
+    /// reversing its stroke, and no stiffness is read: the kerf's Coulomb friction, which
+    /// follows the direction of sliding, turns from along the edge to against the push at
+    /// constant depth while the blade sticks, which reads like a rigid contact…
     pub reversal_speed: f64,
+    /// …for up to this long after it last slid that fast, s (a blade can stick for a few
+    /// tenths of a second at the reversal before the arm drags it on).
+    pub reversal_hold: f64,
     /// A stiff reading counts only when the edge force grew by at most this multiple of the
     /// push force's rise over the window (see `update`).
     pub tangential_ratio: f64,
@@ -117,6 +123,7 @@ impl Default for EventMonitorConfig {
             contact_force: 0.12,
             release_force: 0.06,
             window: 0.04,
+            long_window: 0.2,
             min_progress: 1.0e-4,
             min_force_step: 0.2,
             board_stiffness: 7.0e4,
@@ -129,6 +136,7 @@ impl Default for EventMonitorConfig {
             slide_speed: 5.0e-3,
             slide_hold: 0.05,
             reversal_speed: 0.03,
+            reversal_hold: 0.3,
             tangential_ratio: 1.0,
             slip_ratio: 1.0,
             max_lever: 0.15,
@@ -144,6 +152,7 @@ impl EventMonitorConfig {
         let positive = [
             ("contact_force", self.contact_force),
             ("window", self.window),
+            ("long_window", self.long_window),
             ("min_progress", self.min_progress),
             ("min_force_step", self.min_force_step),
             ("board_stiffness", self.board_stiffness),
@@ -154,6 +163,7 @@ impl EventMonitorConfig {
             ("slicing_rate", self.slicing_rate),
             ("slide_speed", self.slide_speed),
             ("reversal_speed", self.reversal_speed),
+            ("reversal_hold", self.reversal_hold),
             ("tangential_ratio", self.tangential_ratio),
             ("slip_ratio", self.slip_ratio),
             ("max_lever", self.max_lever),
@@ -240,11 +250,9 @@ struct Sample {
 struct Engagement {
     /// The push direction when the knife first touched: depths are measured along it.
     push: Vector3<f64>,
-    /// How far the edge has gone along `push` at the place where the work pushes on it,
-    /// since the last sample before the first contact (the surface), m. That place is
-    /// fixed in the work while the blade moves: a blade sliding along its edge slides past
-    /// it, and a tilted blade that slides lowers its edge there with its TCP at one height;
-    /// a blade pivoting on one end does not move its edge there while its TCP dips.
+    /// How far the edge point where the work pushes has gone along `push` since the last
+    /// sample before the first contact (the surface), m: a blade pivoting on one end of
+    /// its edge does not move that end while its TCP dips.
     depth: f64,
     /// The deepest `depth` reached in this engagement, m: the crack front is (about) where
     /// the edge got to, so only going deeper than this can advance it; a knife bouncing in
@@ -262,9 +270,9 @@ struct Engagement {
     through: bool,
 }
 
-/// Room kept for the window's samples (at 1 kHz, a 40 ms window is 41 samples); more only
+/// Room kept for the windows' samples (at 1 kHz, a 200 ms window is 201 samples); more only
 /// allocate if samples come faster or the window is longer.
-const HISTORY_CAPACITY: usize = 128;
+const HISTORY_CAPACITY: usize = 256;
 
 /// The event monitor. Feed it every sample (any rate from 100 Hz to 1 kHz; the windows and
 /// dwell are in seconds) with [`EventMonitor::update`].
@@ -284,6 +292,8 @@ pub struct EventMonitor {
     rate: f64,
     /// Time of the last sample at which the blade slid along its edge, s.
     slid_at: f64,
+    /// …and at which it slid faster than the reversal speed, s.
+    fast_at: f64,
     reading: MonitorReading,
 }
 
@@ -301,6 +311,7 @@ impl EventMonitor {
             last: None,
             rate: 0.0,
             slid_at: f64::NEG_INFINITY,
+            fast_at: f64::NEG_INFINITY,
             reading: MonitorReading::idle(),
         })
     }
@@ -329,6 +340,7 @@ impl EventMonitor {
         self.last = None;
         self.rate = 0.0;
         self.slid_at = f64::NEG_INFINITY;
+        self.fast_at = f64::NEG_INFINITY;
         self.reading = MonitorReading::idle();
     }
 
@@ -387,16 +399,18 @@ impl EventMonitor {
         if edge_speed.abs() >= c.slide_speed {
             self.slid_at = time;
         }
+        if edge_speed.abs() >= c.reversal_speed {
+            self.fast_at = time;
+        }
         let sliding = time - self.slid_at <= c.slide_hold + 1e-9;
-        let reversing = sliding && edge_speed.abs() < c.reversal_speed;
-        // Speed of the edge along the first push direction at the contact place: the TCP's,
-        // the blade's rotation about it (ω × s·e), and the slope of a tilted blade sliding
-        // past it (−(v·e)(e·n₀)).
+        let reversing =
+            edge_speed.abs() < c.reversal_speed && time - self.fast_at <= c.reversal_hold + 1e-9;
+        // Speed along the first push direction of the edge point where the work pushes: the
+        // TCP's and the blade's rotation about it (ω × s·e).
         let mut contact_speed = velocity.dot(&push);
         if let Some(e) = self.engagement.as_mut() {
             let n0 = e.push;
-            contact_speed =
-                (velocity + omega.cross(&edge) * lever).dot(&n0) - edge_speed * edge.dot(&n0);
+            contact_speed = (velocity + omega.cross(&edge) * lever).dot(&n0);
             let moved = previous.map_or(0.0, |(_, p)| (position - p).dot(&n0));
             e.depth += moved + (contact_speed - velocity.dot(&n0)) * dt;
             let deeper = (e.depth - e.deepest).max(0.0);
@@ -420,16 +434,28 @@ impl EventMonitor {
                 push_force,
                 edge_force,
             });
-            // Keep the newest sample at least a window old as the reference, drop older.
-            while self.history.len() > 2 && self.history[1].time <= time - c.window {
+            // Keep the newest sample at least a long window old, drop older.
+            while self.history.len() > 2 && self.history[1].time <= time - c.long_window {
                 self.history.pop_front();
             }
-            let reference = (self.history.len() >= 2).then(|| self.history[0]);
+            // The references: the newest samples at least a window (a long window) old, or
+            // the first of this contact while it is younger.
+            let older_than = |age: f64| {
+                (self.history.len() >= 2).then(|| {
+                    self.history
+                        .iter()
+                        .rev()
+                        .find(|r| r.time <= time - age + 1e-9)
+                        .copied()
+                        .unwrap_or(self.history[0])
+                })
+            };
+            let (reference, long_reference) = (older_than(c.window), older_than(c.long_window));
             let rubbing = edge_force.abs() >= c.slip_ratio * push_force.max(0.0);
-            // Progress of the edge at the contact place over the window, and the changes of
-            // the push and edge forces.
-            let window = reference.map(|r| (depth - r.depth, push_force - r.push_force));
-            let edge_growth = reference.map_or(0.0, |r| edge_force.abs() - r.edge_force.abs());
+            // Progress of the edge at the contact point over the window, and the change of
+            // the push force.
+            let change = |r: Sample| (depth - r.depth, push_force - r.push_force);
+            let window = reference.map(change);
             if let Some((ds, df)) = window {
                 if ds.abs() > 1e-9 {
                     stiffness = Some(df / ds);
@@ -443,13 +469,17 @@ impl EventMonitor {
             // push, whereas the board's reaction is a push with little along the edge (an
             // edge force that falls is kerf friction fading as the blade stops sliding).
             let stopped = contact_speed.abs() <= c.stop_speed;
-            let stiff = stopped
-                && !reversing
-                && window.is_some_and(|(ds, df)| {
+            let stiff_over = |r: Option<Sample>| {
+                r.is_some_and(|r| {
+                    let (ds, df) = change(r);
+                    let edge_growth = edge_force.abs() - r.edge_force.abs();
                     df >= c.min_force_step
                         && ds.abs() * c.board_stiffness <= df
                         && edge_growth <= c.tangential_ratio * df
-                });
+                })
+            };
+            let stiff =
+                stopped && !reversing && (stiff_over(reference) || stiff_over(long_reference));
             // Advancing: over the window, and still now (a force that drops after the
             // knife has stopped is an unload, not a crack).
             let advancing = contact_speed * c.window >= c.min_progress
