@@ -10,13 +10,15 @@ pub mod config;
 mod cutting;
 pub mod hardness;
 pub mod probe;
+pub mod truth;
 
 pub use board::{BoardContact, CuttingBoard};
 pub use catalogue::{CatalogueEntry, CATALOGUE};
 pub use config::{ItemConfig, MaterialOverride, SizeOverride};
-pub use cutting::CuttingLaw;
 pub use hardness::{measure_hardness, HardnessError, HardnessMeasurement};
 pub use probe::FlatPunch;
+pub use cutting::{CuttingLaw, KnifeContact};
+pub use truth::{CutTruth, TruthThresholds};
 
 /// Mechanical figures of one food (SI units; sources in [`catalogue::CATALOGUE`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -170,6 +172,8 @@ pub struct FoodItem {
     in_kerf: Option<usize>,
     /// Dents the flat-disc probe crushed into the item (`probe.rs`).
     dents: Vec<probe::Dent>,
+    /// What the knife did to this item in the last knife step (ground truth for events).
+    contact: KnifeContact,
 }
 
 /// Cuts an item keeps without reallocating; more only allocate when a cut starts.
@@ -185,7 +189,13 @@ impl FoodItem {
             cuts: Vec::with_capacity(CUT_CAPACITY),
             in_kerf: None,
             dents: Vec::new(),
+            contact: KnifeContact::default(),
         }
+    }
+
+    /// What the knife did to this item in the last knife step.
+    pub fn knife_contact(&self) -> &KnifeContact {
+        &self.contact
     }
 
     /// Every cut made so far, in the order they were started.
