@@ -84,23 +84,26 @@ subtrees:
                       - monitor_cut: { name: monitor, event: $event }
                       - sequence:
                           - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.1, contact: $contact }
-                          - reactive_sequence:
-                              name: sawing
+                          - reactive_fallback:
+                              name: until_through
                               children:
-                                # A knife slipping along the skin would not cut where planned.
-                                - inverter: { child: { cut_event: { name: slipping, is: slipping, event: $event } } }
-                                - reactive_fallback:
-                                    name: until_through
-                                    children:
-                                      - cut_event: { name: through, is: through, event: $event }
-                                      # Slicing actions, each `height` deeper, until through;
-                                      # still not through after them, the cut fails.
-                                      - sequence:
-                                          - repeat:
-                                              name: strokes
-                                              count: 6
-                                              child: { slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force } }
-                                          - always_failure: { name: not_through }
+                                # Through, as the monitor feels it, and the edge down on the
+                                # board, as vision placed it.
+                                - sequence:
+                                    - cut_event: { name: through, is: through, event: $event }
+                                    - near_surface: { name: on_board, surface: $board, within: 0.003 }
+                                # Slicing actions, each `height` deeper, until through. A knife
+                                # still slipping along the skin when a stroke ends did not bite
+                                # where planned: the attempt fails and the cut is taken again.
+                                - sequence:
+                                    - repeat:
+                                        name: strokes
+                                        count: 6
+                                        child:
+                                          sequence:
+                                            - slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force }
+                                            - inverter: { child: { cut_event: { name: slipping, is: slipping, event: $event } } }
+                                    - always_failure: { name: not_through }
                 - retract: { name: cut_done, height: 0.06, tau: 1.5 }
         - sequence:
             - recover: { name: recover_stop }

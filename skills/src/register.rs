@@ -3,8 +3,8 @@
 use sous_engine::{Action, Registry, RegistryError};
 
 use crate::nodes::{
-    approach, cut, cut_event, measure_thickness, monitor_cut, plan_slices, probe_material,
-    reach_until_contact, recover, retract, roll, slice, to_world, SkillContext,
+    approach, cut, cut_event, measure_thickness, monitor_cut, near_surface, plan_slices,
+    probe_material, reach_until_contact, recover, retract, roll, slice, to_world, SkillContext,
 };
 use crate::robot::Robot;
 
@@ -54,6 +54,7 @@ pub fn register_with<W: Robot + 'static>(
     registry.register_action(recover::spec(), |_| boxed(recover::Recover::default()))?;
     registry.register_action(plan_slices::spec(), |_| boxed(plan_slices::PlanSlices))?;
     registry.register_action(to_world::spec(), |_| boxed(to_world::ToWorld))?;
+    registry.register_action(near_surface::spec(), |_| boxed(near_surface::NearSurface))?;
     registry.register_action(monitor_cut::spec(), |_| {
         boxed(monitor_cut::MonitorCut::default())
     })?;

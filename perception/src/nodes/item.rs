@@ -57,7 +57,7 @@ impl LocateItem {
         let s = |e: sous_engine::PortError| e.to_string();
         let height: f64 = ctx.input("height").map_err(s)?;
         let radius: f64 = ctx.input("radius").map_err(s)?;
-        if !(0.0..=0.2).contains(&height) || !(radius > 0.0 && radius <= 1.0) {
+        if !((0.0..=0.2).contains(&height) && radius > 0.0 && radius <= 1.0) {
             return Err(format!(
                 "invalid_input: height {height} m must be in [0, 0.2] and radius {radius} m in (0, 1]"
             ));

@@ -15,9 +15,9 @@ pub mod truth;
 pub use board::{BoardContact, CuttingBoard};
 pub use catalogue::{CatalogueEntry, CATALOGUE};
 pub use config::{ItemConfig, MaterialOverride, SizeOverride};
+pub use cutting::{CuttingLaw, KnifeContact};
 pub use hardness::{measure_hardness, HardnessError, HardnessMeasurement};
 pub use probe::FlatPunch;
-pub use cutting::{CuttingLaw, KnifeContact};
 pub use truth::{CutTruth, TruthThresholds};
 
 /// Mechanical figures of one food (SI units; sources in [`catalogue::CATALOGUE`]).

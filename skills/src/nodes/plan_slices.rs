@@ -96,7 +96,7 @@ impl PlanSlices {
                 "invalid_input: slices must be in [1, 1000], got {slices}"
             ));
         }
-        if !(thickness > 0.0 && thickness < 1.0 && heel >= 0.0 && heel < 1.0) {
+        if !(thickness > 0.0 && thickness < 1.0 && (0.0..1.0).contains(&heel)) {
             return Err(format!(
                 "invalid_input: thickness {thickness} m must be in (0, 1) and heel {heel} m in [0, 1)"
             ));
