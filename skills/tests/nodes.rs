@@ -173,11 +173,13 @@ fn slice_uses_seed_001_parameters() {
 
 /// `monitor_cut` beside a guarded descent through the test cell's lemon: the monitor writes
 /// the events as they come, and `cut_event` halts the descent once the knife is through on
-/// the board, long before the move's own 200 N threshold.
+/// the board, before the move's own 30 N threshold would end it (and fail the tree). The
+/// descent is slower than the monitor's stop speed: this position-controlled test arm
+/// ploughs on into the board where a compliant one would stop.
 #[test]
 fn monitor_cut_and_cut_event_stop_a_descent_when_the_cut_is_through() {
     let run = |x: f64| {
-        let start = Isometry3::from_parts(Translation3::new(x, 0.0, 0.1), home().rotation);
+        let start = Isometry3::from_parts(Translation3::new(x, 0.0, 0.082), home().rotation);
         let mut cell = TestCell::new(start, Some(lemon()));
         let yaml = r#"
 blackboard: { event: in_air }
@@ -189,7 +191,7 @@ tree:
       - reactive_fallback:
           - cut_event: { is: on_board|through, event: $event }
           - sequence:
-              - reach_until_contact: { threshold: 200.0, max_distance: 0.2, speed: 0.01 }
+              - reach_until_contact: { threshold: 30.0, max_distance: 0.1, speed: 0.0015 }
               - always_failure
 "#;
         let (outcome, tree) = run_tree(yaml, &mut cell);
@@ -203,10 +205,10 @@ tree:
     // Through the lemon: elastic to 6 N, cut at 6 N, then the board at 2·10⁵ N/m.
     let (event, force, z) = run(0.5);
     assert_eq!(event, "through");
-    assert!(force > 6.0 && force < 100.0, "stopped at {force} N");
+    assert!(force > 6.0 && force < 30.0, "stopped at {force} N");
     assert!((z - common::BOARD_TOP).abs() < 5e-4, "stopped at z = {z}");
     // Beside the lemon the knife comes down on the bare board.
     let (event, force, _) = run(0.6);
     assert_eq!(event, "on_board");
-    assert!(force < 100.0, "stopped at {force} N");
+    assert!(force < 30.0, "stopped at {force} N");
 }

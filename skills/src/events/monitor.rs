@@ -19,7 +19,10 @@
 //! - Contact is a force magnitude threshold with hysteresis.
 //! - The board is stiff (≈ 2·10⁵ N/m: the edge stops within 0.1 mm under 20 N), food is
 //!   soft (the edge presses a few 10³ N/m, at most ≈ 3·10⁴ N/m for a carrot's full width):
-//!   a push force that rises by a newton while the edge has stopped is the board.
+//!   a push force that rises by a newton while the edge has stopped is the board. Not read
+//!   while a blade reverses or sticks at the end of a sawing stroke, nor when the edge
+//!   force grows with the push: kerf friction turning from the edge to the push at a
+//!   standstill looks just as stiff.
 //! - An elastic press makes the force grow with progress; a crack running lets the knife
 //!   advance with the force bounded (its plateau is the toughness times the edge in
 //!   contact): progress without force growth is a crack, and from then on the knife is
@@ -43,11 +46,12 @@ use crate::robot::RobotState;
 /// catalogue foods; a real sensor with more noise raises the force thresholds.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EventMonitorConfig {
-    /// Contact starts when the force magnitude exceeds this, N: 8 σ of the filtered sensor
-    /// noise (0.05 N per axis through the 30 Hz filter at 1 kHz is 0.015 N).
+    /// Contact starts when the force magnitude exceeds this, N: 6.5 σ of the filtered
+    /// sensor noise (0.05 N per axis through the 30 Hz filter at 1 kHz is 0.015 N).
     pub contact_force: f64,
     /// Contact ends when the force magnitude falls below this, N (hysteresis: the force
-    /// of a light touch fluctuates around one threshold).
+    /// of a light touch fluctuates around one threshold; noise alone exceeds it in ~1 %
+    /// of samples, which the dwell absorbs).
     pub release_force: f64,
     /// Window over which progress and force change are compared, s. At least the arm's
     /// mechanical time constant √(m/K) ≈ 40 ms: over a shorter window a force drop (a crack
@@ -120,8 +124,8 @@ pub struct EventMonitorConfig {
 impl Default for EventMonitorConfig {
     fn default() -> Self {
         EventMonitorConfig {
-            contact_force: 0.12,
-            release_force: 0.06,
+            contact_force: 0.1,
+            release_force: 0.05,
             window: 0.04,
             long_window: 0.2,
             min_progress: 1.0e-4,
@@ -258,8 +262,11 @@ struct Engagement {
     /// the edge got to, so only going deeper than this can advance it; a knife bouncing in
     /// its kerf does not.
     deepest: f64,
-    /// An item-like reading (elastic press, cutting, rubbing) was seen.
+    /// An item-like reading (elastic press, cutting, rubbing, a soft lasting contact) was
+    /// seen.
     item: bool,
+    /// A stiff reading was seen.
+    stiff_seen: bool,
     /// Progress without force growth was seen: a crack runs in this item.
     cracked: bool,
     /// The smoothed progress rate says the crack is running (with hysteresis).
@@ -482,9 +489,13 @@ impl EventMonitor {
                 stopped && !reversing && (stiff_over(reference) || stiff_over(long_reference));
             // Advancing: over the window, and still now (a force that drops after the
             // knife has stopped is an unload, not a crack).
-            let advancing = contact_speed * c.window >= c.min_progress
-                && window.is_some_and(|(ds, _)| ds >= c.min_progress);
-            let elastic = window.is_some_and(|(ds, df)| {
+            // Advancing over the window, and still now: a force that drops after the knife
+            // has stopped is an unload, not a crack.
+            let advance = window.filter(|(ds, _)| {
+                contact_speed * c.window >= c.min_progress && *ds >= c.min_progress
+            });
+            let advancing = advance.is_some();
+            let elastic = advance.is_some_and(|(ds, df)| {
                 let secant = if depth > 0.0 {
                     push_force.max(0.0) / depth
                 } else {
@@ -492,6 +503,16 @@ impl EventMonitor {
                 };
                 df >= ds * c.slicing_stiffness.min(c.elastic_fraction * secant)
             });
+            // A contact that has lasted a long window without ever reading stiff is not the
+            // board, which a pressing arm shows within it.
+            engagement.stiff_seen |= stiff;
+            let lasting = self
+                .history
+                .front()
+                .is_some_and(|f| time - f.time >= c.long_window);
+            if lasting && !engagement.stiff_seen {
+                engagement.item = true;
+            }
             if advancing {
                 engagement.item = true;
                 engagement.cracked |= !elastic;

@@ -29,6 +29,8 @@ const BOARD_STIFFNESS: f64 = 2e5;
 pub struct TestCell {
     pub time: f64,
     pub tcp: Isometry3<f64>,
+    /// TCP linear velocity over the last step (the arm is exactly where it is told).
+    pub velocity: Vector3<f64>,
     pub wrench: Vector6<f64>,
     pub item: Option<Item>,
     /// Height of the rigid surface under the item (the board), m.
@@ -49,6 +51,7 @@ impl TestCell {
         TestCell {
             time: 0.0,
             tcp,
+            velocity: Vector3::zeros(),
             wrench: Vector6::zeros(),
             surface: item.map_or(f64::NEG_INFINITY, |i| i.top),
             item,
@@ -95,7 +98,14 @@ impl Robot for TestCell {
             q: JointVector::zeros(),
             dq: JointVector::zeros(),
             tcp: self.tcp,
-            tcp_twist: Vector6::zeros(),
+            tcp_twist: Vector6::new(
+                self.velocity.x,
+                self.velocity.y,
+                self.velocity.z,
+                0.0,
+                0.0,
+                0.0,
+            ),
             wrench: self.wrench,
         })
     }
@@ -138,6 +148,7 @@ impl World for TestCell {
             let state = self.robot_state().map_err(|e| WorldError(e.to_string()))?;
             if let Some(g) = self.generator.as_mut() {
                 let sp = g.step(&state, 1e-3);
+                self.velocity = (sp.pose.translation.vector - self.tcp.translation.vector) / 1e-3;
                 self.tcp = sp.pose;
                 self.last_status = g.status();
             }
