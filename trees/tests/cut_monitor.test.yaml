@@ -76,6 +76,7 @@ cases:
       retract: success
       recover: success
       monitor: running
+      stroke: running
     expect:
       status: success
       ticks: 1
