@@ -76,7 +76,7 @@ cases:
       retract: success
       recover: success
       monitor: running
-      stroke: success
+      stroke: running
     expect:
       status: success
       ticks: 1
