@@ -364,7 +364,11 @@ mod tests {
         )
         .to_markdown();
         let first = md.lines().next().unwrap_or("");
-        assert_eq!(first, "# ❌ FAILURE: `trees/dough_rolling.yaml` (seed 7)");
+        // A failure says why in its first line.
+        assert_eq!(
+            first,
+            "# ❌ FAILURE: `trees/dough_rolling.yaml` (seed 7): force_limit: 31.2 N > 30 N …"
+        );
         assert!(md.contains("**Reason:** force_limit: 31.2 N > 30 N …"));
         assert!(md.contains("1 of 2 checks fail."));
         assert!(md.contains("| shape error | ≤ 5.00 % | 3.10 % | ✅ pass |"));
