@@ -168,7 +168,8 @@ mod tests {
         let mut sorted = kinds.clone();
         sorted.sort_unstable();
         assert_eq!(kinds, sorted);
-        assert_eq!(kinds.len(), 26);
+        // The built-ins, `subtree` and `pop_front`.
+        assert_eq!(kinds.len(), 27);
         assert!(reg.is_builtin("subtree"));
     }
 
@@ -188,6 +189,6 @@ mod tests {
             Err(RegistryError::NotALeaf { .. })
         ));
         assert!(!reg.is_builtin("nop"));
-        assert_eq!(reg.specs().count(), 27);
+        assert_eq!(reg.specs().count(), 28);
     }
 }
