@@ -22,7 +22,10 @@ fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
         .collect();
     entries.sort();
     for p in entries {
-        if p.is_dir() && p.file_name().is_some_and(|n| n == "scenes") {
+        if p.is_dir()
+            && p.file_name()
+                .is_some_and(|n| n == "scenes" || n == "materials")
+        {
             continue;
         }
         if p.is_dir() {

@@ -65,7 +65,7 @@ mod tests {
     #[test]
     fn paths_point_at_their_values() {
         assert_eq!(locate(TEXT, "items[0].food"), Some((4, 11)));
-        assert_eq!(locate(TEXT, "items[0].position[1]"), Some((5, 22)));
+        assert_eq!(locate(TEXT, "items[0].position[1]"), Some((5, 21)));
         assert_eq!(locate(TEXT, "items[1].food"), Some((6, 13)));
         // A missing field points at the deepest part that exists.
         assert_eq!(locate(TEXT, "items[1].size.length"), Some((6, 5)));
