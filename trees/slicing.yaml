@@ -52,7 +52,7 @@ subtrees:
       sequence:
         - to_world: { name: probe_point, pose: $at, frame: $board, world: $probe_world }
         - approach: { name: above_probe, to: $probe_world, height: 0.06, tau: 2.0 }
-        - probe_material: { name: press, depth: 0.0015, speed: 0.005, width: $item.width, stiffness: $stiffness, hardness: $hardness, material: $material, amplitude: $amplitude, height: $height }
+        - probe_material: { name: press, depth: 0.0008, speed: 0.005, width: $item.width, stiffness: $stiffness, hardness: $hardness, material: $material, amplitude: $amplitude, height: $height }
         - retract: { name: probe_lift, height: 0.06 }
   # One cut: above it, down to the item, saw until the event monitor says through, lift. A
   # knife that slips along the item's skin would not cut where planned: lift and try that cut

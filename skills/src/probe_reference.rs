@@ -56,12 +56,13 @@ impl ProbeReferences {
     }
 
     /// The reference nearest to a press of `stiffness` (N/m) and `hardness` (N) over `width`
-    /// (m) of edge, and its distance (in natural-log units).
+    /// (m) of edge, among those `candidate` accepts, and its distance (in natural-log units).
     pub fn classify(
         &self,
         stiffness: f64,
         hardness: f64,
         width: f64,
+        candidate: impl Fn(&str) -> bool,
     ) -> Option<(&ProbeReference, f64)> {
         if !(stiffness > 0.0 && hardness > 0.0 && width > 0.0) {
             return None;
@@ -69,6 +70,7 @@ impl ProbeReferences {
         let (s, h) = ((stiffness / width).ln(), (hardness / width).ln());
         self.materials
             .iter()
+            .filter(|m| candidate(&m.material))
             .map(|m| {
                 let d = ((m.stiffness_per_m.ln() - s).powi(2)
                     + (m.hardness_per_m.ln() - h).powi(2))

@@ -1,35 +1,37 @@
 # Reference knife presses for `probe_material`'s classifier, per metre of edge in contact:
-# 1.5 mm past contact at 5 mm/s on one catalogue item of each food, laid across the blade of
+# 0.8 mm past contact at 5 mm/s on one catalogue item of each food, laid across the blade of
 # `trees/scenes/arm_knife.yaml`. Made by `sous materials calibrate`; re-measure for another knife or other foods.
-depth: 0.0015
+depth: 0.0008
 speed: 0.005
 materials:
-  - { material: apple, stiffness_per_m: 4.7170e4, hardness_per_m: 5.0252e1 }
-  - { material: cucumber, stiffness_per_m: 9.2048e4, hardness_per_m: 4.6329e1 }
-  - { material: tomato, stiffness_per_m: 1.2932e4, hardness_per_m: 2.6194e1 }
-  - { material: tofu, stiffness_per_m: 3.7611e3, hardness_per_m: 1.2450e1 }
-  - { material: lemon, stiffness_per_m: 3.4690e4, hardness_per_m: 5.9776e1 }
-  - { material: banana, stiffness_per_m: 1.2935e4, hardness_per_m: 3.3271e1 }
-  - { material: carrot, stiffness_per_m: 1.1961e5, hardness_per_m: 1.3297e2 }
-  - { material: pear, stiffness_per_m: 5.4751e4, hardness_per_m: 3.1802e1 }
-  - { material: kiwi, stiffness_per_m: 2.1392e4, hardness_per_m: 4.1162e1 }
-  - { material: orange, stiffness_per_m: 1.9684e4, hardness_per_m: 3.5140e1 }
-  - { material: salmon, stiffness_per_m: 5.0555e3, hardness_per_m: 1.4344e1 }
-  - { material: bread, stiffness_per_m: 1.8762e3, hardness_per_m: 1.0889e1 }
-  - { material: watermelon, stiffness_per_m: 4.9982e4, hardness_per_m: 7.4383e1 }
-  - { material: chicken_breast, stiffness_per_m: 6.4067e3, hardness_per_m: 1.6619e1 }
-  - { material: beef_steak, stiffness_per_m: 1.2471e4, hardness_per_m: 2.5002e1 }
-  - { material: cheese, stiffness_per_m: 1.9142e4, hardness_per_m: 3.6794e1 }
-  - { material: old_cheese, stiffness_per_m: 2.7864e4, hardness_per_m: 5.0829e1 }
-  - { material: bell_pepper, stiffness_per_m: 7.4253e3, hardness_per_m: 1.7292e1 }
-  - { material: broccoli, stiffness_per_m: 9.8793e3, hardness_per_m: 2.0069e1 }
-  - { material: corn, stiffness_per_m: 6.5961e4, hardness_per_m: 1.0781e2 }
-  - { material: old_banana, stiffness_per_m: 8.7316e3, hardness_per_m: 2.6789e1 }
-  - { material: old_carrot, stiffness_per_m: 1.3758e5, hardness_per_m: 9.1437e1 }
-  - { material: old_celery, stiffness_per_m: 1.6363e5, hardness_per_m: 1.7660e2 }
-  - { material: old_cucumber, stiffness_per_m: 6.2124e4, hardness_per_m: 1.0504e2 }
-  - { material: old_tomato, stiffness_per_m: 7.4446e3, hardness_per_m: 1.8411e1 }
-  - { material: old_watermelon, stiffness_per_m: 6.6322e4, hardness_per_m: 7.1366e1 }
-  - { material: onion, stiffness_per_m: 4.1770e4, hardness_per_m: 6.7839e1 }
-  - { material: portobello_mushroom, stiffness_per_m: 5.8015e3, hardness_per_m: 1.3440e1 }
-  - { material: zucchini, stiffness_per_m: 7.6708e4, hardness_per_m: 1.2567e2 }
+  - { material: apple, stiffness_per_m: 6.0472e4, hardness_per_m: 5.4178e1 }
+  - { material: potato, stiffness_per_m: 5.4730e4, hardness_per_m: 5.0631e1 }
+  - { material: cucumber, stiffness_per_m: 7.9656e4, hardness_per_m: 7.6058e1 }
+  - { material: tomato, stiffness_per_m: 1.1794e4, hardness_per_m: 1.6073e1 }
+  - { material: tofu, stiffness_per_m: 3.7149e3, hardness_per_m: 9.9640e0 }
+  - { material: lemon, stiffness_per_m: 2.9943e4, hardness_per_m: 3.2354e1 }
+  - { material: banana, stiffness_per_m: 1.1929e4, hardness_per_m: 2.3780e1 }
+  - { material: carrot, stiffness_per_m: 2.0908e5, hardness_per_m: 5.3469e1 }
+  - { material: pear, stiffness_per_m: 5.3842e4, hardness_per_m: 5.0144e1 }
+  - { material: kiwi, stiffness_per_m: 1.9216e4, hardness_per_m: 2.4460e1 }
+  - { material: orange, stiffness_per_m: 1.6969e4, hardness_per_m: 1.9971e1 }
+  - { material: salmon, stiffness_per_m: 4.9234e3, hardness_per_m: 1.1121e1 }
+  - { material: bread, stiffness_per_m: 1.6550e3, hardness_per_m: 9.6642e0 }
+  - { material: watermelon, stiffness_per_m: 1.2149e5, hardness_per_m: 6.1682e1 }
+  - { material: chicken_breast, stiffness_per_m: 6.5848e3, hardness_per_m: 1.2435e1 }
+  - { material: beef_steak, stiffness_per_m: 1.2234e4, hardness_per_m: 1.6057e1 }
+  - { material: cheese, stiffness_per_m: 1.8867e4, hardness_per_m: 2.3164e1 }
+  - { material: old_cheese, stiffness_per_m: 2.7643e4, hardness_per_m: 3.1138e1 }
+  - { material: bell_pepper, stiffness_per_m: 7.0424e3, hardness_per_m: 1.1570e1 }
+  - { material: broccoli, stiffness_per_m: 8.8487e3, hardness_per_m: 1.2515e1 }
+  - { material: corn, stiffness_per_m: 5.5804e4, hardness_per_m: 5.4398e1 }
+  - { material: frozen_lemon, stiffness_per_m: 6.3308e4, hardness_per_m: 1.8924e1 }
+  - { material: old_banana, stiffness_per_m: 8.0956e3, hardness_per_m: 2.0359e1 }
+  - { material: old_carrot, stiffness_per_m: 1.4005e5, hardness_per_m: 1.2927e2 }
+  - { material: old_celery, stiffness_per_m: 2.1951e5, hardness_per_m: 1.9923e2 }
+  - { material: old_cucumber, stiffness_per_m: 5.3255e4, hardness_per_m: 5.4949e1 }
+  - { material: old_tomato, stiffness_per_m: 6.7735e3, hardness_per_m: 1.2351e1 }
+  - { material: old_watermelon, stiffness_per_m: 1.2071e5, hardness_per_m: 5.5542e1 }
+  - { material: onion, stiffness_per_m: 3.5204e4, hardness_per_m: 3.4011e1 }
+  - { material: portobello_mushroom, stiffness_per_m: 5.2577e3, hardness_per_m: 9.1536e0 }
+  - { material: zucchini, stiffness_per_m: 6.4855e4, hardness_per_m: 6.3602e1 }

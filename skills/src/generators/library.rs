@@ -32,6 +32,10 @@ pub struct FittedSkill {
     pub x_amplitude: f64,
     /// Demonstrated peak force norm, N.
     pub peak_force: f64,
+    /// Net downward travel of the demonstrated z, m (start minus end; 0 for a lift).
+    pub z_descent: f64,
+    /// Fastest downward speed of the demonstrated z, m/s.
+    pub peak_descent_speed: f64,
 }
 
 /// The force norm that marks contact in a demonstration, N (seed 000's ε).
@@ -62,6 +66,12 @@ impl FittedSkill {
             .position(|p| force_norm(p) > CONTACT_THRESHOLD)
             .map(|k| nominal.time[k]);
         let peak_force = nominal.positions.iter().map(force_norm).fold(0.0, f64::max);
+        let zs: Vec<f64> = nominal.positions.iter().map(|p| p[2]).collect();
+        let z_descent = (zs.first().unwrap_or(&0.0) - zs.last().unwrap_or(&0.0)).max(0.0);
+        let peak_descent_speed = zs
+            .windows(2)
+            .map(|w| (w[0] - w[1]) / model.sample_period)
+            .fold(0.0, f64::max);
         let xs = demo.column("x");
         let x_amplitude = xs.iter().cloned().fold(f64::MIN, f64::max)
             - xs.iter().cloned().fold(f64::MAX, f64::min);
@@ -71,6 +81,8 @@ impl FittedSkill {
             contact_time,
             x_amplitude,
             peak_force,
+            z_descent,
+            peak_descent_speed,
         })
     }
 }

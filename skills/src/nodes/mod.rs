@@ -16,7 +16,7 @@ pub mod roll;
 pub mod slice;
 pub mod to_world;
 
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Quaternion, Rotation3, Translation3, UnitQuaternion, Vector3};
 use sous_engine::{PortDecl, PortError, Pose, Status, TickContext, ValueType};
 
 use crate::generators::{DmpMotionConfig, SkillLibrary};
@@ -103,6 +103,26 @@ fn blade_turn(skill: &crate::generators::FittedSkill, tcp: &Isometry3<f64>) -> f
     }
     let turns = (yaw / std::f64::consts::TAU).round();
     yaw - turns * std::f64::consts::TAU
+}
+
+/// The blade of a knife held edge down, levelled: the same heading of its edge (TCP x) with
+/// the edge horizontal and the push (TCP z) straight down. A blade whose edge leans rests on
+/// the board by one end and leaves the flesh under the other uncut; the lean comes from the
+/// board pose's roll and pitch read off a marker (noise of a few tenths of a degree) and
+/// from the arm's tracking error, neither of which a board on a table has. A tool not held
+/// edge down (push more than 30° off vertical) is left as it is.
+fn level_blade(rotation: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+    let push = rotation * Vector3::z();
+    let edge = rotation * Vector3::x();
+    let heading = Vector3::new(edge.x, edge.y, 0.0).try_normalize(1e-9);
+    match heading {
+        Some(x) if push.z < -(30f64.to_radians().cos()) => {
+            let z = -Vector3::z();
+            let frame = Matrix3::from_columns(&[x, z.cross(&x), z]);
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(frame))
+        }
+        _ => *rotation,
+    }
 }
 
 /// The `tau` port every DMP skill has.

@@ -8,7 +8,7 @@ use sous_engine::{
 };
 
 use super::reach_until_contact::{guarded_config, start_guarded};
-use super::slice::slicing_parameters;
+use crate::materials::SlicingTable;
 use super::{invalid, or_fail, poll_motion};
 use crate::generators::{GuardedMoveConfig, ProbeReading};
 use crate::probe_reference::{ProbeReferences, SHIPPED};
@@ -61,13 +61,16 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
             speed * 1e3
         ));
     }
+    // Only a material the slicing table knows can give slicing parameters: the references
+    // may hold more (they are measured for every catalogue food).
+    let table = SlicingTable::embedded();
     let (found, _) = refs
-        .classify(stiffness, hardness, width)
-        .ok_or_else(|| format!("invalid_input: cannot classify a press of {stiffness} N/m, {hardness} N over {width} m"))?;
+        .classify(stiffness, hardness, width, |m| table.get(m).is_some())
+        .ok_or_else(|| format!("invalid_input: cannot classify a press of {stiffness} N/m, {hardness} N over {width} m among the slicing table's materials"))?;
     let material = found.material.clone();
     ctx.set_output("material", material.clone())
         .map_err(invalid)?;
-    let (amplitude, height) = slicing_parameters(&material)?;
+    let (amplitude, height) = table.parameters(&material).map_err(|e| e.to_string())?;
     ctx.set_output("amplitude", amplitude).map_err(invalid)?;
     ctx.set_output("height", height).map_err(invalid)?;
     Ok(())

@@ -11,7 +11,7 @@ use sous_engine::{
 };
 
 use super::{
-    blade_turn, invalid, measured, or_fail, poll_motion, read_tau, start_motion, tau_port,
+    blade_turn, invalid, level_blade, measured, or_fail, poll_motion, read_tau, start_motion, tau_port,
     SkillContext,
 };
 use crate::control::admittance::Admittance;
@@ -37,6 +37,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("material", ValueType::String, "take amplitude and height from the slicing table (seed 001 Table 6.1: `apple`, `cucumber`, …)").optional())
         .port(PortDecl::input("materials", ValueType::String, "slicing-table YAML file to read `material` from (default: the skills' table, built in from trees/materials/slicing.yaml)").optional())
         .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0))
+        .port(PortDecl::input("descent_speed", ValueType::Float, "fastest descent of the stroke, m/s: a deeper stroke than the demonstration's is slowed (τ grows) to stay under it").default(0.015))
         .port(tau_port())
         .needs(Capability::Robot)
 }
@@ -77,7 +78,22 @@ impl<W: Robot> Action<W> for Slice {
                 ));
             }
             let max_force: f64 = ctx.input("max_force").map_err(invalid)?;
-            let tau = read_tau(ctx)?;
+            let descent_speed: f64 = ctx.input("descent_speed").map_err(invalid)?;
+            if !(descent_speed > 0.0 && descent_speed.is_finite()) {
+                return Err(format!(
+                    "invalid_input: descent_speed must be > 0, got {descent_speed}"
+                ));
+            }
+            // A deeper stroke replayed at the demonstrated pace would descend faster than
+            // the cell lets a tool come down near a surface: its clamped height would lag
+            // the sawing and end the stroke pushing straight down, where a blade cuts worst
+            // (Atkins' slice/push ratio). Slowing the whole stroke keeps that ratio.
+            let descent = if skill.z_descent > 0.0 {
+                skill.peak_descent_speed * height / skill.z_descent
+            } else {
+                0.0
+            };
+            let tau = read_tau(ctx)?.max(descent / descent_speed);
             let state = measured(ctx)?;
             let config = DmpMotionConfig {
                 tau,
@@ -105,7 +121,7 @@ impl<W: Robot> Action<W> for Slice {
                 local_pose(yaw, &state.tcp)
             };
             let goal = from.translation.vector - Vector3::new(0.0, 0.0, height);
-            let motion = DmpMotion::new(skill, &from, goal, Some(from.rotation), config)
+            let motion = DmpMotion::new(skill, &from, goal, Some(level_blade(&from.rotation)), config)
                 .map_err(|e| format!("invalid_input: {e}"))?
                 .with_forcing_scale("x", scale);
             if yaw == 0.0 {
