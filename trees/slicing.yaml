@@ -31,7 +31,7 @@ report:
 tree:
   sequence:
     - approach: { name: park_first, to: $park, tau: 3.0 }
-    - marker_pose: { name: find_board, id: $board_marker, pose: $board }
+    - marker_pose: { name: find_board, id: $board_marker, level: true, pose: $board }
     - locate_item: { name: find_item, id: $board_marker, item: $item }
     - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at }
     - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, amplitude: $amplitude, height: $height }
@@ -69,11 +69,11 @@ subtrees:
                 - fallback:
                     name: see_board
                     children:
-                      - marker_pose: { name: board_now, id: $board_marker, pose: $board }
+                      - marker_pose: { name: board_now, id: $board_marker, level: true, pose: $board }
                       # The arm hides the marker: park out of the camera's view and look again.
                       - sequence:
                           - approach: { name: park_to_see, to: $park, tau: 2.5 }
-                          - marker_pose: { name: board_again, id: $board_marker, pose: $board }
+                          - marker_pose: { name: board_again, id: $board_marker, level: true, pose: $board }
                 - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
                 - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
                 - parallel:

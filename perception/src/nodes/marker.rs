@@ -12,6 +12,7 @@ use crate::error::VisionError;
 use crate::markers::find_marker;
 use crate::pipeline::VisionPipeline;
 use crate::pose::{pose_difference, to_pose};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 fn marker_id<W>(ctx: &TickContext<'_, W>) -> Result<i32, String> {
     let id = ctx.input::<i64>("id").map_err(|e| e.to_string())?;
@@ -130,6 +131,15 @@ impl MarkerPose {
             )
             .optional(),
         )
+        .port(
+            PortDecl::input(
+                "level",
+                ValueType::Bool,
+                "the marker lies on a level surface: keep its position and heading about world \
+                 z, drop the roll and pitch",
+            )
+            .default(false),
+        )
         .port(PortDecl::output(
             "pose",
             ValueType::Pose,
@@ -139,15 +149,40 @@ impl MarkerPose {
     }
 }
 
+/// `pose` turned level: the same position, and the heading of its x axis about world z. A
+/// small marker seen nearly head-on has two poses that fit its corners almost equally well
+/// (the IPPE ambiguity), tilted a few degrees either way: on the slicing cell (board marker
+/// 1 m under the camera, seed 4) one read in seven came out at 5° of roll and 4° of pitch,
+/// which tilted the knife and moved its cut by 1.6 mm. A marker known to lie flat has
+/// neither.
+fn levelled(pose: &Pose) -> Pose {
+    let [w, x, y, z] = pose.orientation;
+    let q = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
+    let axis = q * Vector3::x();
+    let heading = axis.y.atan2(axis.x);
+    let level = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
+    Pose {
+        position: pose.position,
+        orientation: [level.w, level.i, level.j, level.k],
+    }
+}
+
 impl<W: Camera> Action<W> for MarkerPose {
     fn on_start(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
-        let inputs = marker_id(ctx)
-            .and_then(|id| Ok((id, ctx.input_opt::<f64>("side").map_err(|e| e.to_string())?)));
-        let (id, side) = match inputs {
+        let inputs = marker_id(ctx).and_then(|id| {
+            Ok((
+                id,
+                ctx.input_opt::<f64>("side").map_err(|e| e.to_string())?,
+                ctx.input::<bool>("level").map_err(|e| e.to_string())?,
+            ))
+        });
+        let (id, side, level) = match inputs {
             Ok(v) => v,
             Err(e) => return ctx.fail(e),
         };
-        match locate(ctx, &self.pipeline, id, side) {
+        let located = locate(ctx, &self.pipeline, id, side)
+            .map(|pose| if level { levelled(&pose) } else { pose });
+        match located {
             Ok(pose) => match ctx.set_output("pose", pose) {
                 Ok(()) => Status::Success,
                 Err(e) => ctx.fail(e.to_string()),
