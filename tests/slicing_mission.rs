@@ -50,13 +50,10 @@ fn last_tcp_z(dir: &Path) -> f64 {
     last[z].parse().expect("a number")
 }
 
-/// Not met yet: the tree runs end to end (board and item found, material classified, cuts
-/// planned and taken), but on the simulated arm the first slicing stroke stalls about 1 cm
-/// above the board (the push at the end of a stroke without sawing meets the cucumber's
-/// toughness plus the kerf's flank friction), the event monitor reads the stalled knife as
-/// `through`, and the next stroke reaches the cell's 30 N predictive force stop.
+/// Cucumber, 5 slices of 1 cm, on a seed of random board placement: every slice within
+/// ±1.5 mm of the food model's truth, under the cell's force limit, parked at the end, and the
+/// same seed gives the same trace byte for byte.
 #[test]
-#[ignore = "not met: the knife stalls 1 cm above the board and the next stroke trips the 30 N stop"]
 fn a_cucumber_is_cut_into_five_slices_within_tolerance_and_the_run_repeats_exactly() {
     let (a, b) = (OutDir::new("slicing-a"), OutDir::new("slicing-b"));
     let run = run_slicing(&a, "trees/scenes/slicing_cucumber.yaml", "3");
@@ -103,11 +100,12 @@ fn a_cucumber_is_cut_into_five_slices_within_tolerance_and_the_run_repeats_exact
     }
 }
 
-/// Not met yet: the one press that judges the material reaches the cell's 30 N predictive
-/// stop on corn (and on potato and spaghetti squash) before it has read the material, so the
-/// mission fails with `force_limit` instead of Table 6.1's `not_sliceable`.
+/// Not met yet: the press that judges the material stays elastic on every food only when it
+/// is shallow (0.8 mm), and that deep corn and potato feel alike (references 5.6·10⁴ and
+/// 5.5·10⁴ N/m, 54 and 51 N per metre of edge), so corn is sliced as potato and the saw
+/// reaches the force stop instead of failing with Table 6.1's `not_sliceable`.
 #[test]
-#[ignore = "not met: the probe press on corn trips the 30 N stop before it classifies"]
+#[ignore = "not met: a 0.8 mm press cannot tell corn from potato"]
 fn a_material_that_cannot_be_sliced_fails_with_its_reason_and_the_knife_parked_clear() {
     let out = OutDir::new("slicing-corn");
     let run = run_slicing(&out, "trees/scenes/slicing_corn.yaml", "1");
@@ -123,6 +121,41 @@ fn a_material_that_cannot_be_sliced_fails_with_its_reason_and_the_knife_parked_c
         "{md}"
     );
     assert!(last_tcp_z(&out) > 0.05, "the knife was left in the item");
+}
+
+/// Seed 001 §5.3.3: the press tells tofu from cucumber and each gets its own row of Table 6.1
+/// (tofu: no sawing, 5 cm per action), and the tofu is cut as well.
+#[test]
+fn tofu_gets_its_own_slice_parameters_from_the_probe_and_is_cut_within_tolerance() {
+    let out = OutDir::new("slicing-tofu");
+    let run = run_slicing(&out, "trees/scenes/slicing_tofu.yaml", "5");
+    let r = report(&out);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}\n{}",
+        String::from_utf8_lossy(&run.stderr),
+        serde_json::to_string_pretty(&r).unwrap_or_default()
+    );
+    let trace = fs::read_to_string(out.join("trace.jsonl")).expect("trace");
+    let written = |key: &str| {
+        trace
+            .lines()
+            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+            .find(|e| e["event"] == "write" && e["key"] == key)
+            .map(|e| e["value"].clone())
+            .unwrap_or_else(|| panic!("{key} never written"))
+    };
+    assert_eq!(written("material"), "tofu");
+    assert_eq!(written("amplitude").as_f64(), Some(0.0));
+    assert_eq!(written("height").as_f64(), Some(0.05));
+    assert_eq!(r["metrics"]["slices_cut"], 5);
+    for s in r["slices"].as_array().expect("per-slice results") {
+        assert!(
+            s["error_m"].as_f64().expect("error_m").abs() <= 0.0015,
+            "slice {s}"
+        );
+    }
 }
 
 #[test]

@@ -16,7 +16,8 @@ pub struct ItemSearch {
     /// Half side of the square around the board marker searched, m (board plane).
     pub radius: f64,
     /// Colour distance from the board's (Euclidean, BGR grey levels) above which a pixel is
-    /// foreign: the board's own grain and the camera noise stay below ≈ 20.
+    /// foreign: the board's own grain and the camera noise stay below ≈ 20; a potato's skin
+    /// is ≈ 45 from the board's wood, so the line sits between them.
     pub colour_threshold: f64,
     /// Smallest blob taken for an item, m² (board plane): a 2 × 2 cm piece.
     pub min_area: f64,
@@ -30,7 +31,7 @@ impl Default for ItemSearch {
     fn default() -> Self {
         ItemSearch {
             radius: 0.3,
-            colour_threshold: 45.0,
+            colour_threshold: 30.0,
             min_area: 4e-4,
             outline_height: 0.02,
         }

@@ -167,10 +167,12 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     cell.set_frame_dir(Some(out.join("frames")));
     let (observer, trace) = outputs.trace()?.shared();
     tree.add_observer(Box::new(observer));
+    let successes = EventSuccesses::watching(&report, &tree);
+    tree.add_observer(Box::new(successes.clone()));
     let mut telemetry = outputs.telemetry(&[])?.keep_samples();
 
     let initial_volume = cell.dough().map(|d| d.volume());
-    let mut watch = Watch::new(&report, &cell);
+    let mut watch = Watch::new(&report, &cell, successes);
     let mut telemetry_error = None;
     let runner = Runner::new().max_seconds(args.max_seconds)?;
     let started = Instant::now();
@@ -182,7 +184,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         if let Err(e) = telemetry.write(&sample) {
             telemetry_error.get_or_insert(e);
         }
-        watch.after_tick(&report, tree, cell, &kind);
+        watch.after_tick(&report, cell, &kind);
         if !args.quiet && watch.throttle.due(cell.state().time) {
             eprintln!(
                 "{}",
@@ -439,12 +441,55 @@ fn param_f64(p: &sous_engine::ParamValue, board: &sous_engine::Blackboard) -> Op
     }
 }
 
+/// The successes of the nodes that `report.events` name, as the tree reports them: a node
+/// that succeeds and is reset by its parent within one tick (the last child of a sequence
+/// inside a `repeat`) is never seen succeeded between ticks.
+#[derive(Clone, Default)]
+struct EventSuccesses {
+    /// Event number (into `report.events`) of each watched node index.
+    watched: BTreeMap<usize, usize>,
+    /// (event number, time) of each success since the last drain.
+    seen: std::sync::Arc<std::sync::Mutex<Vec<(usize, f64)>>>,
+}
+
+impl EventSuccesses {
+    fn watching(report: &ReportDef, tree: &Tree<World>) -> Self {
+        let watched = report
+            .events
+            .iter()
+            .enumerate()
+            .flat_map(|(i, e)| tree.nodes_matching(&e.node).map(move |n| (n.index, i)))
+            .collect();
+        EventSuccesses {
+            watched,
+            seen: Default::default(),
+        }
+    }
+
+    fn drain(&self) -> Vec<(usize, f64)> {
+        self.seen
+            .lock()
+            .map(|mut v| std::mem::take(&mut *v))
+            .unwrap_or_default()
+    }
+}
+
+impl sous_engine::Observer for EventSuccesses {
+    fn on_transition(&mut self, t: &sous_engine::Transition<'_>) {
+        if t.status != Status::Success || t.previous == Status::Success {
+            return;
+        }
+        if let (Some(&event), Ok(mut seen)) = (self.watched.get(&t.index), self.seen.lock()) {
+            seen.push((event, t.time));
+        }
+    }
+}
+
 /// What the run keeps an eye on between ticks: the events of `report.events` (and when), the
 /// dough outline after each, and how long each node kind was the active one.
 struct Watch {
     events: BTreeMap<String, Vec<f64>>,
-    /// Whether each event's node had succeeded at the last tick (an event is the edge).
-    ended: Vec<bool>,
+    successes: EventSuccesses,
     outlines: Vec<Outline>,
     running: BTreeMap<String, f64>,
     last_t: f64,
@@ -452,14 +497,14 @@ struct Watch {
 }
 
 impl Watch {
-    fn new(report: &ReportDef, cell: &Cell) -> Self {
+    fn new(report: &ReportDef, cell: &Cell, successes: EventSuccesses) -> Self {
         Watch {
             events: report
                 .events
                 .iter()
                 .map(|e| (e.label.clone(), Vec::new()))
                 .collect(),
-            ended: vec![false; report.events.len()],
+            successes,
             outlines: cell
                 .dough()
                 .and_then(dough_truth::outline)
@@ -471,23 +516,18 @@ impl Watch {
         }
     }
 
-    fn after_tick(&mut self, report: &ReportDef, tree: &Tree<World>, cell: &Cell, kind: &str) {
+    fn after_tick(&mut self, report: &ReportDef, cell: &Cell, kind: &str) {
         let t = cell.state().time;
         if !kind.is_empty() {
             *self.running.entry(kind.to_string()).or_insert(0.0) += t - self.last_t;
         }
         self.last_t = t;
-        for (i, e) in report.events.iter().enumerate() {
-            let ended = tree
-                .nodes_matching(&e.node)
-                .any(|n| n.status == Status::Success);
-            if ended && !self.ended[i] {
-                self.events.entry(e.label.clone()).or_default().push(t);
-                if let Some(o) = cell.dough().and_then(dough_truth::outline) {
-                    self.outlines.push(o);
-                }
+        for (event, time) in self.successes.drain() {
+            let label = &report.events[event].label;
+            self.events.entry(label.clone()).or_default().push(time);
+            if let Some(o) = cell.dough().and_then(dough_truth::outline) {
+                self.outlines.push(o);
             }
-            self.ended[i] = ended;
         }
     }
 

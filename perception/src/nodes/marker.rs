@@ -173,15 +173,18 @@ impl<W: Camera> Action<W> for MarkerPose {
             Ok((
                 id,
                 ctx.input_opt::<f64>("side").map_err(|e| e.to_string())?,
-                ctx.input::<bool>("level").map_err(|e| e.to_string())?,
+                ctx.input_opt::<bool>("level")
+                    .map_err(|e| e.to_string())?
+                    .unwrap_or(false),
             ))
         });
         let (id, side, level) = match inputs {
             Ok(v) => v,
             Err(e) => return ctx.fail(e),
         };
-        let located = locate(ctx, &self.pipeline, id, side)
-            .map(|pose| if level { levelled(&pose) } else { pose });
+        let located =
+            locate(ctx, &self.pipeline, id, side)
+                .map(|pose| if level { levelled(&pose) } else { pose });
         match located {
             Ok(pose) => match ctx.set_output("pose", pose) {
                 Ok(()) => Status::Success,

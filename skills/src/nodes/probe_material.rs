@@ -8,9 +8,9 @@ use sous_engine::{
 };
 
 use super::reach_until_contact::{guarded_config, start_guarded};
-use crate::materials::SlicingTable;
 use super::{invalid, or_fail, poll_motion};
 use crate::generators::{GuardedMoveConfig, ProbeReading};
+use crate::materials::SlicingTable;
 use crate::probe_reference::{ProbeReferences, SHIPPED};
 use crate::robot::Robot;
 

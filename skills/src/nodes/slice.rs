@@ -11,8 +11,8 @@ use sous_engine::{
 };
 
 use super::{
-    blade_turn, invalid, level_blade, measured, or_fail, poll_motion, read_tau, start_motion, tau_port,
-    SkillContext,
+    blade_turn, invalid, level_blade, measured, or_fail, poll_motion, read_tau, start_motion,
+    tau_port, SkillContext,
 };
 use crate::control::admittance::Admittance;
 use crate::generators::turned::local_pose;
@@ -121,9 +121,15 @@ impl<W: Robot> Action<W> for Slice {
                 local_pose(yaw, &state.tcp)
             };
             let goal = from.translation.vector - Vector3::new(0.0, 0.0, height);
-            let motion = DmpMotion::new(skill, &from, goal, Some(level_blade(&from.rotation)), config)
-                .map_err(|e| format!("invalid_input: {e}"))?
-                .with_forcing_scale("x", scale);
+            let motion = DmpMotion::new(
+                skill,
+                &from,
+                goal,
+                Some(level_blade(&from.rotation)),
+                config,
+            )
+            .map_err(|e| format!("invalid_input: {e}"))?
+            .with_forcing_scale("x", scale);
             if yaw == 0.0 {
                 Ok(start_motion(ctx, Box::new(motion)))
             } else {
