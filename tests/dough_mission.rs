@@ -5,26 +5,14 @@
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 mod common;
+mod mission;
 use common::OutDir;
+use mission::{last_tcp_z, report, sous};
 
 fn repo(path: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(path)
-}
-
-fn sous(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sous"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the sous binary runs")
-}
-
-fn report(dir: &Path) -> serde_json::Value {
-    let text = fs::read_to_string(dir.join("report.json")).expect("report.json written");
-    serde_json::from_str(&text).expect("report.json is JSON")
 }
 
 #[test]
@@ -61,14 +49,7 @@ fn a_blind_camera_fails_the_mission_with_its_reason_and_the_arm_parked() {
         assert!(out.join(file).is_file(), "{file} missing");
     }
     // The last telemetry row: the pin is parked 0.30 m above the table, out of the dough.
-    let csv = fs::read_to_string(out.join("telemetry.csv")).expect("telemetry");
-    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
-    let z_col = header
-        .iter()
-        .position(|h| *h == "tcp_z_m")
-        .expect("tcp_z_m column");
-    let last: Vec<&str> = csv.lines().last().expect("rows").split(',').collect();
-    let z: f64 = last[z_col].parse().expect("z is a number");
+    let z = last_tcp_z(&out);
     assert!((z - 0.30).abs() < 0.01, "TCP z at the end {z} m");
     // Nothing was rolled: the truth says the dough is still the ball it started as.
     let metric = |key: &str| {

@@ -6,23 +6,11 @@
 
 use std::fs;
 use std::path::Path;
-use std::process::Command;
 
 mod common;
+mod mission;
 use common::OutDir;
-
-fn sous(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sous"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the sous binary runs")
-}
-
-fn report(dir: &Path) -> serde_json::Value {
-    let text = fs::read_to_string(dir.join("report.json")).expect("report.json written");
-    serde_json::from_str(&text).expect("report.json is JSON")
-}
+use mission::{last_tcp_z, report, sous};
 
 fn run_slicing(out: &Path, scene: &str, seed: &str) -> std::process::Output {
     sous(&[
@@ -36,18 +24,6 @@ fn run_slicing(out: &Path, scene: &str, seed: &str) -> std::process::Output {
         "--out",
         out.to_str().expect("utf-8 path"),
     ])
-}
-
-/// The TCP height in the last telemetry row, m.
-fn last_tcp_z(dir: &Path) -> f64 {
-    let csv = fs::read_to_string(dir.join("telemetry.csv")).expect("telemetry");
-    let header: Vec<&str> = csv.lines().next().expect("header").split(',').collect();
-    let z = header
-        .iter()
-        .position(|h| *h == "tcp_z_m")
-        .expect("tcp_z_m");
-    let last: Vec<&str> = csv.lines().last().expect("rows").split(',').collect();
-    last[z].parse().expect("a number")
 }
 
 /// Cucumber, 5 slices of 1 cm, on a seed of random board placement: every slice within
@@ -199,27 +175,24 @@ fn a_report_naming_a_missing_node_or_measure_is_refused_with_its_place() {
     let dir = OutDir::new("slicing-report-errors");
     fs::create_dir_all(&*dir).expect("dir");
     let tree = dir.join("bad.yaml");
-    fs::write(
-        &tree,
+    // `sous check` on `text`: it must refuse it, and what it says.
+    let refused = |text: &str| {
+        fs::write(&tree, text).expect("tree");
+        let check = sous(&["check", tree.to_str().expect("utf-8")]);
+        assert_eq!(check.status.code(), Some(1));
+        String::from_utf8_lossy(&check.stderr).into_owned()
+    };
+    let err = refused(
         "report:\n  events: [ { node: cut_dnoe, label: slice } ]\n  metrics:\n    - { measure: slices.cutt }\ntree:\n  sequence:\n    - wait: { name: cut_done, seconds: 0.1 }\n",
-    )
-    .expect("tree");
-    let check = sous(&["check", tree.to_str().expect("utf-8")]);
-    assert_eq!(check.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&check.stderr);
+    );
     assert!(
         err.contains("bad.yaml:2:") && err.contains("did you mean `cut_done`"),
         "{err}"
     );
     // The engine's error stops the load before the measure is looked at; fixed, the measure's turn.
-    fs::write(
-        &tree,
+    let err = refused(
         "report:\n  metrics:\n    - { measure: slices.cutt }\ntree:\n  wait: { seconds: 0.1 }\n",
-    )
-    .expect("tree");
-    let check = sous(&["check", tree.to_str().expect("utf-8")]);
-    assert_eq!(check.status.code(), Some(1));
-    let err = String::from_utf8_lossy(&check.stderr);
+    );
     assert!(
         err.contains("bad.yaml:3:") && err.contains("did you mean `slices.cut`"),
         "{err}"

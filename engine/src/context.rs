@@ -2,6 +2,7 @@
 //! ports (resolved through the node's bindings to literals or blackboard entries).
 
 use crate::bindings::NodePorts;
+use crate::ports::typed;
 pub use crate::ports::PortError;
 use crate::value::{FromValue, Value};
 
@@ -113,16 +114,7 @@ impl<'a, W> TickContext<'a, W> {
             NodeIo::Tree(node) => node.read(port)?,
             NodeIo::Given(given) => given.ports.read(port)?,
         };
-        match value {
-            None => Ok(None),
-            Some(v) => T::from_value(&v)
-                .map(Some)
-                .ok_or_else(|| PortError::WrongType {
-                    port: port.to_string(),
-                    expected: T::TYPE,
-                    found: v.to_string(),
-                }),
-        }
+        typed(port, value)
     }
 
     /// Writes an output port.

@@ -7,7 +7,7 @@ use crate::bindings::{Board, Place, Run};
 use crate::blackboard::{Blackboard, Slot as EntrySlot, TypeMismatch};
 use crate::def::Span;
 use crate::node::{Action, Category};
-use crate::ports::PortError;
+use crate::ports::{typed, PortError};
 use crate::status::Status;
 use crate::value::{FromValue, Value};
 
@@ -132,16 +132,7 @@ impl<W> NodeCx<'_, '_, W> {
 
     /// Reads a port of this node as `T`; `None` when unset.
     pub(crate) fn input<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
-        match self.env.board.read_port(self.ports, port)? {
-            None => Ok(None),
-            Some(v) => T::from_value(&v)
-                .map(Some)
-                .ok_or_else(|| PortError::WrongType {
-                    port: port.to_string(),
-                    expected: T::TYPE,
-                    found: v.to_string(),
-                }),
-        }
+        typed(port, self.env.board.read_port(self.ports, port)?)
     }
 
     /// Records why this node fails and returns Failure, so that the reason reaches the trace

@@ -1,7 +1,7 @@
 //! Port declarations: what a node reads and writes, with types, defaults and docs, so a tree
 //! is checked against them when it is loaded (as BehaviorTree.CPP's `providedPorts`).
 
-use crate::value::{Value, ValueType};
+use crate::value::{FromValue, Value, ValueType};
 
 /// Why a port read or write failed. These are bugs in a tree that load-time checks could not
 /// catch (an entry nobody wrote yet, a value of the wrong type written by another node).
@@ -109,5 +109,22 @@ impl PortDecl {
     pub fn required(mut self) -> Self {
         self.required = true;
         self
+    }
+}
+
+/// A port's value read as `T`: `None` stays `None`, a value of another type is `WrongType`.
+pub(crate) fn typed<T: FromValue>(
+    port: &str,
+    value: Option<Value>,
+) -> Result<Option<T>, PortError> {
+    match value {
+        None => Ok(None),
+        Some(v) => T::from_value(&v)
+            .map(Some)
+            .ok_or_else(|| PortError::WrongType {
+                port: port.to_string(),
+                expected: T::TYPE,
+                found: v.to_string(),
+            }),
     }
 }

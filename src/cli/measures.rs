@@ -101,7 +101,11 @@ pub fn check(def: &MetricDef) -> Result<(), String> {
 }
 
 /// A parameter's value at the end of the run, a `$ref` resolved from the blackboard.
-fn param(def: &MetricDef, board: &Blackboard, name: &str) -> Result<Option<Value>, String> {
+pub(super) fn param(
+    def: &MetricDef,
+    board: &Blackboard,
+    name: &str,
+) -> Result<Option<Value>, String> {
     let Some(p) = def.params.get(name) else {
         return Ok(None);
     };

@@ -14,7 +14,7 @@ use sous::report::{
     ExistingRun, Metric, Progress, ProgressThrottle, RunOutputs, RunResult, RunStatus,
     TelemetrySample,
 };
-use sous_engine::yaml::report::ReportDef;
+use sous_engine::yaml::report::{MetricDef, ReportDef};
 use sous_engine::yaml::{Diagnostic, LoadFailure};
 use sous_engine::{yaml, Runner, Status, Tree, Value};
 use sous_sim::Cell;
@@ -345,8 +345,7 @@ fn save_world_plots(
             .metrics
             .iter()
             .find(|m| m.measure == "dough.diameter")
-            .and_then(|m| m.params.get("target_diameter"))
-            .and_then(|p| param_f64(&p.value, board));
+            .and_then(|m| param_f64(m, "target_diameter", board));
         if let Some(target) = target {
             let outlines: Vec<Vec<[f64; 2]>> =
                 watch.outlines.iter().map(|o| o.points.clone()).collect();
@@ -371,8 +370,7 @@ fn save_world_plots(
                 .metrics
                 .iter()
                 .find(|d| d.measure == "slices.thickness_error")
-                .and_then(|d| d.params.get("thickness"))
-                .and_then(|p| param_f64(&p.value, board));
+                .and_then(|d| param_f64(d, "thickness", board));
             let tolerance = metrics
                 .iter()
                 .find(|m| m.key == "slice_thickness_error_max_m")
@@ -403,8 +401,8 @@ fn world_details(
         .metrics
         .iter()
         .filter(|m| m.measure.starts_with("slices."))
-        .find_map(|m| m.params.get("thickness"))
-        .and_then(|p| param_f64(&p.value, board));
+        .find(|m| m.params.contains_key("thickness"))
+        .and_then(|m| param_f64(m, "thickness", board));
     let slices: Vec<serde_json::Value> = food_truth::slices(food)
         .thickness_m
         .iter()
@@ -428,17 +426,9 @@ fn round_um(x: f64) -> serde_json::Value {
         .map_or(serde_json::Value::Null, Into::into)
 }
 
-fn param_f64(p: &sous_engine::ParamValue, board: &sous_engine::Blackboard) -> Option<f64> {
-    match p {
-        sous_engine::ParamValue::Literal(v) => v.as_f64(),
-        sous_engine::ParamValue::Ref { key, fields } => {
-            let mut v = board.get(key)?.clone();
-            for f in fields {
-                v = v.field(f)?;
-            }
-            v.as_f64()
-        }
-    }
+/// A metric's number parameter at the end of the run (`None` when unset or not a number).
+fn param_f64(def: &MetricDef, name: &str, board: &sous_engine::Blackboard) -> Option<f64> {
+    measures::param(def, board, name).ok().flatten()?.as_f64()
 }
 
 /// The successes of the nodes that `report.events` name, as the tree reports them: a node
@@ -479,8 +469,10 @@ impl sous_engine::Observer for EventSuccesses {
         if t.status != Status::Success || t.previous == Status::Success {
             return;
         }
-        if let (Some(&event), Ok(mut seen)) = (self.watched.get(&t.index), self.seen.lock()) {
-            seen.push((event, t.time));
+        if let Some(&event) = self.watched.get(&t.index) {
+            if let Ok(mut seen) = self.seen.lock() {
+                seen.push((event, t.time));
+            }
         }
     }
 }

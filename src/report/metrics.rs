@@ -253,162 +253,6 @@ pub fn thickness_stats(thickness_m: &[f64]) -> Result<(f64, f64), MetricsError> 
     Ok((mean, var.sqrt()))
 }
 
-/// What a dough-rolling run achieved. SI units.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DoughMetrics {
-    /// See [`shape_error`].
-    pub shape_error: f64,
-    /// Equivalent diameter of the dough outline (diameter of the circle of equal area), m.
-    pub diameter_m: f64,
-    pub thickness_mean_m: f64,
-    pub thickness_std_m: f64,
-    pub strokes: u64,
-    /// Relative volume change since the start, `(V − V₀) / V₀`; the dough model conserves
-    /// volume to < 1 % (DESIGN.md), so a larger drift is a model defect.
-    pub volume_drift: f64,
-    /// Largest contact force magnitude seen, N.
-    pub max_force_n: f64,
-}
-
-/// What a dough-rolling mission asks for. `None` leaves a metric without a criterion.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DoughTargets {
-    pub diameter_m: f64,
-    /// Allowed shape error (seed 003 reaches < 5 %: 0.05).
-    pub shape_tolerance: f64,
-    pub thickness_m: Option<f64>,
-    pub thickness_tolerance_m: Option<f64>,
-    pub thickness_std_max_m: Option<f64>,
-    pub max_strokes: Option<u64>,
-    pub volume_drift_max: Option<f64>,
-    pub force_limit_n: Option<f64>,
-}
-
-impl DoughMetrics {
-    /// The report's metrics, in the order of issue 6, with the criteria `targets` sets.
-    pub fn to_metrics(&self, targets: &DoughTargets) -> Vec<Metric> {
-        let f = MetricValue::Float;
-        let thickness = match (targets.thickness_m, targets.thickness_tolerance_m) {
-            (Some(target), Some(tolerance)) => Some(Criterion::Within { target, tolerance }),
-            _ => None,
-        };
-        vec![
-            Metric::new(
-                "shape_error",
-                "shape error",
-                Unit::Ratio,
-                f(self.shape_error),
-            )
-            .criterion(Criterion::AtMost(targets.shape_tolerance)),
-            Metric::new("diameter_m", "diameter", Unit::Metre, f(self.diameter_m)).criterion(
-                Criterion::Within {
-                    target: targets.diameter_m,
-                    tolerance: targets.diameter_m * targets.shape_tolerance,
-                },
-            ),
-            Metric::new(
-                "thickness_mean_m",
-                "thickness, mean",
-                Unit::Metre,
-                f(self.thickness_mean_m),
-            )
-            .with_criterion(thickness),
-            Metric::new(
-                "thickness_std_m",
-                "thickness, std. dev.",
-                Unit::Metre,
-                f(self.thickness_std_m),
-            )
-            .with_criterion(targets.thickness_std_max_m.map(Criterion::AtMost)),
-            Metric::new(
-                "strokes",
-                "strokes",
-                Unit::Count,
-                MetricValue::Count(self.strokes),
-            )
-            .with_criterion(targets.max_strokes.map(|n| Criterion::AtMost(n as f64))),
-            Metric::new(
-                "volume_drift",
-                "volume drift",
-                Unit::Ratio,
-                f(self.volume_drift),
-            )
-            .with_criterion(targets.volume_drift_max.map(Criterion::AbsAtMost)),
-            Metric::new(
-                "max_force_n",
-                "max. contact force",
-                Unit::Newton,
-                f(self.max_force_n),
-            )
-            .with_criterion(targets.force_limit_n.map(Criterion::AtMost)),
-        ]
-    }
-}
-
-/// What a slicing run achieved. SI units.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SlicingMetrics {
-    /// Slices cut through.
-    pub slices: u64,
-    /// Mean and population standard deviation of the slice thicknesses (see
-    /// [`thickness_stats`]), m.
-    pub thickness_mean_m: f64,
-    pub thickness_std_m: f64,
-    /// Largest contact force magnitude seen, N.
-    pub max_force_n: f64,
-}
-
-/// What a slicing mission asks for. `None` leaves a metric without a criterion.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SlicingTargets {
-    pub slices: u64,
-    pub thickness_m: f64,
-    pub thickness_tolerance_m: f64,
-    pub thickness_std_max_m: Option<f64>,
-    pub force_limit_n: Option<f64>,
-}
-
-impl SlicingMetrics {
-    /// The report's metrics with the criteria `targets` sets: every slice cut (at least the
-    /// number asked for), their thickness within tolerance, and the force under the limit.
-    pub fn to_metrics(&self, targets: &SlicingTargets) -> Vec<Metric> {
-        let f = MetricValue::Float;
-        vec![
-            Metric::new(
-                "slices",
-                "slices",
-                Unit::Count,
-                MetricValue::Count(self.slices),
-            )
-            .criterion(Criterion::AtLeast(targets.slices as f64)),
-            Metric::new(
-                "thickness_mean_m",
-                "slice thickness, mean",
-                Unit::Metre,
-                f(self.thickness_mean_m),
-            )
-            .criterion(Criterion::Within {
-                target: targets.thickness_m,
-                tolerance: targets.thickness_tolerance_m,
-            }),
-            Metric::new(
-                "thickness_std_m",
-                "slice thickness, std. dev.",
-                Unit::Metre,
-                f(self.thickness_std_m),
-            )
-            .with_criterion(targets.thickness_std_max_m.map(Criterion::AtMost)),
-            Metric::new(
-                "max_force_n",
-                "max. contact force",
-                Unit::Newton,
-                f(self.max_force_n),
-            )
-            .with_criterion(targets.force_limit_n.map(Criterion::AtMost)),
-        ]
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -441,26 +285,46 @@ mod tests {
 
     #[test]
     fn criteria_decide_pass_and_render_for_people() {
-        let targets = DoughTargets {
-            diameter_m: 0.24,
-            shape_tolerance: 0.05,
-            thickness_m: Some(0.0033),
-            thickness_tolerance_m: Some(0.0005),
-            thickness_std_max_m: Some(0.0002),
-            max_strokes: None,
-            volume_drift_max: Some(0.01),
-            force_limit_n: Some(30.0),
-        };
-        let m = DoughMetrics {
-            shape_error: 0.031,
-            diameter_m: 0.2431,
-            thickness_mean_m: 0.0034,
-            thickness_std_m: 0.00025,
-            strokes: 8,
-            volume_drift: -0.012,
-            max_force_n: f64::NAN,
-        }
-        .to_metrics(&targets);
+        // The dough mission's metrics against seed 003's targets (a diameter of 24 cm
+        // within the 5 % shape tolerance, 3.3 ± 0.5 mm thick, std ≤ 0.2 mm, drift ≤ 1 %).
+        let f = MetricValue::Float;
+        let m = vec![
+            Metric::new("shape_error", "shape error", Unit::Ratio, f(0.031))
+                .criterion(Criterion::AtMost(0.05)),
+            Metric::new("diameter_m", "diameter", Unit::Metre, f(0.2431)).criterion(
+                Criterion::Within {
+                    target: 0.24,
+                    tolerance: 0.24 * 0.05,
+                },
+            ),
+            Metric::new(
+                "thickness_mean_m",
+                "thickness, mean",
+                Unit::Metre,
+                f(0.0034),
+            )
+            .criterion(Criterion::Within {
+                target: 0.0033,
+                tolerance: 0.0005,
+            }),
+            Metric::new(
+                "thickness_std_m",
+                "thickness, std. dev.",
+                Unit::Metre,
+                f(0.00025),
+            )
+            .criterion(Criterion::AtMost(0.0002)),
+            Metric::new("strokes", "strokes", Unit::Count, MetricValue::Count(8)),
+            Metric::new("volume_drift", "volume drift", Unit::Ratio, f(-0.012))
+                .criterion(Criterion::AbsAtMost(0.01)),
+            Metric::new(
+                "max_force_n",
+                "max. contact force",
+                Unit::Newton,
+                f(f64::NAN),
+            )
+            .criterion(Criterion::AtMost(30.0)),
+        ];
         let passed: Vec<Option<bool>> = m.iter().map(Metric::passed).collect();
         assert_eq!(
             passed,
@@ -497,19 +361,30 @@ mod tests {
     fn slicing_metrics_check_count_thickness_and_force() {
         let slices: Vec<f64> = vec![0.0052, 0.0049, 0.0051, 0.0048];
         let (mean, std) = thickness_stats(&slices).expect("stats");
-        let m = SlicingMetrics {
-            slices: slices.len() as u64,
-            thickness_mean_m: mean,
-            thickness_std_m: std,
-            max_force_n: 18.0,
-        }
-        .to_metrics(&SlicingTargets {
-            slices: 5,
-            thickness_m: 0.005,
-            thickness_tolerance_m: 0.0005,
-            thickness_std_max_m: Some(0.0001),
-            force_limit_n: Some(30.0),
-        });
+        let f = MetricValue::Float;
+        let m = [
+            Metric::new("slices", "slices", Unit::Count, MetricValue::Count(4))
+                .criterion(Criterion::AtLeast(5.0)),
+            Metric::new(
+                "thickness_mean_m",
+                "slice thickness, mean",
+                Unit::Metre,
+                f(mean),
+            )
+            .criterion(Criterion::Within {
+                target: 0.005,
+                tolerance: 0.0005,
+            }),
+            Metric::new(
+                "thickness_std_m",
+                "slice thickness, std. dev.",
+                Unit::Metre,
+                f(std),
+            )
+            .criterion(Criterion::AtMost(0.0001)),
+            Metric::new("max_force_n", "max. contact force", Unit::Newton, f(18.0))
+                .criterion(Criterion::AtMost(30.0)),
+        ];
         let keys: Vec<&str> = m.iter().map(|m| m.key.as_str()).collect();
         assert_eq!(
             keys,

@@ -48,10 +48,7 @@ pub mod summary;
 pub mod telemetry;
 pub mod trace;
 
-pub use metrics::{
-    Criterion, DoughMetrics, DoughTargets, Metric, MetricValue, SlicingMetrics, SlicingTargets,
-    Unit,
-};
+pub use metrics::{Criterion, Metric, MetricValue, Unit};
 pub use outputs::{ExistingRun, OutputError, RunOutputs};
 pub use progress::{Progress, ProgressThrottle};
 pub use summary::{RunReport, RunResult, RunStatus};

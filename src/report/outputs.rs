@@ -288,7 +288,7 @@ mod tests {
 
     use super::*;
     use crate::report::figures::force_position_plot;
-    use crate::report::metrics::{DoughMetrics, DoughTargets};
+    use crate::report::metrics::{Criterion, Metric, MetricValue, Unit};
     use crate::report::summary::RunStatus;
     use crate::report::telemetry::TelemetrySample;
 
@@ -352,25 +352,39 @@ mod tests {
             &frame,
             &FrameAnnotation::default().caption("t = 3.000 s"),
         )?;
-        let metrics = DoughMetrics {
-            shape_error: 0.04,
-            diameter_m: 0.236,
-            thickness_mean_m: 0.0033,
-            thickness_std_m: 0.0002,
-            strokes: 2,
-            volume_drift: 0.002,
-            max_force_n: record.max_force_n,
-        }
-        .to_metrics(&DoughTargets {
-            diameter_m: 0.24,
-            shape_tolerance: 0.05,
-            thickness_m: None,
-            thickness_tolerance_m: None,
-            thickness_std_max_m: None,
-            max_strokes: None,
-            volume_drift_max: Some(0.01),
-            force_limit_n: Some(14.0),
-        });
+        let f = MetricValue::Float;
+        let metrics = vec![
+            Metric::new("shape_error", "shape error", Unit::Ratio, f(0.04))
+                .criterion(Criterion::AtMost(0.05)),
+            Metric::new("diameter_m", "diameter", Unit::Metre, f(0.236)).criterion(
+                Criterion::Within {
+                    target: 0.24,
+                    tolerance: 0.24 * 0.05,
+                },
+            ),
+            Metric::new(
+                "thickness_mean_m",
+                "thickness, mean",
+                Unit::Metre,
+                f(0.0033),
+            ),
+            Metric::new(
+                "thickness_std_m",
+                "thickness, std. dev.",
+                Unit::Metre,
+                f(0.0002),
+            ),
+            Metric::new("strokes", "strokes", Unit::Count, MetricValue::Count(2)),
+            Metric::new("volume_drift", "volume drift", Unit::Ratio, f(0.002))
+                .criterion(Criterion::AbsAtMost(0.01)),
+            Metric::new(
+                "max_force_n",
+                "max. contact force",
+                Unit::Newton,
+                f(record.max_force_n),
+            )
+            .criterion(Criterion::AtMost(14.0)),
+        ];
         out.finish(RunResult {
             status: if fail {
                 RunStatus::Failure
