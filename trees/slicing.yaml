@@ -4,7 +4,8 @@
 # into the item beyond the last cut to judge the material (seed 001: slicing amplitude and
 # height per material) → for each cut: the board's marker again (the plan is kept relative to
 # the board, so a board moved mid-mission is followed), above the cut, down until contact, saw
-# with the slicing skill until the event monitor says the knife is through, lift → park.
+# with the slicing skill until the event monitor says the knife is through, one last draw along
+# the board, lift → park.
 # Units: metres, newtons, seconds; world frame, z up.
 name: slicing
 scene: scenes/slicing_cucumber.yaml
@@ -69,11 +70,13 @@ subtrees:
                 - fallback:
                     name: see_board
                     children:
-                      - marker_pose: { name: board_now, id: $board_marker, level: true, pose: $board }
+                      # Taken anew only when it moved: each frame's noise (up to 1.5 mm)
+                      # would otherwise move every cut by as much.
+                      - marker_pose: { name: board_now, id: $board_marker, level: true, hold: $board, pose: $board }
                       # The arm hides the marker: park out of the camera's view and look again.
                       - sequence:
                           - approach: { name: park_to_see, to: $park, tau: 2.5 }
-                          - marker_pose: { name: board_again, id: $board_marker, level: true, pose: $board }
+                          - marker_pose: { name: board_again, id: $board_marker, level: true, hold: $board, pose: $board }
                 - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
                 - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
                 - parallel:
@@ -88,9 +91,11 @@ subtrees:
                               name: until_through
                               children:
                                 # Through, as the monitor feels it, and the edge down on the
-                                # board, as vision placed it.
+                                # board, as vision placed it. A soft item pushed through in one
+                                # go (tofu) may give the monitor too little to read as an item
+                                # before the board: the knife is on the board either way.
                                 - sequence:
-                                    - cut_event: { name: through, is: through, event: $event }
+                                    - cut_event: { name: through, is: "through|on_board", event: $event }
                                     - near_surface: { name: on_board, surface: $board, within: 0.003 }
                                 # Slicing actions, each `height` deeper, until through. A knife
                                 # still slipping along the skin when a stroke ends did not bite
@@ -104,6 +109,11 @@ subtrees:
                                             - slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force }
                                             - inverter: { child: { cut_event: { name: slipping, is: slipping, event: $event } } }
                                     - always_failure: { name: not_through }
+                          # One more stroke along the board, pressing 3 mm into it: a blade
+                          # that came down on one end of its edge (it leans a few tenths of a
+                          # degree in the compliant wrist) is pressed level, and the skin
+                          # still under the other end is cut too (a cook's last draw).
+                          - slice: { name: last_draw, amplitude: $amplitude, height: 0.003, max_force: $max_force }
                 - retract: { name: cut_done, height: 0.06, tau: 1.5 }
         - sequence:
             - recover: { name: recover_stop }

@@ -9,6 +9,7 @@ use opencv::prelude::*;
 
 use crate::camera::Intrinsics;
 use crate::error::VisionError;
+use crate::pose::back_project;
 
 /// How an item is told from the board around it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,23 +58,6 @@ pub struct LocatedItem {
 fn project(camera: &Isometry3<f64>, k: &Intrinsics, p: &Vector3<f64>) -> Option<[f64; 2]> {
     let c = camera * Point3::from(*p);
     (c.z > 1e-6).then(|| [k.fx * c.x / c.z + k.cx, k.fy * c.y / c.z + k.cy])
-}
-
-/// Pixel → the world point on the plane z = `z` along its viewing ray.
-fn back_project(
-    camera: &Isometry3<f64>,
-    k: &Intrinsics,
-    px: [f64; 2],
-    z: f64,
-) -> Option<Vector3<f64>> {
-    let inverse = camera.inverse();
-    let origin = inverse.translation.vector;
-    let ray = inverse.rotation * Vector3::new((px[0] - k.cx) / k.fx, (px[1] - k.cy) / k.fy, 1.0);
-    if ray.z.abs() < 1e-9 {
-        return None;
-    }
-    let t = (z - origin.z) / ray.z;
-    (t > 0.0).then(|| origin + ray * t)
 }
 
 fn polygon(points: &[[f64; 2]]) -> Vector<Point> {

@@ -10,7 +10,7 @@ use crate::error::VisionError;
 use crate::layout::WorkspaceLayout;
 use crate::markers::{DetectedMarker, MarkerDetector};
 use crate::measure::{measure_dough, DoughMeasurement, MEASURING_AXES};
-use crate::pose::marker_in_world;
+use crate::pose::{level_marker_in_world, marker_in_world};
 use crate::rectify::{rectify, workspace_homography, TopViewGeometry};
 use crate::segment::{segment_dough, SegmentationConfig};
 
@@ -79,12 +79,14 @@ impl VisionPipeline {
         self.observe_dough(image, &markers, layout)
     }
 
-    /// Pose in the world of marker `id` (its side from the layout unless given).
+    /// Pose in the world of marker `id` (its side from the layout unless given); with
+    /// `level`, of a marker known to lie level (see [`level_marker_in_world`]).
     pub fn marker_pose(
         &self,
         markers: &[DetectedMarker],
         id: i32,
         side: Option<f64>,
+        level: bool,
         layout: &WorkspaceLayout,
         intrinsics: &Intrinsics,
     ) -> Result<Isometry3<f64>, VisionError> {
@@ -98,7 +100,11 @@ impl VisionPipeline {
                 "intrinsics of a 0-pixel image".into(),
             ));
         }
-        marker_in_world(markers, id, side, layout, intrinsics)
+        if level {
+            level_marker_in_world(markers, id, side, layout, intrinsics)
+        } else {
+            marker_in_world(markers, id, side, layout, intrinsics)
+        }
     }
 }
 

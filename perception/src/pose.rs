@@ -102,20 +102,50 @@ pub fn marker_in_camera(
     )
 }
 
+/// A workspace marker with a corner this far from the camera fitted to all of them, px, is
+/// taken to be partly hidden and left out: the detector still decodes a marker whose edge a
+/// board covers, with the corners on that side found on the board's edge (1.7–2.5 px off
+/// under the true camera, measured on the slicing cell), and a camera fitted to them put
+/// the board 2 cm low. Clean corners land within 0.5 px of their projection
+/// (`sim/tests/vision_ground_truth.rs`); a whole marker goes, not single corners, so noise on
+/// a clean one cannot switch the camera between two subsets from frame to frame.
+const MAX_CORNER_RESIDUAL_PX: f64 = 1.0;
+
 /// The world → camera transform, from every visible workspace marker (their corners lie at
-/// known world points on the table). Needs at least one of them.
+/// known world points on the table). Needs at least one of them. A marker whose corners do
+/// not fit the others' camera (see [`MAX_CORNER_RESIDUAL_PX`]) is dropped, the worst first,
+/// while more than one remains.
 pub fn camera_from_world(
     markers: &[DetectedMarker],
     layout: &WorkspaceLayout,
     k: &Intrinsics,
 ) -> Result<Isometry3<f64>, VisionError> {
-    let mut seen = Vec::new();
+    Ok(workspace_fit(markers, layout, k)?.camera)
+}
+
+/// The camera fitted to the workspace markers, and the corners it was fitted to.
+struct WorkspaceFit {
+    /// World → camera.
+    camera: Isometry3<f64>,
+    /// The corners kept: table-plane points relative to the workspace centre (m), and their
+    /// pixels.
+    object: Vector<Point3f>,
+    image: Vector<Point2f>,
+}
+
+/// See [`camera_from_world`].
+fn workspace_fit(
+    markers: &[DetectedMarker],
+    layout: &WorkspaceLayout,
+    k: &Intrinsics,
+) -> Result<WorkspaceFit, VisionError> {
+    let mut seen: Vec<&DetectedMarker> = Vec::new();
+    // Object points relative to the workspace centre: keeps f32 object points precise.
     let mut object: Vector<Point3f> = Vector::new();
     for placement in layout.markers() {
         if let Some(m) = find_marker(markers, placement.id) {
             seen.push(m);
             for w in placement.corners() {
-                // Relative to the workspace centre: keeps f32 object points precise.
                 object.push(Point3f::new(
                     (w[0] - layout.centre[0]) as f32,
                     (w[1] - layout.centre[1]) as f32,
@@ -130,9 +160,65 @@ pub fn camera_from_world(
             layout.marker_ids
         )));
     }
-    let camera_from_workspace = solve(&object, &image_points(&seen), k, calib3d::SOLVEPNP_IPPE)?;
     let workspace_in_world = Translation3::new(layout.centre[0], layout.centre[1], layout.table_z);
-    Ok(camera_from_workspace * workspace_in_world.inverse())
+    loop {
+        let image = image_points(&seen);
+        let camera = solve(&object, &image, k, calib3d::SOLVEPNP_IPPE)?;
+        if seen.len() > 1 {
+            let residuals = corner_residuals(&object, &image, &camera, k)?;
+            let (worst, residual) = residuals
+                .chunks(4)
+                .map(|r| r.iter().cloned().fold(0.0, f64::max))
+                .enumerate()
+                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+            if residual > MAX_CORNER_RESIDUAL_PX {
+                seen.remove(worst);
+                object = object
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| i / 4 != worst)
+                    .map(|(_, p)| p)
+                    .collect();
+                continue;
+            }
+        }
+        return Ok(WorkspaceFit {
+            camera: camera * workspace_in_world.inverse(),
+            object,
+            image,
+        });
+    }
+}
+
+/// How far each image point lies from the projection of its object point through `camera`
+/// (object → camera frame), px, lens distortion included.
+fn corner_residuals(
+    object: &Vector<Point3f>,
+    image: &Vector<Point2f>,
+    camera: &Isometry3<f64>,
+    k: &Intrinsics,
+) -> Result<Vec<f64>, VisionError> {
+    let r = camera.rotation.scaled_axis();
+    let t = camera.translation.vector;
+    let (r, t) = ([r.x, r.y, r.z], [t.x, t.y, t.z]);
+    let rvec = Mat::from_slice(&r)?;
+    let tvec = Mat::from_slice(&t)?;
+    let mut projected: Vector<Point2f> = Vector::new();
+    calib3d::project_points(
+        object,
+        &rvec,
+        &tvec,
+        &camera_matrix(k)?,
+        &distortion(k)?,
+        &mut projected,
+        &mut Mat::default(),
+        0.0,
+    )?;
+    Ok(projected
+        .iter()
+        .zip(image.iter())
+        .map(|(p, q)| (((p.x - q.x) as f64).powi(2) + ((p.y - q.y) as f64).powi(2)).sqrt())
+        .collect())
 }
 
 /// Pose of marker `id` in the world (marker-local → world), from its own corners and the
@@ -148,6 +234,112 @@ pub fn marker_in_world(
         .ok_or_else(|| VisionError::MarkersNotFound(format!("marker {id} is not visible")))?;
     let camera = camera_from_world(markers, layout, k)?;
     Ok(camera.inverse() * marker_in_camera(marker, side, k)?)
+}
+
+/// Pose of marker `id` known to lie level (its face horizontal, z up): the same corners as
+/// [`marker_in_world`], read under that constraint.
+///
+/// The table plane's image is fixed by the workspace markers' homography far better than
+/// the camera's pose is: a camera over a plane seen nearly head-on trades its tilt against
+/// its position (on the slicing cell, corners 0.2 px apart between two frames moved the
+/// fitted camera so that a board marker read through it jumped 3.5 mm). So the marker's
+/// corners go through the homography onto the table, where the rays through them meet it;
+/// those rays meet every horizontal plane in copies of that quadrilateral scaled about the
+/// point under the camera by (camera height − plane height), and the plane on which the
+/// copy's mean side is the marker's side is the marker's height. Only that 2 % scaling uses
+/// the camera's position. Pixels are taken as undistorted (the simulated camera has none;
+/// rectify a real lens's frames first, `rectify.rs`).
+pub fn level_marker_in_world(
+    markers: &[DetectedMarker],
+    id: i32,
+    side: f64,
+    layout: &WorkspaceLayout,
+    k: &Intrinsics,
+) -> Result<Isometry3<f64>, VisionError> {
+    let marker = find_marker(markers, id)
+        .ok_or_else(|| VisionError::MarkersNotFound(format!("marker {id} is not visible")))?;
+    let fit = workspace_fit(markers, layout, k)?;
+    let eye = fit.camera.inverse().translation.vector;
+    let table: Vector<Point2f> = fit.object.iter().map(|p| Point2f::new(p.x, p.y)).collect();
+    let h = calib3d::find_homography_ext_def(&fit.image, &table)?;
+    if h.rows() != 3 || h.cols() != 3 {
+        return Err(VisionError::InvalidInput(
+            "the workspace markers fix no table homography".into(),
+        ));
+    }
+    let mut m = Matrix3::zeros();
+    for i in 0..3 {
+        for j in 0..3 {
+            m[(i, j)] = *h.at_2d::<f64>(i as i32, j as i32)?;
+        }
+    }
+    let mut on_table = [Vector3::zeros(); 4];
+    for (p, c) in on_table.iter_mut().zip(&marker.corners) {
+        let q = m * Vector3::new(c[0], c[1], 1.0);
+        if q.z.abs() < 1e-12 {
+            return Err(VisionError::InvalidInput(format!(
+                "marker {id}: a corner maps off the table"
+            )));
+        }
+        *p = Vector3::new(
+            q.x / q.z + layout.centre[0],
+            q.y / q.z + layout.centre[1],
+            layout.table_z,
+        );
+    }
+    let sides = [0, 1, 2, 3].map(|i| (on_table[(i + 1) % 4] - on_table[i]).norm());
+    let mean_side = sides.iter().sum::<f64>() / 4.0;
+    if mean_side.is_nan() || mean_side <= 0.0 {
+        return Err(VisionError::InvalidInput(format!(
+            "marker {id}: its corners coincide"
+        )));
+    }
+    // A level square seen through the table's homography stays a square; one whose sides
+    // differ is partly hidden (the knife or the arm over it), and its height would be wrong
+    // by as much: 1 % of side is 1 cm of height at 1 m.
+    // A side found further out lengthens the two sides that meet it, so the aspect ratio
+    // shows it better than any one side.
+    let aspect = ((sides[0] + sides[2]) / (sides[1] + sides[3]) - 1.0).abs();
+    let spread = sides
+        .iter()
+        .map(|s| (s / mean_side - 1.0).abs())
+        .fold(aspect, f64::max);
+    if spread > MAX_SIDE_SPREAD {
+        return Err(VisionError::MarkersNotFound(format!(
+            "marker {id} is partly hidden: it is {:.1} % off square",
+            spread * 100.0
+        )));
+    }
+    let scale = side / mean_side;
+    let corners = on_table.map(|p| eye + (p - eye) * scale);
+    let centre = corners.iter().sum::<Vector3<f64>>() / 4.0;
+    // Corners run (−x, +y), (+x, +y), (+x, −y), (−x, −y) in the marker frame.
+    let x = (corners[1] - corners[0]) + (corners[2] - corners[3]);
+    let heading = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), x.y.atan2(x.x));
+    Ok(Isometry3::from_parts(Translation3::from(centre), heading))
+}
+
+/// Largest relative difference of a level marker's side from their mean that is still a clean
+/// read: corner noise of ~0.2 px on the board marker's 36 px side is ~0.6 %; the knife's
+/// footprint over one edge of it measured 3.3 % (slicing cell, tofu, seed 5).
+const MAX_SIDE_SPREAD: f64 = 0.02;
+
+/// Pixel → the world point on the plane z = `z` along its viewing ray (`camera` maps world to
+/// camera coordinates; lens distortion is not removed: the simulated camera has none).
+pub(crate) fn back_project(
+    camera: &Isometry3<f64>,
+    k: &Intrinsics,
+    px: [f64; 2],
+    z: f64,
+) -> Option<Vector3<f64>> {
+    let inverse = camera.inverse();
+    let origin = inverse.translation.vector;
+    let ray = inverse.rotation * Vector3::new((px[0] - k.cx) / k.fx, (px[1] - k.cy) / k.fy, 1.0);
+    if ray.z.abs() < 1e-9 {
+        return None;
+    }
+    let t = (z - origin.z) / ray.z;
+    (t > 0.0).then(|| origin + ray * t)
 }
 
 /// The engine's pose value of an isometry (position m, quaternion [w, x, y, z]).

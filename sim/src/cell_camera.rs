@@ -30,7 +30,7 @@ pub struct CellCamera {
 }
 
 impl CellCamera {
-    /// The camera a scene describes, looking at the default workspace layout on its table.
+    /// The camera a scene describes, looking at its workspace layout on its table.
     pub fn from_scene(config: &CameraConfig, scene: &Scene) -> Result<Self, RenderError> {
         let intrinsics = Intrinsics {
             fx: config.fx,
@@ -45,9 +45,12 @@ impl CellCamera {
             intrinsics,
             camera_in_world: config.pose.isometry(),
         };
+        let default = WorkspaceLayout::default();
         let layout = WorkspaceLayout {
             table_z: scene.table.top_z,
-            ..WorkspaceLayout::default()
+            centre: config.workspace.map_or(default.centre, |w| w.centre),
+            size: config.workspace.map_or(default.size, |w| w.size),
+            ..default
         };
         Ok(CellCamera {
             renderer: CameraRenderer::new(model)?,

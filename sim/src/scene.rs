@@ -406,6 +406,22 @@ pub struct CameraConfig {
     /// Exposure gain in (0, 10].
     #[serde(default = "unit", deserialize_with = "exposure")]
     pub exposure: f64,
+    /// The square the four workspace markers frame, one diagonally outside each corner
+    /// (default: the 32 cm pizza workspace at (0.5, 0) m). A cell whose board can be placed
+    /// over a marker needs a larger one: a hidden marker's corners are left out, and the
+    /// camera the rest fix is less sure (two markers in one row put it 1.5 cm off).
+    #[serde(default)]
+    pub workspace: Option<WorkspaceConfig>,
+}
+
+/// Where the workspace markers lie: the square's centre on the table and its side, m.
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceConfig {
+    #[serde(deserialize_with = "finite2")]
+    pub centre: [f64; 2],
+    #[serde(deserialize_with = "workspace_size")]
+    pub size: f64,
 }
 
 fn unit() -> f64 {
@@ -528,6 +544,7 @@ ranged!(focal, 0.0, 1e5, true, "focal length (px)");
 ranged!(pixel_noise, 0.0, 255.0, false, "noise_std (grey levels)");
 ranged!(blur, 0.0, 50.0, false, "blur_px (px)");
 ranged!(exposure, 0.0, 10.0, true, "exposure gain");
+ranged!(workspace_size, 0.0, 3.0, true, "workspace size (m)");
 ranged!(
     placement_offset,
     0.0,

@@ -96,33 +96,83 @@ fn board_pose_is_within_2_mm_and_1_degree_with_and_without_noise() {
         let pipeline = VisionPipeline::new().unwrap();
         let markers = pipeline.detect(&image).unwrap();
         let b = scene.board.unwrap();
-        let pose = pipeline
-            .marker_pose(
-                &markers,
-                b.marker_id,
-                None,
-                &scene.layout,
-                &r.model.intrinsics,
-            )
-            .unwrap();
         let truth_marker = b.marker(scene.layout.table_z);
         let q = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), b.yaw);
         let truth = sous_engine::Pose {
             position: truth_marker.centre,
             orientation: [q.w, q.i, q.j, q.k],
         };
-        let (d, angle) = pose_difference(&to_pose(&pose), &truth);
-        eprintln!(
-            "board: {:.2} mm, {:.3}° ({effects:?})",
-            d * 1e3,
-            angle.to_degrees()
-        );
+        // The free 4-point pose and the pose read as lying level.
+        for level in [false, true] {
+            let pose = pipeline
+                .marker_pose(
+                    &markers,
+                    b.marker_id,
+                    None,
+                    level,
+                    &scene.layout,
+                    &r.model.intrinsics,
+                )
+                .unwrap();
+            let (d, angle) = pose_difference(&to_pose(&pose), &truth);
+            eprintln!(
+                "board (level {level}): {:.2} mm, {:.3}° ({effects:?})",
+                d * 1e3,
+                angle.to_degrees()
+            );
+            assert!(
+                d < 0.002 && angle < 1f64.to_radians(),
+                "board pose (level {level}) off by {:.2} mm and {:.2}° with {effects:?}",
+                d * 1e3,
+                angle.to_degrees()
+            );
+        }
+    }
+}
+
+/// A marker the board or the knife partly covers still decodes, with the corners on that side
+/// found a pixel or two off. A workspace marker like that is left out of the camera; a board
+/// marker read as level is refused as partly hidden, so the tree looks again.
+#[test]
+fn a_partly_hidden_marker_is_left_out_or_refused() {
+    let scene = dough_scene(round(), noisy(), 4);
+    let r = renderer(&scene.layout);
+    let image = r.render(&scene, 0).unwrap();
+    let pipeline = VisionPipeline::new().unwrap();
+    let markers = pipeline.detect(&image).unwrap();
+    let b = scene.board.unwrap();
+    let truth = b.marker(scene.layout.table_z).centre;
+    let k = r.model.intrinsics;
+    let read = |markers: &[sous_perception::DetectedMarker], level: bool| {
+        pipeline.marker_pose(markers, b.marker_id, None, level, &scene.layout, &k)
+    };
+    let shifted = |id: i32, px: f64| {
+        let mut m = markers.clone();
+        let hidden = m.iter_mut().find(|m| m.id == id).expect("marker seen");
+        // Its far side found `px` further out along the marker's top edge.
+        let [a, b] = [hidden.corners[0], hidden.corners[1]];
+        let n = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        for c in [1, 2] {
+            hidden.corners[c][0] += px * (b[0] - a[0]) / n;
+            hidden.corners[c][1] += px * (b[1] - a[1]) / n;
+        }
+        m
+    };
+    // Workspace marker 3 with one side 2.5 px out (measured on the slicing cell).
+    let covered = shifted(scene.layout.marker_ids[3], 2.5);
+    for level in [false, true] {
+        let p = read(&covered, level).unwrap().translation.vector;
+        let d = (p - Vector3::from(truth)).norm();
         assert!(
-            d < 0.002 && angle < 1f64.to_radians(),
-            "board pose off by {:.2} mm and {:.2}° with {effects:?}",
-            d * 1e3,
-            angle.to_degrees()
+            d < 0.002,
+            "level {level}: board marker {:.2} mm off",
+            d * 1e3
         );
+    }
+    // The board marker with one side 1.5 px out: ~4 % of its side.
+    match read(&shifted(b.marker_id, 1.5), true) {
+        Err(VisionError::MarkersNotFound(m)) => assert!(m.contains("partly hidden"), "{m}"),
+        other => panic!("a partly hidden board marker was read: {other:?}"),
     }
 }
 

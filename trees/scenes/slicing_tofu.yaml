@@ -52,3 +52,6 @@ camera:
   noise_std: 2.0
   blur_px: 1.0
   exposure: 1.0
+  # The markers frame a 60 cm square around the board's nominal place, so a board placed
+  # anywhere within its ±10 cm, ±20° never covers one (its corners reach 36 cm out).
+  workspace: { centre: [0.45, 0.0], size: 0.60 }

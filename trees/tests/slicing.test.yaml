@@ -16,12 +16,13 @@ cases:
       monitor: running
       touch: success
       slipping: failure
+      last_draw: success
       stroke: running
       on_board: success
       through: [failure, success, failure, success]
     expect:
       status: success
-      ticked: { next_cut: 2, above_cut: 2, stroke: 2, cut_done: 2, recover_stop: 0, park_last: 1 }
+      ticked: { next_cut: 2, above_cut: 2, stroke: 2, last_draw: 2, cut_done: 2, recover_stop: 0, park_last: 1 }
       halted: [stroke, monitor]
       blackboard: { cuts: [], amplitude: 0.069 }
 
@@ -39,6 +40,7 @@ cases:
       monitor: running
       touch: success
       slipping: failure
+      last_draw: success
       stroke: running
       on_board: success
       through: [failure, failure, failure, success, failure, success]
@@ -60,6 +62,7 @@ cases:
       monitor: running
       touch: success
       slipping: [success, failure]
+      last_draw: success
       stroke: [success, running]
       on_board: success
       through: [failure, success, failure, success]
@@ -81,6 +84,7 @@ cases:
       monitor: running
       touch: success
       slipping: failure
+      last_draw: success
       stroke: success
       on_board: success
       through: failure
@@ -102,6 +106,7 @@ cases:
       monitor: running
       touch: success
       slipping: failure
+      last_draw: success
       stroke: failure
       on_board: success
       through: failure
@@ -123,6 +128,7 @@ cases:
       monitor: running
       touch: success
       slipping: failure
+      last_draw: success
       stroke: running
       on_board: success
       through: [failure, success, failure, success]
@@ -144,6 +150,7 @@ cases:
       monitor: running
       touch: success
       slipping: failure
+      last_draw: success
       stroke: running
       on_board: success
       through: [failure, success, failure, success]

@@ -12,7 +12,6 @@ use crate::error::VisionError;
 use crate::markers::find_marker;
 use crate::pipeline::VisionPipeline;
 use crate::pose::{pose_difference, to_pose};
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 fn marker_id<W>(ctx: &TickContext<'_, W>) -> Result<i32, String> {
     let id = ctx.input::<i64>("id").map_err(|e| e.to_string())?;
@@ -25,12 +24,13 @@ fn locate<W: Camera>(
     pipeline: &VisionPipeline,
     id: i32,
     side: Option<f64>,
+    level: bool,
 ) -> Result<Pose, VisionError> {
     let frame = capture(ctx)?;
     let layout = ctx.world().workspace();
     let markers = pipeline.detect(&frame.image)?;
     let pose = pipeline
-        .marker_pose(&markers, id, side, &layout, &frame.intrinsics)
+        .marker_pose(&markers, id, side, level, &layout, &frame.intrinsics)
         .map(|iso| to_pose(&iso));
     let line = match &pose {
         Ok(p) => format!(
@@ -135,10 +135,27 @@ impl MarkerPose {
             PortDecl::input(
                 "level",
                 ValueType::Bool,
-                "the marker lies on a level surface: keep its position and heading about world \
-                 z, drop the roll and pitch",
+                "the marker lies level (face up on a horizontal surface): read its height \
+                 and heading under that constraint, with no roll or pitch",
             )
             .default(false),
+        )
+        .port(
+            PortDecl::input(
+                "hold",
+                ValueType::Pose,
+                "a pose read before: kept as the output while the marker is within \
+                 `hold_within` of it, so frame-to-frame noise is not taken for a move",
+            )
+            .optional(),
+        )
+        .port(
+            PortDecl::input(
+                "hold_within",
+                ValueType::Float,
+                "how far (m, and 1°) a read may be from `hold` and still count as noise",
+            )
+            .default(HOLD_WITHIN),
         )
         .port(PortDecl::output(
             "pose",
@@ -149,23 +166,13 @@ impl MarkerPose {
     }
 }
 
-/// `pose` turned level: the same position, and the heading of its x axis about world z. A
-/// small marker seen nearly head-on has two poses that fit its corners almost equally well
-/// (the IPPE ambiguity), tilted a few degrees either way: on the slicing cell (board marker
-/// 1 m under the camera, seed 4) one read in seven came out at 5° of roll and 4° of pitch,
-/// which tilted the knife and moved its cut by 1.6 mm. A marker known to lie flat has
-/// neither.
-fn levelled(pose: &Pose) -> Pose {
-    let [w, x, y, z] = pose.orientation;
-    let q = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z));
-    let axis = q * Vector3::x();
-    let heading = axis.y.atan2(axis.x);
-    let level = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), heading);
-    Pose {
-        position: pose.position,
-        orientation: [level.w, level.i, level.j, level.k],
-    }
-}
+/// Default of `hold_within`, m: above the board marker's read-to-read scatter on the slicing
+/// cell (up to 1.5 mm between frames of one still board, each with its own pixel noise),
+/// below the smallest move seed 000 disturbs a board by (3 cm).
+const HOLD_WITHIN: f64 = 0.003;
+
+/// Rotation within which a read still counts as the held pose, rad.
+const HOLD_ANGLE: f64 = 1.0 * std::f64::consts::PI / 180.0;
 
 impl<W: Camera> Action<W> for MarkerPose {
     fn on_start(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
@@ -182,9 +189,27 @@ impl<W: Camera> Action<W> for MarkerPose {
             Ok(v) => v,
             Err(e) => return ctx.fail(e),
         };
-        let located =
-            locate(ctx, &self.pipeline, id, side)
-                .map(|pose| if level { levelled(&pose) } else { pose });
+        let held = ctx.input_opt::<Pose>("hold").and_then(|h| {
+            Ok((
+                h,
+                ctx.input_opt::<f64>("hold_within")?.unwrap_or(HOLD_WITHIN),
+            ))
+        });
+        let (hold, within) = match held {
+            Ok(v) => v,
+            Err(e) => return ctx.fail(e.to_string()),
+        };
+        let located = locate(ctx, &self.pipeline, id, side, level).map(|now| match hold {
+            Some(h) => {
+                let (d, angle) = pose_difference(&now, &h);
+                if d <= within && angle <= HOLD_ANGLE {
+                    h
+                } else {
+                    now
+                }
+            }
+            None => now,
+        });
         match located {
             Ok(pose) => match ctx.set_output("pose", pose) {
                 Ok(()) => Status::Success,
@@ -264,7 +289,7 @@ impl BoardMoved {
             Some(id) => i32::try_from(id).map_err(|_| format!("marker id {id} is out of range"))?,
             None => ctx.world().workspace().board_marker_id,
         };
-        let now = locate(ctx, &self.pipeline, id, None).map_err(|e| e.to_string())?;
+        let now = locate(ctx, &self.pipeline, id, None, false).map_err(|e| e.to_string())?;
         let (d, angle) = pose_difference(&now, &reference);
         Ok((d > threshold || angle > angle_threshold, now, d, angle))
     }

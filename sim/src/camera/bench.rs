@@ -174,7 +174,7 @@ pub fn run_vision_bench(config: &VisionBenchConfig) -> Result<VisionBenchReport,
         let markers = pipeline.detect(image)?;
         let obs = pipeline.observe_dough(image, &markers, &layout)?;
         planner.plan(&obs.measurement, &target, layout.table_z, &[])?;
-        pipeline.marker_pose(&markers, layout.board_marker_id, None, &layout, &k)?;
+        pipeline.marker_pose(&markers, layout.board_marker_id, None, false, &layout, &k)?;
         Ok(())
     };
     for image in &frames {
