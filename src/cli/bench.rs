@@ -22,7 +22,7 @@ pub enum Target {
     Dmp,
     /// The vision pipeline per frame beside marker detection alone.
     Vision,
-    /// The whole default dough-rolling mission: simulated seconds per wall second.
+    /// A whole mission (`--tree`, default the dough-rolling one): simulated seconds per wall second.
     Mission,
 }
 
