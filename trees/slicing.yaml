@@ -70,7 +70,7 @@ subtrees:
                 - fallback:
                     name: see_board
                     children:
-                      # Taken anew only when it moved: each frame's noise (up to 1.5 mm)
+                      # Taken anew only when it moved: each frame's noise (0.3 mm read level)
                       # would otherwise move every cut by as much.
                       - marker_pose: { name: board_now, id: $board_marker, level: true, hold: $board, pose: $board }
                       # The arm hides the marker: park out of the camera's view and look again.
