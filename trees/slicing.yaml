@@ -18,7 +18,7 @@ blackboard:
   board_marker: 7
   max_force: 28.0            # N: the skills stop below the cell's 30 N limit
 report:
-  events: [ { node: cut_done, label: slice } ]
+  events: [ { node: cut_done, label: cut } ]     # heel trim + one cut per slice
   metrics:
     - { measure: slices.requested, slices: $slices }
     - { measure: slices.cut, slices: $slices }
