@@ -56,6 +56,12 @@ const PINV_DAMPING: f64 = 0.01;
 /// ms) lets the joint torques change by ~10 N·m in this time. The force monitor trips when the
 /// force would cross its limit within it at its current rate.
 const STOP_TIME: f64 = 0.01;
+/// Control steps the force rate is measured over: the stop time. A one-step difference read
+/// Coulomb friction reversing at every sawing stroke (the magnitude dips and climbs back to
+/// the same value within a few ms) as a force about to grow tenfold, and stopped cuts at
+/// 13 N of a 30 N limit; over the stop time the dip and the climb cancel, while a force
+/// that keeps growing shows the same rate as before.
+const RATE_WINDOW: usize = 10;
 
 /// A contact model the cell steps, reachable again by its concrete type.
 trait RegisteredModel: ContactModel + Any {
@@ -289,6 +295,7 @@ impl CellBuilder {
             model_wrench: Wrench::zeros(),
             contact_wrench: Wrench::zeros(),
             force_rate: 0.0,
+            force_history: [0.0; RATE_WINDOW],
             steps: 0,
             scene,
         })
@@ -328,8 +335,10 @@ pub struct Cell {
     tau: JointVector,
     model_wrench: Wrench,
     contact_wrench: Wrench,
-    /// Rate of change of the filtered contact-force magnitude, N/s.
+    /// Rate of change of the filtered contact-force magnitude, N/s, over the last
+    /// [`STOP_TIME`]: from the magnitudes of the last `RATE_WINDOW` steps (a ring).
     force_rate: f64,
+    force_history: [f64; RATE_WINDOW],
     steps: u64,
     scene: Scene,
 }
@@ -456,9 +465,11 @@ impl Cell {
         }
         self.model_wrench = model_wrench;
         self.contact_wrench = model_wrench + self.rapier_tool_wrench(dt);
-        let before = self.sensor.filtered().fixed_rows::<3>(0).norm();
         self.sensor.sample(&self.contact_wrench, dt);
-        self.force_rate = (self.sensor.filtered().fixed_rows::<3>(0).norm() - before) / dt;
+        let now = self.sensor.filtered().fixed_rows::<3>(0).norm();
+        let slot = (self.steps % RATE_WINDOW as u64) as usize;
+        let before = std::mem::replace(&mut self.force_history[slot], now);
+        self.force_rate = (now - before) / (RATE_WINDOW as f64 * dt);
 
         self.state = RobotState {
             time,
