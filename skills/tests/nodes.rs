@@ -76,9 +76,8 @@ tree:
 "#;
     let (outcome, tree) = run_tree(yaml, &mut cell);
     assert_eq!(outcome.status, Status::Success, "{:?}", outcome.reason);
-    // The lemon (60 mm) is cut down to the board: what the probe still finds is the test
-    // item's elastic skin of cut_force / stiffness = 3 mm, which only a knife pressed into
-    // the board would cut.
+    // The lemon (60 mm) is cut through to the board: the probe finds the board (the cut
+    // node ends a cut_off only with the knife on it).
     let Some(Value::Float(thickness)) = tree.blackboard().get("thickness") else {
         panic!("no thickness")
     };

@@ -96,9 +96,18 @@ pub struct DmpMotionConfig {
     pub settle_time: f64,
     /// For a cut through to the board: CONDITION 2's shift e_k fades out along z with the
     /// planned depth left above the goal, so the cut still ends on the board (eq. 10 as
-    /// such would stop it e_k above it when the item is thicker than the demonstrated one).
+    /// such would stop it e_k above it when the item is thicker than the demonstrated one),
+    /// and it succeeds only on the board (within 1 mm above the goal's height), not
+    /// anywhere within `tolerance` of it.
     pub keep_goal_depth: bool,
     pub phase_stopping: Option<PhaseStopping>,
+    /// Past τ, command the goal itself instead of rolling the DMP on. The forcing term fades
+    /// with the phase, not at τ, and the fit constrains it only up to τ: rolled on, the late
+    /// kernels carried cut_off's last sawing stroke 2 cm sideways while the knife was to
+    /// settle on the board. Off for the roll skills, whose stroke planner was measured with
+    /// the DMP rolled on (holding their goal raised the default ball's final shape error
+    /// from 3.9 % to 7.2 %).
+    pub hold_goal: bool,
 }
 
 impl Default for DmpMotionConfig {
@@ -116,6 +125,7 @@ impl Default for DmpMotionConfig {
             settle_time: 2.0,
             keep_goal_depth: false,
             phase_stopping: None,
+            hold_goal: false,
         }
     }
 }
@@ -141,6 +151,17 @@ pub struct DmpMotion {
     /// The last virtual force f̂_v, N (telemetry).
     compensation_force: Vector3<f64>,
 }
+
+/// What a cut through to the board presses down with past τ, N, as a person presses the
+/// blade onto the board to part the last of the item: the DMP's spring alone left apple's
+/// last 0.3–0.7 mm uncut. A force, not a goal below the board, so that a stiff
+/// position-controlled arm does not drive the blade into the board.
+const PRESS_ON_BOARD: f64 = 3.0;
+
+/// How far above its goal height a cut through to the board may end, m: the edge is on the
+/// board. Not tighter: a blade through the item can hang ~0.6 mm above the board, held by
+/// the kerf's flank friction against the arm's few newtons.
+const ON_THE_BOARD: f64 = 1.0e-3;
 
 const X: usize = 0;
 const FX: usize = 3;
@@ -231,7 +252,12 @@ impl DmpMotion {
         self.compensation_force
     }
 
+    /// The DMP's position and velocity now; past τ its goal, at rest, when the motion holds
+    /// it (`hold_goal`).
     fn planned(&self) -> (Vector3<f64>, Vector3<f64>) {
+        if self.config.hold_goal && self.dmp.time() >= self.dmp.tau() {
+            return (self.goal(), Vector3::zeros());
+        }
         let y = self.dmp.position();
         let p = Vector3::new(y[X], y[X + 1], y[X + 2]);
         let v = Vector3::new(
@@ -447,8 +473,20 @@ impl MotionGenerator for DmpMotion {
                 _ => Vector3::zeros(),
             };
             let target = self.goal() + end_shift;
+            if self.config.keep_goal_depth {
+                sp.wrench[2] -= PRESS_ON_BOARD;
+                self.last = sp;
+            }
             let miss = (measured - target).norm();
-            if miss < self.config.tolerance {
+            // A cut through to the board ends on the board: anywhere within the tolerance
+            // above it, the edge can stop on the last ligament of a firm item.
+            let reached = if self.config.keep_goal_depth {
+                (measured - target).xy().norm() < self.config.tolerance
+                    && measured.z - target.z < ON_THE_BOARD
+            } else {
+                miss < self.config.tolerance
+            };
+            if reached {
                 self.status = MotionStatus::Succeeded;
             } else if self.elapsed > tau + self.config.settle_time + probing_allowance {
                 return self.fail(

@@ -14,8 +14,8 @@ use crate::motion::Gains;
 use crate::robot::Robot;
 
 /// Motion settings for a knife in food by `method`: seed 000's admittance between the DMP path
-/// and the commanded pose, and stiff gains, so the blade pushes through the item rather than
-/// riding on it.
+/// and the commanded pose, stiff gains, so the blade pushes through the item rather than
+/// riding on it, and the goal held past τ.
 ///
 /// f and cr track a desired force (the demonstrated force plus the compensation, see
 /// `DmpMotion`), and along the cut (z) their admittance stiffness is eq. 7's own
@@ -45,6 +45,7 @@ pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
             rotational: nalgebra::Vector3::repeat(60.0),
             ..Gains::default()
         },
+        hold_goal: true,
         ..*base
     }
 }

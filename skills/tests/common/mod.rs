@@ -11,7 +11,8 @@ use sous_skills::{JointVector, MotionGenerator, MotionStatus, Robot, RobotError,
 
 /// Elastic–plastic item on a rigid board (world frame, m, N). The knife indents the item
 /// elastically with `stiffness` until the force reaches `cut_force`, then the item gives way
-/// (its surface moves down with the knife): a crude stand-in for fracture.
+/// (its surface moves down with the knife): a crude stand-in for fracture. The last layer,
+/// thinner than the indentation that cuts, parts at once: the knife is then through.
 #[derive(Clone, Copy, Debug)]
 pub struct Item {
     pub centre_xy: [f64; 2],
@@ -77,7 +78,11 @@ impl TestCell {
             if inside && p.z < self.surface && self.surface > item.bottom {
                 let elastic = item.stiffness * (self.surface - p.z);
                 if elastic > item.cut_force {
-                    self.surface = (p.z + item.cut_force / item.stiffness).max(item.bottom);
+                    let yield_depth = item.cut_force / item.stiffness;
+                    self.surface = p.z + yield_depth;
+                    if self.surface - item.bottom < yield_depth {
+                        self.surface = item.bottom;
+                    }
                     f += item.cut_force;
                 } else {
                     f += elastic;
