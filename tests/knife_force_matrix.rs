@@ -65,13 +65,15 @@ fn run(registry: &Registry<Cell>, food: &str, skill: &str) -> Outcome {
     }
 }
 
-/// Not met yet (measured 2026-12-23, the shipped demonstrations still the interim ones from
-/// the kinematic cell, fitted in position space): 49 of 128 runs stop at the 30 N predictive
-/// force limit, cut_in on 21 foods, shear on 15, cut_off on 9, slice on 4 (54 with the
-/// acceleration-space fit: 27, 13, 10, 4). Run with `--ignored --nocapture` for the
-/// table; the demonstrations have to be re-recorded on the simulated arm first.
+/// Not met yet (measured 2026-12-23, knife demonstrations recorded on the simulated arm,
+/// the force rate measured over the 10 ms stop time): 21 of 128 runs stop at the 30 N
+/// predictive force limit, cut_in on 10 foods, shear on 5, cut_off on 3, slice on 3. Seven of
+/// them are corn and spaghetti squash, which seed 001's Table 6.1 calls not sliceable; the
+/// others are firm or rinded foods (potato, orange, bell pepper, apple, lemon, onion, the two
+/// watermelons) meeting an unsawn push at first contact. Was 49 with the kinematic cell's
+/// demonstrations and a one-step force rate. Run with `--ignored --nocapture` for the table.
 #[test]
-#[ignore = "not met: 49 of 128 skill/food runs reach the 30 N stop"]
+#[ignore = "not met: 21 of 128 skill/food runs reach the 30 N stop"]
 fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
     let mut registry = Registry::new();
     sous_skills::register(&mut registry).expect("skills");
