@@ -2,5 +2,6 @@
 //! tested and embedded. The node registry and the worlds every command builds live in
 //! [`registry`]; run outputs (telemetry, trace, plots, report) in [`report`].
 
+pub mod knife_skills;
 pub mod registry;
 pub mod report;

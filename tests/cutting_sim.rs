@@ -1,30 +1,27 @@
-//! Seed 000's cutting comparison on the simulated Panda arm with the food model: a cut_off
-//! demonstrated on a lemon, replayed by p-, f- and cr-DMP on a soft and a stiff item (Table I's
-//! z-force cosine similarity), and a board moved 3 cm mid-cut (§IV).
+//! Seed 000's cutting comparison on the simulated Panda arm with the food model: the shipped
+//! cut_off replayed by p-, f- and cr-DMP through the knife-skill ablation's code (Table I's
+//! z-force cosine similarity), and a cut_off demonstrated on a lemon with the board moved 3 cm
+//! mid-cut (§IV, CONDITION 1).
 
 use std::path::Path;
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, Vector3};
+use sous::knife_skills::{Bench, KnifeSkill, MatrixSpec};
 use sous_sim::demo::{record_on_board, BoardCell, DEMO_ITEM_ON_BOARD};
+use sous_sim::scene::RandomPlacement;
 use sous_sim::Scene;
 use sous_skills::demo::script::DemoScript;
 use sous_skills::demo::{Demonstration, ScriptedMotion, SkillDemo};
-use sous_skills::dmp::{FitOptions, ReplanParams};
+use sous_skills::dmp::FitOptions;
 use sous_skills::generators::{DmpMotion, DmpMotionConfig, FittedSkill, Method, TargetHandle};
 use sous_skills::nodes::cut::in_food;
 use sous_skills::{Gains, MotionStatus, Robot};
 
 /// `sous dmp record`'s default seed for the operator's variability.
 const DEMO_SEED: u64 = 2026;
-/// Time shifts tried when aligning a run's z to the demonstration's, s (±, 1 ms steps).
+/// How long a run goes on after the demonstration's duration, s (the settling on the goal).
 const MAX_SHIFT: f64 = 3.0;
-
-const METHODS: [Method; 3] = [
-    Method::Position,
-    Method::ForceCompensated,
-    Method::CompensatedReplanning,
-];
 
 fn knife_scene() -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/arm_knife.yaml");
@@ -58,9 +55,6 @@ fn edge_direction(pose: &Isometry3<f64>) -> Vector3<f64> {
 /// One run's outcome.
 struct CutRun {
     status: MotionStatus,
-    /// Measured TCP z and z force from the start of the DMP motion, m and N (1 kHz).
-    z: Vec<f64>,
-    fz: Vec<f64>,
     /// TCP position when the motion ended, m.
     end: Vector3<f64>,
     /// The item's centre then (board surface), m.
@@ -115,7 +109,6 @@ fn run_cut(
         .expect("motion")
         .with_target(target.clone(), initial);
     cell.execute(Box::new(motion)).expect("execute");
-    let (mut z, mut fz) = (Vec::new(), Vec::new());
     let mut end = None;
     let steps = ((demo.duration() + MAX_SHIFT) / sous_sim::CONTROL_DT) as usize;
     for k in 0..steps {
@@ -128,8 +121,6 @@ fn run_cut(
         }
         cell.step();
         target.set(item_centre(&cell));
-        z.push(cell.state().tcp.translation.z);
-        fz.push(cell.state().wrench[2]);
         if end.is_none() && !cell.motion_status().is_running() {
             end = Some((
                 cell.motion_status(),
@@ -146,110 +137,57 @@ fn run_cut(
     let through = cell.contact_model(board).expect("board model").items()[0].is_cut_through();
     CutRun {
         status,
-        z,
-        fz,
         end,
         target,
         through,
     }
 }
 
-/// Cosine similarity of the run's z force to the demonstration's over the demonstrated
-/// cutting phase (first contact, force above ε, to the end). Seed 000 corrects each run's
-/// temporal offset "based on the Z-axis position" (§IV-C): the offset cr-DMP's re-planning
-/// introduces when it holds its phase to probe down to a thinner item. That re-planning also
-/// moves the cut's heights to the item (CONDITION 2), so the run is shifted by the lag at
-/// which its TCP height best correlates with the demonstration's over that phase: the shape
-/// of the descent is matched, not its level, which differs by the items' thickness.
-fn force_similarity(demo: &Demonstration, run: &CutRun) -> (f64, f64) {
-    let eps = ReplanParams::default().contact_threshold;
-    let (dz, df) = (demo.column("z"), demo.column("fz"));
-    let first = df.iter().position(|f| f.abs() > eps).expect("demo touches");
-    // Run sample k is demo time (k + 1) ms: the DMP starts at the demo's first sample.
-    let at = |v: &[f64], k: usize, lag: isize| v[(k as isize - 1 + lag).max(0) as usize];
-    let max = (MAX_SHIFT / sous_sim::CONTROL_DT) as isize;
-    let phase: Vec<usize> = (first..dz.len()).step_by(10).collect();
-    let height = |lag: isize| -> Vec<f64> { phase.iter().map(|&k| at(&run.z, k, lag)).collect() };
-    let demo_height: Vec<f64> = phase.iter().map(|&k| dz[k]).collect();
-    let lag = (-max..=max)
-        .max_by(|&a, &b| {
-            let fit = |lag| correlation(&height(lag), &demo_height);
-            fit(a).total_cmp(&fit(b))
-        })
-        .expect("lags");
-    let (mut dot, mut nd, mut nr) = (0.0, 0.0, 0.0);
-    for (k, d) in df.iter().enumerate().skip(first) {
-        let r = at(&run.fz, k, lag);
-        dot += d * r;
-        nd += d * d;
-        nr += r * r;
-    }
-    (dot / (nd * nr).sqrt(), lag as f64 * sous_sim::CONTROL_DT)
-}
-
-/// Pearson correlation of two equally long series.
-fn correlation(a: &[f64], b: &[f64]) -> f64 {
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
-    let (ma, mb) = (mean(a), mean(b));
-    let (mut ab, mut aa, mut bb) = (0.0, 0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        ab += (x - ma) * (y - mb);
-        aa += (x - ma) * (x - ma);
-        bb += (y - mb) * (y - mb);
-    }
-    ab / (aa * bb).sqrt()
-}
-
-/// The two materials: a soft tomato (E = 0.3 MPa) and a stiff cucumber (2.5 MPa).
-const FOODS: [&str; 2] = ["tomato", "cucumber"];
+/// The soft-skinned tomato (E = 0.3 MPa), the stiffer cucumber (2.5 MPa) and the soft kiwi
+/// under its skin: fruit and vegetables, where seed 000 finds compensation pays on every food.
+const FOODS: [&str; 3] = ["tomato", "cucumber", "kiwi"];
 
 #[test]
 fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_better() {
-    let (demo, skill) = lemon_demo();
-    eprintln!("z-force cosine similarity to the lemon demonstration (cut_off):");
+    let spec = MatrixSpec {
+        foods: FOODS.iter().map(|f| f.to_string()).collect(),
+        skills: vec![KnifeSkill::CutOff],
+        methods: sous::knife_skills::METHODS.to_vec(),
+        trials: 1,
+        seed: 1,
+    };
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/arm_knife.yaml");
+    let placement = RandomPlacement {
+        position: 0.1,
+        yaw: 20f64.to_radians(),
+    };
+    let bench = Bench::new(spec, &scene, placement).expect("bench");
+    let table = bench
+        .run(None, 2, || false, |_| {})
+        .expect("runs")
+        .expect("not stopped");
+    eprintln!("z-force cosine similarity to the shipped cut_off demonstration:");
     for food in FOODS {
-        let runs: Vec<CutRun> = METHODS
-            .iter()
-            .map(|&m| run_cut(&demo, &skill, food, m, None))
-            .collect();
-        let cos: Vec<f64> = runs
-            .iter()
-            .zip(METHODS)
-            .map(|(r, m)| {
-                let (c, lag) = force_similarity(&demo, r);
-                eprintln!(
-                    "  {food} {:>2}: cos {c:.4} (lag {lag:+.3} s), {:?}, through {}, end {:.1} mm off",
-                    m.as_str(),
-                    r.status,
-                    r.through,
-                    (r.end - r.target).xy().norm() * 1e3
-                );
-                c
-            })
-            .collect();
-        for (m, r) in METHODS.iter().zip(&runs) {
-            assert_eq!(r.status, MotionStatus::Succeeded, "{food} {}", m.as_str());
-        }
-        // Seed 000's Table I: f- and cr-DMP above p-DMP on every food. The margin is the
-        // sensitivity of one run: a 4 s instead of 2.5 s move to the start alone moved the
-        // tomato's p-DMP cosine by 0.03. Since the position-space fit, p-DMP follows the
-        // demonstration closely enough that on the stiff cucumber f-DMP's gain (0.781 →
-        // 0.807) is inside that sensitivity; with the acceleration-space fit it was 0.621 →
-        // 0.741. There only the order is asserted: a finer claim needs many trials, not one
-        // run.
-        let f_margin = if food == "cucumber" { 0.0 } else { 0.03 };
-        assert!(
-            cos[1] > cos[0] + f_margin,
-            "{food}: f {} vs p {}",
-            cos[1],
-            cos[0]
-        );
-        assert!(
-            cos[2] > cos[0] + 0.03,
-            "{food}: cr {} vs p {}",
-            cos[2],
-            cos[0]
-        );
+        let e_f = |m: &str| {
+            let c = table
+                .cells
+                .iter()
+                .find(|c| c.food == food && c.method == m)
+                .expect("cell");
+            eprintln!(
+                "  {food} {m:>2}: e_f {:.3}, {} of {} cut",
+                c.e_f, c.successes, c.trials
+            );
+            assert_eq!(c.successes, c.trials, "{food} {m}: {:?}", table.runs);
+            c.e_f
+        };
+        let (p, f, cr) = (e_f("p"), e_f("f"), e_f("cr"));
+        // Seed 000's Table I: f- and cr-DMP above p-DMP on every food. Measured (seed 1):
+        // tomato 0.569 → 0.728 / 0.725, cucumber 0.570 → 0.785 / 0.770, kiwi 0.354 → 0.592 /
+        // 0.595. The margin is half the smallest gain: one trial per food, the board placed
+        // at random, is a sample, not the mean of Table I.
+        assert!(f > p + 0.07, "{food}: f {f} vs p {p}");
+        assert!(cr > p + 0.07, "{food}: cr {cr} vs p {p}");
     }
 }
 

@@ -11,6 +11,30 @@ use crate::{Cell, ModelHandle, Scene};
 /// Where a demonstration's item lies on the board (board frame, m).
 pub const DEMO_ITEM_ON_BOARD: [f64; 2] = [0.05, 0.0];
 
+/// The food `sous dmp record` demonstrates the knife skills on (seed 000 used lemons).
+pub const DEMO_FOOD: &str = "lemon";
+
+/// The item a demonstration was recorded on, as [`record_on_board`] laid it (world frame, m):
+/// what a replay elsewhere measures its start, goal and contact against.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DemoItem {
+    /// The item frame: origin on the board surface under the item's centre, z the board
+    /// normal, x the item's long axis.
+    pub pose: Isometry3<f64>,
+    /// Height of the item above the board, m.
+    pub height: f64,
+}
+
+impl DemoItem {
+    /// The item a demonstration of `food` at `position` on the board of `scene` lay on.
+    pub fn in_scene(scene: Scene, food: &str, position: [f64; 2]) -> Result<DemoItem, String> {
+        let mut scene = scene;
+        scene.disturbances.clear();
+        let cell = BoardCell::new(scene, food, position)?;
+        cell.item()
+    }
+}
+
 /// A knife-scene cell with one item on its board, ready to record or replay a knife skill.
 pub struct BoardCell {
     pub cell: Cell,
@@ -22,6 +46,19 @@ pub struct BoardCell {
 }
 
 impl BoardCell {
+    /// The first item on the board now.
+    pub fn item(&self) -> Result<DemoItem, String> {
+        let board = self
+            .cell
+            .contact_model(self.board)
+            .ok_or("the board model is gone")?;
+        let pose = board.item_pose(0).ok_or("the board holds no item")?;
+        Ok(DemoItem {
+            pose,
+            height: self.item_height,
+        })
+    }
+
     /// Builds the cell of `scene` (which must have a board) with a catalogue `food` at
     /// `position` (board frame, m), its long axis across the blade of the knife as the arm
     /// holds it at the start: the food model tells cuts apart by where they lie along that

@@ -1,6 +1,6 @@
 //! `sous bench tick|control|dmp|vision|mission [--json]`: the speed figures of each layer,
 //! measured by the crate that owns it, and of a whole mission: a table for people, or one JSON
-//! object with `--json`. Use a release build: `cargo run --release -- bench control`.
+//! object with `--json`. `sous bench knife-skills` (its own module) runs seed 000's ablation. Use a release build: `cargo run --release -- bench control`.
 //! `sous bench control --peer mujoco` also times the same 7-DoF chain in MuJoCo
 //! (sim/benches/mujoco_control_bench.py, fed the arm model the sim uses) in the same run.
 
@@ -16,18 +16,26 @@ use sous_sim::{Scene, CONTROL_DT};
 
 use super::{CliResult, Outcome};
 
-#[derive(Clone, Copy, clap::ValueEnum)]
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    pub target: Target,
+}
+
+#[derive(clap::Subcommand)]
 pub enum Target {
     /// Ticking a 1 000-node tree of mixed composites.
-    Tick,
+    Tick(Options),
     /// The 1 kHz control loop of the simulated arm: simulated seconds per wall second.
-    Control,
+    Control(Options),
     /// Fitting a DMP to a 10 s demonstration and rolling it out, beside movement_primitives.
-    Dmp,
+    Dmp(Options),
     /// The vision pipeline per frame beside marker detection alone.
-    Vision,
+    Vision(Options),
     /// A whole mission (`--tree`, default the dough-rolling one): simulated seconds per wall second.
-    Mission,
+    Mission(Options),
+    /// Seed 000's knife-skill ablation (Table I, Fig. 9): every food × skill × method × trial.
+    KnifeSkills(super::knife_skills::Args),
 }
 
 /// Another simulator timed on the same arm beside sous (control).
@@ -37,10 +45,9 @@ pub enum Peer {
     Mujoco,
 }
 
+/// The options of the speed benchmarks.
 #[derive(clap::Args)]
-pub struct Args {
-    #[arg(value_enum)]
-    pub target: Target,
+pub struct Options {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -65,19 +72,23 @@ pub struct Args {
 }
 
 pub fn run(args: &Args) -> CliResult {
-    if args.peer.is_some() && !matches!(args.target, Target::Control) {
-        return Err("`--peer` applies to `sous bench control` only".into());
+    if let Target::Tick(o) | Target::Dmp(o) | Target::Vision(o) | Target::Mission(o) = &args.target
+    {
+        if o.peer.is_some() {
+            return Err("`--peer` applies to `sous bench control` only".into());
+        }
     }
-    match args.target {
-        Target::Tick => tick(args),
-        Target::Control => control(args),
-        Target::Dmp => dmp(args),
-        Target::Vision => vision(args),
-        Target::Mission => mission(args),
+    match &args.target {
+        Target::Tick(o) => tick(o),
+        Target::Control(o) => control(o),
+        Target::Dmp(o) => dmp(o),
+        Target::Vision(o) => vision(o),
+        Target::Mission(o) => mission(o),
+        Target::KnifeSkills(a) => super::knife_skills::run(a),
     }
 }
 
-fn tick(args: &Args) -> CliResult {
+fn tick(args: &Options) -> CliResult {
     let cost = bench::measure(args.ticks.max(1))?;
     if args.json {
         let out = json!({
@@ -113,7 +124,7 @@ fn tick(args: &Args) -> CliResult {
     Ok(Outcome::Ok)
 }
 
-fn control(args: &Args) -> CliResult {
+fn control(args: &Options) -> CliResult {
     let scene = Scene::load(&args.scene)?;
     let hold = realtime_factor_hold(&scene, args.seconds)?;
     let track = realtime_factor_track(&scene, args.seconds)?;
@@ -263,7 +274,7 @@ fn run_mujoco(python: &str, scene: &Scene, seconds: f64) -> Result<serde_json::V
     Ok(v)
 }
 
-fn dmp(args: &Args) -> CliResult {
+fn dmp(args: &Options) -> CliResult {
     let report = sous_skills::bench::bench_dmp(&args.python)?;
     if args.json {
         let mut out = json!({
@@ -280,7 +291,7 @@ fn dmp(args: &Args) -> CliResult {
     Ok(Outcome::Ok)
 }
 
-fn vision(args: &Args) -> CliResult {
+fn vision(args: &Options) -> CliResult {
     let report = run_vision_bench(&VisionBenchConfig::default())?;
     if args.json {
         let mut out = json!({
@@ -297,7 +308,7 @@ fn vision(args: &Args) -> CliResult {
     Ok(Outcome::Ok)
 }
 
-fn mission(args: &Args) -> CliResult {
+fn mission(args: &Options) -> CliResult {
     let out = std::env::temp_dir().join(format!("sous-bench-mission-{}", std::process::id()));
     let run_args = super::run::Args {
         file: args.tree.clone(),

@@ -25,7 +25,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use clap::{Args, Subcommand, ValueEnum};
-use sous_sim::demo::{record_on_board, DEMO_ITEM_ON_BOARD};
+use sous_sim::demo::{record_on_board, DEMO_FOOD, DEMO_ITEM_ON_BOARD};
 use sous_sim::Scene;
 use sous_skills::demo::{Demonstration, SkillDemo, Table};
 use sous_skills::dmp::model::quaternion;
@@ -240,7 +240,7 @@ pub fn record_on_sim(
         )));
     }
     let scene = Scene::load(scene_path).map_err(err)?;
-    record_on_board(skill, scene, "lemon", DEMO_ITEM_ON_BOARD, seed)
+    record_on_board(skill, scene, DEMO_FOOD, DEMO_ITEM_ON_BOARD, seed)
         .map_err(|e| DmpCliError(format!("{}: {e}", scene_path.display())))
 }
 

@@ -7,6 +7,7 @@ pub mod dmp;
 mod dough_truth;
 mod food_truth;
 pub mod interrupt;
+pub mod knife_skills;
 pub mod materials;
 mod measures;
 pub mod run;
