@@ -88,7 +88,47 @@ pub struct RunArgs {
 pub fn run(args: &Args) -> CliResult {
     match &args.action {
         Some(Action::Merge { dirs, out }) => merge(dirs, out),
-        None => run_matrix(&args.run),
+        None => match rerun_with_portable_math()? {
+            Some(outcome) => Ok(outcome),
+            None => run_matrix(&args.run),
+        },
+    }
+}
+
+/// glibc's libm picks FMA and AVX2 variants of exp, sin, pow… at load time on CPUs that have
+/// them. They round differently in rare cases, and a contact simulation amplifies that: on
+/// this machine, switching them off changed a 36-run table. Shards run on different CPUs
+/// must agree, so the bench runs with the baseline variants everywhere, set through
+/// glibc's tunables (read only when a process starts).
+const PORTABLE_MATH: &str = "glibc.cpu.hwcaps=-AVX2,-FMA,-FMA4";
+
+/// Runs this command again in a child process with [`PORTABLE_MATH`] when the environment
+/// lacks it, and returns the child's outcome (`None`: the math is portable already, or the
+/// C library is not glibc).
+fn rerun_with_portable_math() -> Result<Option<Outcome>, Box<dyn std::error::Error>> {
+    if !cfg!(all(target_os = "linux", target_env = "gnu")) {
+        return Ok(None);
+    }
+    let tunables = std::env::var("GLIBC_TUNABLES").unwrap_or_default();
+    if tunables.split(':').any(|t| t == PORTABLE_MATH) {
+        return Ok(None);
+    }
+    let merged = if tunables.is_empty() {
+        PORTABLE_MATH.to_string()
+    } else {
+        format!("{tunables}:{PORTABLE_MATH}")
+    };
+    let exe = std::env::current_exe()?;
+    let status = std::process::Command::new(exe)
+        .args(std::env::args_os().skip(1))
+        .env("GLIBC_TUNABLES", merged)
+        .status()?;
+    match status.code() {
+        Some(0) => Ok(Some(Outcome::Ok)),
+        Some(1) => Ok(Some(Outcome::Failed)),
+        // Usage errors (2) were printed by the child; a signal ends this process too.
+        Some(code) => std::process::exit(code),
+        None => std::process::exit(130),
     }
 }
 
