@@ -8,6 +8,7 @@ mod dough_truth;
 mod food_truth;
 pub mod interrupt;
 pub mod knife_skills;
+pub mod learn;
 pub mod materials;
 mod measures;
 pub mod run;
@@ -61,6 +62,8 @@ pub enum Command {
     Run(run::Args),
     /// Measure the reference presses the material classifier compares against.
     Materials(materials::Args),
+    /// Learn a skill's parameters by trial on the simulated arm (CMA-ES, seed 002).
+    Learn(learn::Args),
 }
 
 impl Command {
@@ -77,6 +80,7 @@ impl Command {
             }
             Command::Run(args) => run::run(args),
             Command::Materials(args) => materials::run(args),
+            Command::Learn(args) => learn::run(args),
         }
     }
 }

@@ -345,8 +345,9 @@ fn measure(record: &mut RunRecord, demo: &DemoProfile, rec: &Recording) {
     record.cut_time_s = rec.position.len() as f64 * period;
 }
 
-/// Runs `text` (a one-node tree) on `cell`, calling `sample` after every tick.
-fn run_tree(
+/// Runs `text` (a one-node tree) on `cell`, calling `sample` after every tick: the outer
+/// error when the tree does not load, the inner one when it ran and did not succeed.
+pub(crate) fn run_tree(
     registry: &sous_engine::Registry<World>,
     text: &str,
     cell: &mut Cell,

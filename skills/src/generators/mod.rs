@@ -1,8 +1,9 @@
 //! Motion generators the skill nodes hand to the robot: the DMP skill motion (p/f/cr-DMP)
 //! and guarded moves, height holding against a push, a frame turn for replaying a demonstration along another direction,
-//! plus the library of skills fitted to the shipped demonstrations.
+//! seed 002's force policy, plus the library of skills fitted to the shipped demonstrations.
 
 pub mod dmp_motion;
+pub mod force_policy;
 pub mod guarded;
 pub mod height_hold;
 pub mod library;

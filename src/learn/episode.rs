@@ -1,0 +1,148 @@
+//! One episode of seed 002's cutting skill (§IV-B) on the simulated arm: a fresh knife cell
+//! with one catalogue item, the knife brought 2 cm over the item's top by the `approach`
+//! node, then the force policy θ pressing it down until it reaches the board, rises 20 cm or
+//! 30 s pass. Reward R = −∫F_z v_z dt (the press's work, J) when the item is cut through;
+//! −100 when the knife never touched it (seed 002), and between −100 and −50 by the depth
+//! reached when it touched but did not cut through.
+
+use serde::{Deserialize, Serialize};
+use sous_sim::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
+use sous_sim::{Scene, CONTROL_DT};
+use sous_skills::generators::force_policy::{
+    ForcePolicy, ForcePolicyConfig, PolicyEnd, PolicyParameters,
+};
+use sous_skills::{MotionStatus, Robot};
+
+use crate::knife_skills::trial::run_tree;
+use crate::registry::registry;
+
+/// Seed 002's reward for an episode in which the knife never touches the item.
+pub const NO_TOUCH_REWARD: f64 = -100.0;
+/// What a cut that touched but did not go through (timed out, rose, stopped) can earn back
+/// from [`NO_TOUCH_REWARD`] by its depth: up to half of it. The paper gives no figure; its
+/// energy alone would rank a gentle press that never cuts best, and a flat −100 leaves the
+/// optimiser nothing to climb until an episode happens to cut through (an assumption).
+const DEPTH_CREDIT: f64 = 50.0;
+/// Height of the start above the item's top, m.
+const START_ABOVE: f64 = 0.02;
+/// Force norm that counts as touching, N.
+const TOUCH: f64 = 0.5;
+
+/// What an episode cuts, and where.
+#[derive(Clone, Debug)]
+pub struct EpisodeSetup {
+    /// The knife scene, its seed fixed (the placement and the sensor noise of every episode).
+    pub scene: Scene,
+    pub food: String,
+}
+
+/// One episode's result. SI units.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Episode {
+    pub theta: PolicyParameters,
+    pub reward: f64,
+    /// ∫F_z v_z dt of the press, J (the reward when the cut went through).
+    pub energy_j: f64,
+    pub through: bool,
+    /// Whether the knife touched the item at all.
+    pub touched: bool,
+    /// How it ended: `on_board`, `rose`, `timed_out` or the safety stop's reason.
+    pub end: String,
+    pub duration_s: f64,
+    /// Largest contact force magnitude (the model's), N.
+    pub peak_force_n: f64,
+}
+
+/// Runs the policy `theta` once.
+pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Episode, String> {
+    let mut scene = setup.scene.clone();
+    scene.disturbances.clear();
+    let board_cell = BoardCell::new(scene, &setup.food, DEMO_ITEM_ON_BOARD)?;
+    let item = board_cell.item()?;
+    let BoardCell {
+        mut cell, board, ..
+    } = board_cell;
+    let origin = item.pose.translation.vector;
+    let start = [origin.x, origin.y, origin.z + item.height + START_ABOVE];
+    let registry = registry()?;
+    let approach = format!(
+        "tree:\n  approach: {{ to: [{:?}, {:?}, {:?}], tau: 2.0 }}\n",
+        start[0], start[1], start[2]
+    );
+    run_tree(&registry, &approach, &mut cell, |_| {})?
+        .map_err(|e| format!("the approach to the item failed: {e}"))?;
+
+    let config = ForcePolicyConfig {
+        board_z: origin.z,
+        ..ForcePolicyConfig::default()
+    };
+    let tcp = cell.state().tcp;
+    cell.execute(Box::new(ForcePolicy::new(theta, tcp, config)))
+        .map_err(|e| e.to_string())?;
+    let (mut energy, mut touched, mut peak, mut steps) = (0.0, false, 0.0f64, 0u64);
+    let max_steps = ((config.time_limit + 1.0) / CONTROL_DT) as u64;
+    while cell.motion_status().is_running() && cell.stop_reason().is_none() && steps < max_steps {
+        let press = -cell.setpoint().wrench[2];
+        cell.step();
+        steps += 1;
+        let down = -cell.state().tcp_twist[2];
+        energy += press * down * CONTROL_DT;
+        let force = cell.contact_wrench().fixed_rows::<3>(0).norm();
+        peak = peak.max(force);
+        touched |= cell
+            .contact_model(board)
+            .and_then(|b| b.items().first())
+            .is_some_and(|i| i.knife_contact().engaged)
+            || force > TOUCH;
+    }
+    let food = cell
+        .contact_model(board)
+        .and_then(|b| b.items().first())
+        .ok_or("the item is gone")?;
+    let through = food.is_cut_through();
+    let depth_fraction = food
+        .cuts()
+        .iter()
+        .filter(|c| c.top > 0.0)
+        .map(|c| c.depth() / c.top)
+        .fold(0.0, f64::max);
+    let height = cell.state().tcp.translation.z - origin.z;
+    let end = match cell.stop_reason() {
+        Some(reason) => reason.to_string(),
+        None if cell.motion_status() == MotionStatus::Succeeded => match end_of(height, &config) {
+            PolicyEnd::OnBoard => "on_board",
+            PolicyEnd::Rose => "rose",
+            PolicyEnd::TimedOut => "timed_out",
+        }
+        .to_string(),
+        None => "timed_out".to_string(),
+    };
+    let reward = if through && cell.stop_reason().is_none() {
+        -energy
+    } else if touched {
+        NO_TOUCH_REWARD + DEPTH_CREDIT * depth_fraction.min(1.0)
+    } else {
+        NO_TOUCH_REWARD
+    };
+    Ok(Episode {
+        theta,
+        reward,
+        energy_j: energy,
+        through,
+        touched,
+        end,
+        duration_s: steps as f64 * CONTROL_DT,
+        peak_force_n: peak,
+    })
+}
+
+/// Why the policy ended, from where the knife is (the generator itself is the cell's now).
+fn end_of(height: f64, config: &ForcePolicyConfig) -> PolicyEnd {
+    if height <= config.on_board {
+        PolicyEnd::OnBoard
+    } else if height >= config.rise_limit {
+        PolicyEnd::Rose
+    } else {
+        PolicyEnd::TimedOut
+    }
+}
