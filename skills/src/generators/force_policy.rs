@@ -1,5 +1,5 @@
 //! Seed 002's 1-D force-based cutting (§IV-B): the knife held over the item, pressed down
-//! along world z with a force the policy changes every step by ΔF_z = s·θ[1:3] + θ4, s the
+//! along world z with a force the policy changes every step by ΔF_z = s·θ\[1:3\] + θ4, s the
 //! knife's distance to the board, its velocity and its acceleration.
 
 use nalgebra::{Isometry3, Vector3};
