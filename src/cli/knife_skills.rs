@@ -13,7 +13,7 @@ use sous_sim::food::catalogue::{self, SEED_000_FOODS};
 use sous_sim::scene::RandomPlacement;
 use sous_skills::generators::Method;
 
-use super::{CliResult, Outcome};
+use super::{did_you_mean, CliResult, Outcome};
 
 #[derive(clap::Args)]
 #[command(
@@ -197,13 +197,9 @@ fn matrix_spec(args: &RunArgs) -> Result<MatrixSpec, String> {
     };
     for food in &foods {
         if catalogue::lookup(food).is_none() {
-            let names: Vec<&str> = catalogue::CATALOGUE
-                .iter()
-                .map(|e| e.material.name)
-                .collect();
             return Err(format!(
                 "unknown food `{food}`{}; the catalogue has {}",
-                did_you_mean(food, &names),
+                did_you_mean(food, catalogue::CATALOGUE.iter().map(|e| e.material.name)),
                 catalogue::names()
             ));
         }
@@ -254,15 +250,6 @@ fn dedup_len<T: Ord + Clone>(v: &[T]) -> usize {
         .cloned()
         .collect::<std::collections::BTreeSet<T>>()
         .len()
-}
-
-fn did_you_mean(word: &str, names: &[&str]) -> String {
-    names
-        .iter()
-        .map(|n| (strsim::levenshtein(word, n), *n))
-        .filter(|(d, _)| *d <= 3)
-        .min()
-        .map_or(String::new(), |(_, n)| format!(" (did you mean `{n}`?)"))
 }
 
 fn progress_bar(len: u64, quiet: bool) -> ProgressBar {

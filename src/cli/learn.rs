@@ -13,7 +13,7 @@ use sous::learn::{learn, run_episode, Episode, EpisodeSetup, LearnOptions, Learn
 use sous_sim::food::catalogue;
 use sous_sim::Scene;
 
-use super::{CliResult, Outcome};
+use super::{did_you_mean, CliResult, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -110,8 +110,12 @@ struct Report<'a> {
 fn run_cut(args: &CutArgs) -> CliResult {
     if catalogue::lookup(&args.food).is_none() {
         eprintln!(
-            "error: unknown food `{}`; the catalogue has {}",
+            "error: unknown food `{}`{}; the catalogue has {}",
             args.food,
+            did_you_mean(
+                &args.food,
+                catalogue::CATALOGUE.iter().map(|e| e.material.name)
+            ),
             catalogue::names()
         );
         return Ok(Outcome::Failed);
@@ -130,6 +134,14 @@ fn run_cut(args: &CutArgs) -> CliResult {
             return Ok(Outcome::Failed);
         }
     };
+    if !matches!(scene.tool, sous_sim::scene::ToolConfig::Knife { .. }) || scene.board.is_none() {
+        eprintln!(
+            "error: {}: the scene needs a knife (`tool: {{ knife: … }}`) and a `board:`, as \
+             trees/scenes/arm_knife.yaml has",
+            args.scene.display()
+        );
+        return Ok(Outcome::Failed);
+    }
     scene.seed = args.seed;
     let setup = EpisodeSetup {
         scene,

@@ -27,6 +27,16 @@ pub enum Outcome {
     Failed,
 }
 
+/// ` (did you mean `x`?)` for the name of `names` closest to `word`, if one is close.
+pub fn did_you_mean<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) -> String {
+    names
+        .into_iter()
+        .map(|n| (strsim::levenshtein(word, n), n))
+        .filter(|(d, _)| *d <= 3)
+        .min()
+        .map_or(String::new(), |(_, n)| format!(" (did you mean `{n}`?)"))
+}
+
 /// A command that could not do its job (exit 2).
 pub type CliResult = Result<Outcome, Box<dyn std::error::Error>>;
 

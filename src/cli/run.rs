@@ -40,7 +40,7 @@ pub struct Args {
     pub seed: Option<u64>,
     /// Where to write the run's files (default: out/<tree name>); an earlier run there is
     /// replaced.
-    #[arg(long)]
+    #[arg(long, short)]
     pub out: Option<PathBuf>,
     /// Stop the run after this many seconds of simulation time.
     #[arg(long, default_value_t = 3600.0)]

@@ -190,6 +190,13 @@ impl Bench {
         placement: RandomPlacement,
     ) -> Result<Bench, String> {
         let scene = Scene::load(scene_file).map_err(|e| e.to_string())?;
+        if !matches!(scene.tool, sous_sim::scene::ToolConfig::Knife { .. }) {
+            return Err(format!(
+                "{}: the scene's tool is not a knife (the knife skills need `tool: {{ knife: … }}`, \
+                 as in trees/scenes/arm_knife.yaml)",
+                scene_file.display()
+            ));
+        }
         if scene.board.is_none() {
             return Err(format!(
                 "{}: the scene has no `board:` to cut on",
