@@ -6,6 +6,7 @@ pub mod control;
 pub mod demo;
 pub mod dmp;
 pub mod events;
+pub mod firmness;
 pub mod generators;
 pub mod materials;
 pub mod motion;

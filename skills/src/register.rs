@@ -3,14 +3,16 @@
 use sous_engine::{Action, Registry, RegistryError};
 
 use crate::nodes::{
-    approach, cut, cut_event, measure_thickness, monitor_cut, near_surface, plan_slices,
-    probe_material, reach_until_contact, recover, retract, roll, slice, to_world, SkillContext,
+    approach, cut, cut_event, force_cut, lookup_policy, measure_thickness, monitor_cut,
+    near_surface, plan_slices, probe_material, reach_until_contact, recover, retract, roll, slice,
+    to_world, SkillContext,
 };
 use crate::robot::Robot;
 
 /// Registers the skill nodes (approach, retract, roll, cut, slice, reach_until_contact,
-/// probe_material, measure_thickness, recover, and the cut event monitor: monitor_cut,
-/// cut_event) with the shipped demonstrations as their models.
+/// probe_material, measure_thickness, recover, the cut event monitor: monitor_cut,
+/// cut_event, and seed 002's learned force cut: lookup_policy, force_cut) with the shipped
+/// demonstrations as their models.
 pub fn register<W: Robot + 'static>(registry: &mut Registry<W>) -> Result<(), RegistryError> {
     register_with(registry, SkillContext::shipped())
 }
@@ -52,6 +54,10 @@ pub fn register_with<W: Robot + 'static>(
         boxed(measure_thickness::MeasureThickness::default())
     })?;
     registry.register_action(recover::spec(), |_| boxed(recover::Recover::default()))?;
+    registry.register_action(force_cut::spec(), |_| boxed(force_cut::ForceCut))?;
+    registry.register_action(lookup_policy::spec(), |_| {
+        boxed(lookup_policy::LookupPolicy)
+    })?;
     registry.register_action(plan_slices::spec(), |_| boxed(plan_slices::PlanSlices))?;
     registry.register_action(to_world::spec(), |_| boxed(to_world::ToWorld))?;
     registry.register_action(near_surface::spec(), |_| boxed(near_surface::NearSurface))?;

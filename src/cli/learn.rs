@@ -12,6 +12,7 @@ use sous::learn::figure::learning_curve;
 use sous::learn::{learn, run_episode, Episode, EpisodeSetup, LearnOptions, Learning};
 use sous_sim::food::catalogue;
 use sous_sim::Scene;
+use sous_skills::firmness::{level_of, PolicyEntry, PolicyTable};
 
 use super::{did_you_mean, CliResult, Outcome};
 
@@ -64,6 +65,14 @@ pub struct CutArgs {
         default_value = "0,0,0,0"
     )]
     pub init: Vec<f64>,
+    /// Start from the policy this firmness table holds for the food's level (the nearest
+    /// level learned), instead of --init: seed 002's warm start.
+    #[arg(long, value_name = "TABLE")]
+    pub warm_start: Option<PathBuf>,
+    /// Write the learned policy into this firmness table at the food's level (the file is
+    /// created if missing; other levels are kept).
+    #[arg(long, value_name = "TABLE")]
+    pub table: Option<PathBuf>,
     /// Initial step size σ0 of the search.
     #[arg(long, default_value_t = 0.1)]
     pub sigma: f64,
@@ -120,13 +129,33 @@ fn run_cut(args: &CutArgs) -> CliResult {
         );
         return Ok(Outcome::Failed);
     }
-    let Ok(initial) = <[f64; 4]>::try_from(args.init.as_slice()) else {
+    let Ok(mut initial) = <[f64; 4]>::try_from(args.init.as_slice()) else {
         eprintln!(
             "error: --init takes four numbers, θ1,θ2,θ3,θ4; found {}",
             args.init.len()
         );
         return Ok(Outcome::Failed);
     };
+    let level = catalogue::lookup(&args.food).map_or(1, |e| level_of(e.material.hardness_w()));
+    if let Some(path) = &args.warm_start {
+        match read_table(path).and_then(|t| {
+            t.nearest(level)
+                .map(|(l, e)| (l, e.theta, e.food.clone()))
+                .ok_or_else(|| format!("{}: the table has no level", path.display()))
+        }) {
+            Ok((from, theta, food)) => {
+                println!(
+                    "warm start: level {from} (learned on {food}) for {}'s level {level}",
+                    args.food
+                );
+                initial = theta;
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                return Ok(Outcome::Failed);
+            }
+        }
+    }
     let mut scene = match Scene::load(&args.scene) {
         Ok(s) => s,
         Err(e) => {
@@ -195,6 +224,34 @@ fn run_cut(args: &CutArgs) -> CliResult {
     let last = run_episode(&setup, learned_theta)?;
     let wall = started.elapsed().as_secs_f64();
     write_outputs(&out, args, &options, &first, &last, learning.as_ref(), wall)?;
+    if let (Some(path), false) = (&args.table, last.through) {
+        eprintln!(
+            "{}: unchanged: the learned policy did not cut {} through ({})",
+            path.display(),
+            args.food,
+            last.end
+        );
+    } else if let Some(path) = &args.table {
+        let mut table = if path.exists() {
+            read_table(path)?
+        } else {
+            PolicyTable::default()
+        };
+        table.levels.insert(
+            level,
+            PolicyEntry {
+                theta: last.theta,
+                food: args.food.clone(),
+                reward: last.reward,
+            },
+        );
+        std::fs::write(path, table.to_yaml()).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!(
+            "{}: level {level} is now {}'s policy",
+            path.display(),
+            args.food
+        );
+    }
     println!(
         "initial θ {}: reward {:.3}{}",
         fmt_theta(&initial),
@@ -217,6 +274,11 @@ fn run_cut(args: &CutArgs) -> CliResult {
         if jobs == 1 { "" } else { "s" }
     );
     Ok(Outcome::Ok)
+}
+
+fn read_table(path: &Path) -> Result<PolicyTable, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    PolicyTable::from_yaml(&text, &path.display().to_string())
 }
 
 fn outcome(e: &Episode) -> String {

@@ -8,9 +8,7 @@
 use serde::{Deserialize, Serialize};
 use sous_sim::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
 use sous_sim::{Scene, CONTROL_DT};
-use sous_skills::generators::force_policy::{
-    ForcePolicy, ForcePolicyConfig, PolicyEnd, PolicyParameters,
-};
+use sous_skills::generators::force_policy::{ForcePolicy, ForcePolicyConfig, PolicyParameters};
 use sous_skills::{MotionStatus, Robot};
 
 use crate::knife_skills::trial::run_tree;
@@ -46,7 +44,7 @@ pub struct Episode {
     pub through: bool,
     /// Whether the knife touched the item at all.
     pub touched: bool,
-    /// How it ended: `on_board`, `rose`, `timed_out` or the safety stop's reason.
+    /// How it ended: `on_board`, `rose`, `timeout` or the safety stop's reason.
     pub end: String,
     pub duration_s: f64,
     /// Largest contact force magnitude (the model's), N.
@@ -106,16 +104,13 @@ pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Epis
         .filter(|c| c.top > 0.0)
         .map(|c| c.depth() / c.top)
         .fold(0.0, f64::max);
-    let height = cell.state().tcp.translation.z - origin.z;
-    let end = match cell.stop_reason() {
-        Some(reason) => reason.to_string(),
-        None if cell.motion_status() == MotionStatus::Succeeded => match end_of(height, &config) {
-            PolicyEnd::OnBoard => "on_board",
-            PolicyEnd::Rose => "rose",
-            PolicyEnd::TimedOut => "timed_out",
+    let end = match (cell.stop_reason(), cell.motion_status()) {
+        (Some(reason), _) => reason.to_string(),
+        (None, MotionStatus::Succeeded) => "on_board".to_string(),
+        (None, MotionStatus::Failed(reason)) => {
+            reason.split(':').next().unwrap_or("failed").to_string()
         }
-        .to_string(),
-        None => "timed_out".to_string(),
+        (None, MotionStatus::Running { .. }) => "timeout".to_string(),
     };
     let reward = if through && cell.stop_reason().is_none() {
         -energy
@@ -134,15 +129,4 @@ pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Epis
         duration_s: steps as f64 * CONTROL_DT,
         peak_force_n: peak,
     })
-}
-
-/// Why the policy ended, from where the knife is (the generator itself is the cell's now).
-fn end_of(height: f64, config: &ForcePolicyConfig) -> PolicyEnd {
-    if height <= config.on_board {
-        PolicyEnd::OnBoard
-    } else if height >= config.rise_limit {
-        PolicyEnd::Rose
-    } else {
-        PolicyEnd::TimedOut
-    }
 }

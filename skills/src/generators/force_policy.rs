@@ -171,7 +171,15 @@ impl MotionGenerator for ForcePolicy {
             None => MotionStatus::Running {
                 progress: (self.elapsed / self.config.time_limit).min(1.0),
             },
-            Some(_) => MotionStatus::Succeeded,
+            Some(PolicyEnd::OnBoard) => MotionStatus::Succeeded,
+            Some(PolicyEnd::Rose) => MotionStatus::Failed(format!(
+                "rose: the knife went {:.0} cm above the board without reaching it",
+                self.config.rise_limit * 100.0
+            )),
+            Some(PolicyEnd::TimedOut) => MotionStatus::Failed(format!(
+                "timeout: the knife did not reach the board in {:.0} s",
+                self.config.time_limit
+            )),
         }
     }
 
@@ -226,5 +234,6 @@ mod tests {
         let state = at(high);
         policy.step(&state, 1e-3);
         assert_eq!(policy.end(), Some(PolicyEnd::Rose));
+        assert!(matches!(policy.status(), MotionStatus::Failed(r) if r.starts_with("rose")));
     }
 }

@@ -4,6 +4,8 @@
 pub mod approach;
 pub mod cut;
 pub mod cut_event;
+pub mod force_cut;
+pub mod lookup_policy;
 pub mod measure_thickness;
 pub mod monitor_cut;
 pub mod near_surface;
