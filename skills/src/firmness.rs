@@ -47,10 +47,7 @@ pub struct PolicyTable {
 impl PolicyTable {
     /// Parses `text` (`file` names it in errors, with line and column).
     pub fn from_yaml(text: &str, file: &str) -> Result<Self, String> {
-        let table: PolicyTable = serde_yaml::from_str(text).map_err(|e| match e.location() {
-            Some(l) => format!("{file}:{}:{}: {e}", l.line(), l.column()),
-            None => format!("{file}: {e}"),
-        })?;
+        let table: PolicyTable = crate::yaml_file::parse(text).map_err(|e| e.located(file))?;
         for (level, entry) in &table.levels {
             if !(1..=10).contains(level) {
                 return Err(format!("{file}: level {level}: levels run from 1 to 10"));

@@ -14,6 +14,7 @@ pub mod nodes;
 pub mod probe_reference;
 mod register;
 pub mod robot;
+mod yaml_file;
 
 pub use motion::{Gains, MotionGenerator, MotionStatus, Setpoint};
 pub use register::{register, register_with};

@@ -75,21 +75,16 @@ pub enum SlicingLookupError {
 impl SlicingTable {
     /// Parses `text`; `file` names it in errors.
     pub fn from_yaml(text: &str, file: &str) -> Result<SlicingTable, MaterialsError> {
-        let parsed: TableFile = serde_yaml::from_str(text).map_err(|e| match e.location() {
-            Some(loc) => {
-                // serde_yaml appends " at line L column C"; the prefix says it already.
-                let full = e.to_string();
-                let suffix = format!(" at line {} column {}", loc.line(), loc.column());
-                MaterialsError::Invalid {
-                    file: file.to_string(),
-                    line: loc.line(),
-                    column: loc.column(),
-                    message: full.strip_suffix(&suffix).unwrap_or(&full).to_string(),
-                }
-            }
+        let parsed: TableFile = crate::yaml_file::parse(text).map_err(|e| match e.at {
+            Some((line, column)) => MaterialsError::Invalid {
+                file: file.to_string(),
+                line,
+                column,
+                message: e.message,
+            },
             None => MaterialsError::Other {
                 file: file.to_string(),
-                message: e.to_string(),
+                message: e.message,
             },
         })?;
         if parsed.materials.0.is_empty() {

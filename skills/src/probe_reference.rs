@@ -33,10 +33,7 @@ pub const SHIPPED: &str = include_str!("../../trees/materials/probe_reference.ya
 impl ProbeReferences {
     /// Parses `text` (`file` names it in errors, with line and column).
     pub fn from_yaml(text: &str, file: &str) -> Result<Self, String> {
-        let refs: ProbeReferences = serde_yaml::from_str(text).map_err(|e| match e.location() {
-            Some(l) => format!("{file}:{}:{}: {e}", l.line(), l.column()),
-            None => format!("{file}: {e}"),
-        })?;
+        let refs: ProbeReferences = crate::yaml_file::parse(text).map_err(|e| e.located(file))?;
         for (i, m) in refs.materials.iter().enumerate() {
             if !(m.stiffness_per_m > 0.0
                 && m.hardness_per_m > 0.0
