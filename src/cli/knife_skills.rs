@@ -6,14 +6,13 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sous::knife_skills::figure::successes_plot;
 use sous::knife_skills::{Bench, KnifeSkill, MatrixSpec, Shard, Table};
 use sous_sim::food::catalogue::{self, SEED_000_FOODS};
 use sous_sim::scene::RandomPlacement;
 use sous_skills::generators::Method;
 
-use super::{did_you_mean, CliResult, Outcome};
+use super::{did_you_mean, progress_bar, CliResult, Outcome};
 
 #[derive(clap::Args)]
 #[command(
@@ -159,7 +158,7 @@ fn run_matrix(args: &RunArgs) -> CliResult {
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     super::interrupt::install()?;
-    let bar = progress_bar(bench.trials(shard).len() as u64, args.quiet);
+    let bar = progress_bar(bench.trials(shard).len() as u64, "runs", args.quiet);
     let started = Instant::now();
     let table = bench.run(
         shard,
@@ -250,19 +249,6 @@ fn dedup_len<T: Ord + Clone>(v: &[T]) -> usize {
         .cloned()
         .collect::<std::collections::BTreeSet<T>>()
         .len()
-}
-
-fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if quiet {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    if let Ok(style) = ProgressStyle::with_template(
-        "{bar:40} {pos}/{len} runs, {elapsed} elapsed, ETA {eta}  {msg}",
-    ) {
-        bar.set_style(style);
-    }
-    bar
 }
 
 fn merge(dirs: &[PathBuf], out: &Path) -> CliResult {

@@ -6,7 +6,6 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde::Serialize;
 use sous::learn::figure::learning_curve;
 use sous::learn::{learn, run_episode, Episode, EpisodeSetup, LearnOptions, Learning};
@@ -14,7 +13,7 @@ use sous_sim::food::catalogue;
 use sous_sim::Scene;
 use sous_skills::firmness::{level_of, PolicyEntry, PolicyTable};
 
-use super::{did_you_mean, CliResult, Outcome};
+use super::{did_you_mean, progress_bar, CliResult, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -196,7 +195,7 @@ fn run_cut(args: &CutArgs) -> CliResult {
     let learning = if args.episodes == 0 {
         None
     } else {
-        let bar = progress_bar(args.episodes as u64, args.quiet);
+        let bar = progress_bar(args.episodes as u64, "episodes", args.quiet);
         let best = std::sync::Mutex::new(f64::NEG_INFINITY);
         let result = learn(
             &setup,
@@ -294,19 +293,6 @@ fn outcome(e: &Episode) -> String {
 
 fn fmt_theta(t: &[f64; 4]) -> String {
     format!("[{:.4}, {:.4}, {:.4}, {:.4}]", t[0], t[1], t[2], t[3])
-}
-
-fn progress_bar(len: u64, quiet: bool) -> ProgressBar {
-    let bar = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr());
-    if quiet {
-        bar.set_draw_target(ProgressDrawTarget::hidden());
-    }
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes, ETA {eta}  {msg}")
-    {
-        bar.set_style(style);
-    }
-    bar
 }
 
 fn write_outputs(

@@ -5,6 +5,7 @@
 
 use std::collections::BTreeMap;
 
+use sous::report::telemetry::tool_work;
 use sous::report::{Criterion, Metric, MetricValue, TelemetrySample, Unit};
 use sous_engine::yaml::report::MetricDef;
 use sous_engine::{Blackboard, ParamValue, Value};
@@ -380,17 +381,11 @@ fn stats(xs: &[f64]) -> (f64, f64) {
     (mean, var.sqrt())
 }
 
-/// Work the tool did on the world, J: Σ −f·Δp over the telemetry samples (the sensor reads
-/// what the world exerts on the tool; the tool exerts the opposite). Tick-rate samples: the
-/// force is held over each step (seed 002's energy, ∫F·v dt, to the sampling's accuracy).
+/// Work the tool did on the world over the telemetry, J (the sensor's force, the TCP's path).
 fn work(samples: &[TelemetrySample]) -> f64 {
-    samples
-        .windows(2)
-        .map(|w| {
-            let (a, b) = (&w[0], &w[1]);
-            (0..3)
-                .map(|i| -a.wrench[i] * (b.tcp.position[i] - a.tcp.position[i]))
-                .sum::<f64>()
-        })
-        .sum()
+    tool_work(
+        samples
+            .iter()
+            .map(|s| ([s.wrench[0], s.wrench[1], s.wrench[2]], s.tcp.position)),
+    )
 }

@@ -37,6 +37,24 @@ pub fn did_you_mean<'a>(word: &str, names: impl IntoIterator<Item = &'a str>) ->
         .map_or(String::new(), |(_, n)| format!(" (did you mean `{n}`?)"))
 }
 
+/// A progress bar on stderr for `len` `items` (hidden with `quiet`; indicatif draws nothing
+/// when stderr is not a terminal), with the elapsed time and an ETA.
+pub fn progress_bar(len: u64, items: &str, quiet: bool) -> indicatif::ProgressBar {
+    use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+    let target = if quiet {
+        ProgressDrawTarget::hidden()
+    } else {
+        ProgressDrawTarget::stderr()
+    };
+    let bar = ProgressBar::with_draw_target(Some(len), target);
+    let template =
+        format!("{{bar:40}} {{pos}}/{{len}} {items}, {{elapsed}} elapsed, ETA {{eta}}  {{msg}}");
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style);
+    }
+    bar
+}
+
 /// A command that could not do its job (exit 2).
 pub type CliResult = Result<Outcome, Box<dyn std::error::Error>>;
 

@@ -19,6 +19,7 @@ use sous_skills::generators::Method;
 use super::similarity::{force_similarity, ZSeries};
 use super::KnifeSkill;
 use crate::registry::{registry, World};
+use crate::report::telemetry::tool_work;
 
 /// Tree ticks per second, as missions run.
 pub const TICK_HZ: f64 = 100.0;
@@ -185,11 +186,7 @@ pub fn run_trial_with(
     let intended = item.pose.inverse_transform_point(&Point3::from(entry)).x;
 
     let registry = registry()?;
-    let approach = format!(
-        "tree:\n  approach: {{ to: {}, tau: 2.0 }}\n",
-        yaml_vector(&start)
-    );
-    let approached = run_tree(&registry, &approach, &mut cell, |_| {})?;
+    let approached = approach(&registry, &mut cell, &start)?;
     let mut record = RunRecord {
         food: spec.food.clone(),
         skill: spec.skill.name().to_string(),
@@ -335,14 +332,28 @@ fn measure(record: &mut RunRecord, demo: &DemoProfile, rec: &Recording) {
         record.cut_speed_mps = Some(descent / (engaged_ticks as f64 * period));
     }
     record.peak_force_n = rec.force.iter().map(|f| f.norm()).fold(0.0, f64::max);
-    // The model's force on the tool is held over each tick; the tool exerts its opposite.
-    record.energy_j = rec
-        .position
-        .windows(2)
-        .zip(&rec.force)
-        .map(|(p, f)| -f.dot(&(p[1] - p[0])))
-        .sum();
+    record.energy_j = tool_work(
+        rec.force
+            .iter()
+            .zip(&rec.position)
+            .map(|(f, p)| ((*f).into(), (*p).into())),
+    );
     record.cut_time_s = rec.position.len() as f64 * period;
+}
+
+/// Brings the knife to `to` (TCP position, world frame, m) with the `approach` node at half
+/// its demonstrated speed, as a mission's tree does: the outer error when the tree does not
+/// load, the inner one when the motion failed.
+pub(crate) fn approach(
+    registry: &sous_engine::Registry<World>,
+    cell: &mut Cell,
+    to: &Vector3<f64>,
+) -> Result<Result<(), String>, String> {
+    let tree = format!(
+        "tree:\n  approach: {{ to: {}, tau: 2.0 }}\n",
+        yaml_vector(to)
+    );
+    run_tree(registry, &tree, cell, |_| {})
 }
 
 /// Runs `text` (a one-node tree) on `cell`, calling `sample` after every tick: the outer

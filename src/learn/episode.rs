@@ -11,7 +11,7 @@ use sous_sim::{Scene, CONTROL_DT};
 use sous_skills::generators::force_policy::{ForcePolicy, ForcePolicyConfig, PolicyParameters};
 use sous_skills::{MotionStatus, Robot};
 
-use crate::knife_skills::trial::run_tree;
+use crate::knife_skills::trial::approach;
 use crate::registry::registry;
 
 /// Seed 002's reward for an episode in which the knife never touches the item.
@@ -61,13 +61,8 @@ pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Epis
         mut cell, board, ..
     } = board_cell;
     let origin = item.pose.translation.vector;
-    let start = [origin.x, origin.y, origin.z + item.height + START_ABOVE];
-    let registry = registry()?;
-    let approach = format!(
-        "tree:\n  approach: {{ to: [{:?}, {:?}, {:?}], tau: 2.0 }}\n",
-        start[0], start[1], start[2]
-    );
-    run_tree(&registry, &approach, &mut cell, |_| {})?
+    let start = origin + nalgebra::Vector3::new(0.0, 0.0, item.height + START_ABOVE);
+    approach(&registry()?, &mut cell, &start)?
         .map_err(|e| format!("the approach to the item failed: {e}"))?;
 
     let config = ForcePolicyConfig {

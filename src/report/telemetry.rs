@@ -11,6 +11,23 @@ use sous_skills::RobotState;
 
 use super::format::fixed;
 
+/// Work the tool did on the world, J: Σ −f·Δp over samples of (the force the world exerts on
+/// the tool, N; the tool's position, m), in time order; the tool exerts the opposite force,
+/// held over each step (seed 002's energy ∫F·v dt, to the sampling's accuracy).
+pub fn tool_work(samples: impl IntoIterator<Item = ([f64; 3], [f64; 3])>) -> f64 {
+    let mut samples = samples.into_iter();
+    let Some(mut previous) = samples.next() else {
+        return 0.0;
+    };
+    samples
+        .map(|next| {
+            let ((f, p0), p1) = (previous, next.1);
+            previous = next;
+            (0..3).map(|i| -f[i] * (p1[i] - p0[i])).sum::<f64>()
+        })
+        .sum()
+}
+
 /// Decimals written for every float column: micrometres, micro-newtons, microseconds.
 const DECIMALS: usize = 6;
 
