@@ -13,9 +13,13 @@ use common::OutDir;
 use mission::{last_tcp_z, report, sous};
 
 fn run_slicing(out: &Path, scene: &str, seed: &str) -> std::process::Output {
+    run_tree("trees/slicing.yaml", out, scene, seed)
+}
+
+fn run_tree(tree: &str, out: &Path, scene: &str, seed: &str) -> std::process::Output {
     sous(&[
         "run",
-        "trees/slicing.yaml",
+        tree,
         "--scene",
         scene,
         "--seed",
@@ -113,23 +117,64 @@ fn tofu_gets_its_own_slice_parameters_from_the_probe_and_is_cut_within_tolerance
         String::from_utf8_lossy(&run.stderr),
         serde_json::to_string_pretty(&r).unwrap_or_default()
     );
-    let trace = fs::read_to_string(out.join("trace.jsonl")).expect("trace");
-    let written = |key: &str| {
-        trace
-            .lines()
-            .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-            .find(|e| e["event"] == "write" && e["key"] == key)
-            .map(|e| e["value"].clone())
-            .unwrap_or_else(|| panic!("{key} never written"))
-    };
+    let written = |key: &str| first_write(&out, key);
     assert_eq!(written("material"), "tofu");
     assert_eq!(written("amplitude").as_f64(), Some(0.0));
     assert_eq!(written("height").as_f64(), Some(0.05));
+    assert_five_slices_within_tolerance(&r);
+}
+
+/// The first value the run's trace shows written to `key`.
+fn first_write(out: &Path, key: &str) -> serde_json::Value {
+    let trace = fs::read_to_string(out.join("trace.jsonl")).expect("trace");
+    trace
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .find(|e| e["event"] == "write" && e["key"] == key)
+        .map(|e| e["value"].clone())
+        .unwrap_or_else(|| panic!("{key} never written"))
+}
+
+fn assert_five_slices_within_tolerance(r: &serde_json::Value) {
     assert_eq!(r["metrics"]["slices_cut"], 5);
     for s in r["slices"].as_array().expect("per-slice results") {
         assert!(
             s["error_m"].as_f64().expect("error_m").abs() <= 0.0015,
             "slice {s}"
+        );
+    }
+}
+
+/// Seed 002 §III-D in the mission: the probe names the material, its reference hardness
+/// gives the firmness level (cucumber 7, tofu 1), the table gives the policy learned for it,
+/// and each cut pressed with that policy goes through to the board: five slices within
+/// ±1.5 mm, under the force limit, each press well within its 30 s.
+#[test]
+fn the_policy_learned_for_the_items_firmness_cuts_cucumber_and_tofu_within_tolerance() {
+    for (scene, seed, level) in [
+        ("trees/scenes/slicing_cucumber.yaml", "4", 7),
+        ("trees/scenes/slicing_tofu.yaml", "2", 1),
+    ] {
+        let out = OutDir::new("slicing-learned");
+        let run = run_tree("trees/slicing_learned.yaml", &out, scene, seed);
+        let r = report(&out);
+        assert_eq!(
+            run.status.code(),
+            Some(0),
+            "{scene}: {}\n{}",
+            String::from_utf8_lossy(&run.stderr),
+            serde_json::to_string_pretty(&r).unwrap_or_default()
+        );
+        assert_eq!(first_write(&out, "firmness"), level, "{scene}");
+        assert_eq!(first_write(&out, "theta").as_array().map(Vec::len), Some(4));
+        assert_five_slices_within_tolerance(&r);
+        let max_force = r["metrics"]["max_force_n"].as_f64().expect("max force");
+        assert!(max_force < 30.0, "{scene}: max force {max_force} N");
+        // Six presses (the heel trim and five slices).
+        let pressing = r["metrics"]["cut_time_s"].as_f64().expect("cut time");
+        assert!(
+            pressing > 0.0 && pressing < 6.0 * 10.0,
+            "{scene}: pressed {pressing} s"
         );
     }
 }

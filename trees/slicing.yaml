@@ -9,6 +9,7 @@
 # Units: metres, newtons, seconds; world frame, z up.
 name: slicing
 scene: scenes/slicing_cucumber.yaml
+include: lib/slicing.yaml    # judge_material, see_board
 blackboard:
   slices: 5
   thickness: 0.01            # m
@@ -45,16 +46,6 @@ tree:
             - subtree: { tree: cut_one, cut: $cut, board: $board, board_marker: $board_marker, park: $park, amplitude: $amplitude, height: $height, max_force: $max_force }
     - approach: { name: park_last, to: $park, tau: 3.0 }
 subtrees:
-  # One press of the knife into the item, where no slice will be cut; the slicing amplitude
-  # and height of the material it feels like (seed 001, Table 6.1).
-  judge_material:
-    ports: { at: in, board: in, item: in, amplitude: out, height: out }
-    tree:
-      sequence:
-        - to_world: { name: probe_point, pose: $at, frame: $board, world: $probe_world }
-        - approach: { name: above_probe, to: $probe_world, height: 0.06, tau: 2.0 }
-        - probe_material: { name: press, depth: 0.0008, speed: 0.005, width: $item.width, stiffness: $stiffness, hardness: $hardness, material: $material, amplitude: $amplitude, height: $height }
-        - retract: { name: probe_lift, height: 0.06 }
   # One cut: above it, down to the item, saw until the event monitor says through, lift. A
   # knife that slips along the item's skin would not cut where planned: lift and try that cut
   # again. A stop (the force limit) clears, lifts and fails the mission with its reason.
@@ -67,16 +58,7 @@ subtrees:
             attempts: 3
             child:
               sequence:
-                - fallback:
-                    name: see_board
-                    children:
-                      # Taken anew only when it moved: each frame's noise (0.3 mm read level)
-                      # would otherwise move every cut by as much.
-                      - marker_pose: { name: board_now, id: $board_marker, level: true, hold: $board, pose: $board }
-                      # The arm hides the marker: park out of the camera's view and look again.
-                      - sequence:
-                          - approach: { name: park_to_see, to: $park, tau: 2.5 }
-                          - marker_pose: { name: board_again, id: $board_marker, level: true, hold: $board, pose: $board }
+                - subtree: { tree: see_board, board: $board, board_marker: $board_marker, park: $park }
                 - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
                 - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
                 - parallel:

@@ -91,6 +91,8 @@ pub fn reference_press(scene: Scene, food: &str, press: Press) -> Result<ProbeRe
             material: food.to_string(),
             stiffness_per_m: k / width,
             hardness_per_m: w / width,
+            reference_hardness_w: crate::food::catalogue::lookup(food)
+                .map(|e| e.material.hardness_w()),
         }),
         _ => Err(format!("{food}: the press read no indentation ({r:?})")),
     }

@@ -14,6 +14,10 @@ pub struct ProbeReference {
     pub stiffness_per_m: f64,
     /// Force at the probe's depth per metre of edge in contact, N/m.
     pub hardness_per_m: f64,
+    /// Seed 000's reference hardness w of the material (a 1 cm disc pressed 5 mm), N: what
+    /// its firmness level follows from (`lookup_policy`). Optional in a user's table.
+    #[serde(default)]
+    pub reference_hardness_w: Option<f64>,
 }
 
 /// The references, as read from their file.
@@ -38,10 +42,12 @@ impl ProbeReferences {
             if !(m.stiffness_per_m > 0.0
                 && m.hardness_per_m > 0.0
                 && m.stiffness_per_m.is_finite()
-                && m.hardness_per_m.is_finite())
+                && m.hardness_per_m.is_finite()
+                && m.reference_hardness_w
+                    .is_none_or(|w| w > 0.0 && w.is_finite()))
             {
                 return Err(format!(
-                    "{file}: materials[{i}] ({}): stiffness_per_m and hardness_per_m must be positive numbers",
+                    "{file}: materials[{i}] ({}): stiffness_per_m, hardness_per_m and reference_hardness_w must be positive numbers",
                     m.material
                 ));
             }

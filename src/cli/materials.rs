@@ -64,6 +64,8 @@ pub fn run(args: &Args) -> CliResult {
         "# Reference knife presses for `probe_material`'s classifier, per metre of edge in contact:\n\
          # {} mm past contact at {} mm/s on one catalogue item of each food, laid across the blade of\n\
          # `{}`. Made by `sous materials calibrate`; re-measure for another knife or other foods.\n\
+         # reference_hardness_w: seed 000's w of the catalogue food (N), whose firmness level\n\
+         # `lookup_policy` reads.\n\
          depth: {depth}\nspeed: {speed}\nmaterials:\n",
         depth * 1e3,
         speed * 1e3,
@@ -73,10 +75,16 @@ pub fn run(args: &Args) -> CliResult {
     for (i, food) in foods.iter().enumerate() {
         eprintln!("[{}/{}] {food}", i + 1, foods.len());
         match reference_press(base.clone(), food, press) {
-            Ok(r) => text.push_str(&format!(
-                "  - {{ material: {}, stiffness_per_m: {:.4e}, hardness_per_m: {:.4e} }}\n",
-                r.material, r.stiffness_per_m, r.hardness_per_m
-            )),
+            Ok(r) => {
+                text.push_str(&format!(
+                    "  - {{ material: {}, stiffness_per_m: {:.4e}, hardness_per_m: {:.4e}",
+                    r.material, r.stiffness_per_m, r.hardness_per_m
+                ));
+                if let Some(w) = r.reference_hardness_w {
+                    text.push_str(&format!(", reference_hardness_w: {w:.4e}"));
+                }
+                text.push_str(" }\n");
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 failed += 1;

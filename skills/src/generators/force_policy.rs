@@ -44,8 +44,10 @@ pub struct ForcePolicyConfig {
     pub time_limit: f64,
     /// … or once the knife is this far above the board, m (seed 002: 20 cm: it went up).
     pub rise_limit: f64,
-    /// … or once the knife is this close to the board, m: it reached the board (0: its
-    /// surface, which the pressed edge dents a little).
+    /// … or once, within this height of the board, the knife has stopped descending or the
+    /// contact pushes back harder than it presses, m: it is on the board (a board height seen
+    /// by a camera is good to a few millimetres).
+    /// Reaching the board's surface (height ≤ 0) always ends it; with 0 only that does.
     pub on_board: f64,
     /// Impedance across the cut and about every axis; along z the setpoint follows the
     /// knife, so the arm only damps its motion there and the press drives it.
@@ -93,7 +95,22 @@ pub struct ForcePolicy {
     last_velocity: Option<f64>,
     acceleration: f64,
     end: Option<PolicyEnd>,
+    /// The knife's height at the last policy steps, newest last (m, world z).
+    recent_z: [f64; STALLED_PERIODS + 1],
+    policy_steps: usize,
 }
+
+/// A knife descending slower than this is not descending, m/s: a cut in progress runs at
+/// 3–10 mm/s. Measured on positions over [`STALLED_PERIODS`] policy periods: the twist
+/// sensor's jitter is larger than this.
+const STALLED_SPEED: f64 = 0.0005;
+/// How many policy periods (30 ms: a knife stalled on the board under a ramping press
+/// reaches the force limit within a few tenths of a second).
+const STALLED_PERIODS: usize = 3;
+/// A contact pushing back harder than the knife presses by this much is the board, N: in
+/// the item the knife moves and its damping takes from the press; on the board the press
+/// and the impact both come back (the sensor's noise is a few tenths of a newton).
+const BOARD_PUSH: f64 = 2.0;
 
 impl ForcePolicy {
     /// The policy `theta` from the knife's pose `start`, pressing with 0 N at first.
@@ -108,6 +125,8 @@ impl ForcePolicy {
             last_velocity: None,
             acceleration: 0.0,
             end: None,
+            recent_z: [start.translation.vector.z; STALLED_PERIODS + 1],
+            policy_steps: 0,
         }
     }
 
@@ -143,8 +162,16 @@ impl MotionGenerator for ForcePolicy {
                 };
                 let max = self.config.max_press;
                 self.press = (self.press + s.increment(&self.theta)).clamp(-max, max);
+                self.recent_z.rotate_left(1);
+                self.recent_z[STALLED_PERIODS] = p.z;
+                self.policy_steps += 1;
             }
-            self.end = if height <= self.config.on_board {
+            let descent = self.recent_z[0] - self.recent_z[STALLED_PERIODS];
+            let window = STALLED_PERIODS as f64 * self.config.period;
+            let stalled = self.policy_steps > STALLED_PERIODS && descent < STALLED_SPEED * window;
+            let pushed_back = state.wrench[2] - self.press > BOARD_PUSH;
+            let resting = height <= self.config.on_board && (stalled || pushed_back);
+            self.end = if height <= 0.0 || resting {
                 Some(PolicyEnd::OnBoard)
             } else if height >= self.config.rise_limit {
                 Some(PolicyEnd::Rose)
@@ -235,5 +262,39 @@ mod tests {
         policy.step(&state, 1e-3);
         assert_eq!(policy.end(), Some(PolicyEnd::Rose));
         assert!(matches!(policy.status(), MotionStatus::Failed(r) if r.starts_with("rose")));
+    }
+
+    #[test]
+    fn within_the_band_a_knife_at_rest_has_reached_the_board_and_one_still_cutting_has_not() {
+        let config = ForcePolicyConfig {
+            on_board: 0.002,
+            ..ForcePolicyConfig::default()
+        };
+        // Within 2 mm of the board as seen, still descending at 3 mm/s: the cut goes on.
+        let start = Isometry3::translation(0.5, 0.0, 0.0018);
+        let mut policy = ForcePolicy::new([0.0, 0.0, 0.0, 0.5], start, config);
+        let mut z = 0.0018;
+        for _ in 0..100 {
+            z -= 0.003 * 1e-3;
+            policy.step(&at(Isometry3::translation(0.5, 0.0, z)), 1e-3);
+        }
+        assert_eq!(policy.end(), None);
+        // At rest there: it has ended on the board within three policy periods and one.
+        let resting = at(Isometry3::translation(0.5, 0.0, z));
+        for _ in 0..25 {
+            policy.step(&resting, 1e-3);
+        }
+        assert_eq!(policy.end(), None, "ended before three periods at rest");
+        for _ in 0..16 {
+            policy.step(&resting, 1e-3);
+        }
+        assert_eq!(policy.end(), Some(PolicyEnd::OnBoard));
+        // Outside the band, at rest is only a stall in the item.
+        let high = Isometry3::translation(0.5, 0.0, 0.004);
+        let mut policy = ForcePolicy::new([0.0; 4], high, config);
+        for _ in 0..100 {
+            policy.step(&at(high), 1e-3);
+        }
+        assert_eq!(policy.end(), None);
     }
 }

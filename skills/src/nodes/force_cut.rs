@@ -13,6 +13,7 @@ pub fn spec() -> NodeSpec {
     NodeSpec::new("force_cut", Category::Action, "Cuts down from the knife's pose with seed 002's force policy θ until the knife reaches the board; fails if it rises 20 cm or takes longer than `time_limit`.")
         .port(PortDecl::input("theta", ValueType::List, "the policy's four parameters: ΔF_z [N per 10 ms] = θ1·x [cm] + θ2·ẋ [cm/s] + θ3·ẍ [m/s²] + θ4"))
         .port(PortDecl::input("board_height", ValueType::Float, "height of the board's surface, m (world z): x is measured from it"))
+        .port(PortDecl::input("on_board", ValueType::Float, "the cut ends once the knife is this close to `board_height`, m: the knife ends there once it stops descending (a board height seen by a camera from 1 m is good to about 3 mm; a knife stalled on the board would press on to the force limit)").default(0.004).at_least(0.0))
         .port(PortDecl::input("time_limit", ValueType::Float, "s").default(30.0).above(0.0))
         .needs(Capability::Robot)
 }
@@ -44,10 +45,12 @@ impl<W: Robot> Action<W> for ForceCut {
             let theta = theta(ctx.input::<Vec<Value>>("theta").map_err(invalid)?)?;
             let board_z: f64 = ctx.input("board_height").map_err(invalid)?;
             let time_limit: f64 = ctx.input("time_limit").map_err(invalid)?;
+            let on_board: f64 = ctx.input("on_board").map_err(invalid)?;
             let state = measured(ctx)?;
             let config = ForcePolicyConfig {
                 board_z,
                 time_limit,
+                on_board,
                 ..ForcePolicyConfig::default()
             };
             Ok(start_motion(

@@ -27,6 +27,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::output("material", ValueType::String, "the material the press feels most like").optional())
         .port(PortDecl::output("amplitude", ValueType::Float, "that material's slicing amplitude, m (seed 001 Table 6.1)").optional())
         .port(PortDecl::output("height", ValueType::Float, "that material's slicing height, m (seed 001 Table 6.1)").optional())
+        .port(PortDecl::output("reference_hardness", ValueType::Float, "that material's reference hardness w, N (seed 000: a 1 cm disc pressed 5 mm), from the references: the firmness `lookup_policy` reads").optional())
         .needs(Capability::Robot)
 }
 
@@ -68,8 +69,13 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
         .classify(stiffness, hardness, width, |m| table.get(m).is_some())
         .ok_or_else(|| format!("invalid_input: cannot classify a press of {stiffness} N/m, {hardness} N over {width} m among the slicing table's materials"))?;
     let material = found.material.clone();
+    let reference_w = found.reference_hardness_w;
     ctx.set_output("material", material.clone())
         .map_err(invalid)?;
+    // A user's table may lack w: the key stays unwritten, and a node reading it reports so.
+    if let Some(w) = reference_w {
+        ctx.set_output("reference_hardness", w).map_err(invalid)?;
+    }
     let (amplitude, height) = table.parameters(&material).map_err(|e| e.to_string())?;
     ctx.set_output("amplitude", amplitude).map_err(invalid)?;
     ctx.set_output("height", height).map_err(invalid)?;
