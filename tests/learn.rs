@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use sous::learn::{learn, EpisodeSetup, LearnOptions};
+use sous::learn::{learn, run_episode, Episode, EpisodeSetup, LearnOptions};
 use sous_sim::Scene;
 
 fn setup() -> EpisodeSetup {
@@ -16,18 +16,23 @@ fn setup() -> EpisodeSetup {
     }
 }
 
+/// The force policy's episodes on `setup`, as `learn` takes them.
+fn cut(setup: &EpisodeSetup) -> impl Fn(&[f64]) -> Result<Episode, String> + Sync + '_ {
+    |theta| run_episode(setup, theta.try_into().map_err(|_| "four parameters")?)
+}
+
 #[test]
 fn one_or_two_threads_learn_the_same_policy_from_the_same_seed() {
     let setup = setup();
     let options = LearnOptions {
         episodes: 8,
         seed: 5,
-        initial: [0.0, 0.0, 0.0, 0.1],
+        initial: vec![0.0, 0.0, 0.0, 0.1],
         sigma: 0.05,
         population: Some(4),
     };
     let run = |jobs| {
-        learn(&setup, &options, jobs, || false, |_| {})
+        learn(cut(&setup), &options, jobs, || false, |_| {})
             .expect("learns")
             .expect("not stopped")
     };
@@ -54,16 +59,16 @@ fn a_few_generations_find_a_cut_through_with_less_energy_than_the_initial_ramp()
         },
         food: "cucumber".into(),
     };
-    let start = sous::learn::run_episode(&setup, initial).expect("episode");
+    let start = run_episode(&setup, initial).expect("episode");
     assert!(start.through, "{start:?}");
     let options = LearnOptions {
         episodes: 24,
         seed: 5,
-        initial,
+        initial: initial.to_vec(),
         sigma: 0.05,
         population: None,
     };
-    let learning = learn(&setup, &options, 2, || false, |_| {})
+    let learning = learn(cut(&setup), &options, 2, || false, |_| {})
         .expect("learns")
         .expect("not stopped");
     let best = &learning.best.episode;
@@ -82,6 +87,44 @@ fn a_few_generations_find_a_cut_through_with_less_energy_than_the_initial_ramp()
         start.energy_j
     );
     // The search's mean, the policy `learned.yaml` ships, cuts through too.
-    let learned = sous::learn::run_episode(&setup, learning.learned).expect("episode");
+    let learned = cut(&setup)(&learning.learned).expect("episode");
     assert!(learned.through, "{learned:?}");
+}
+
+/// The richer variant: seed 001's saw, θ = 0 its Table 6.1 row for cucumber, learns within two
+/// generations a saw that cuts through with clearly less work (the tool's ∫F·v dt).
+#[test]
+fn two_generations_of_the_saw_cut_through_with_less_work_than_table_6_1s_row() {
+    use sous::learn::saw::{run_saw_episode, SawParameters};
+    let setup = setup();
+    let start = SawParameters::start_for("cucumber");
+    let saw = |theta: &[f64]| run_saw_episode(&setup, &start, theta);
+    let first = saw(&[0.0, 0.0, 0.0]).expect("episode");
+    assert!(first.through, "{first:?}");
+    let options = LearnOptions {
+        episodes: 14,
+        seed: 2,
+        initial: vec![0.0; 3],
+        sigma: 0.5,
+        population: None,
+    };
+    let learning = learn(saw, &options, 2, || false, |_| {})
+        .expect("learns")
+        .expect("not stopped");
+    assert_eq!(learning.generations, 2);
+    let best = &learning.best.episode;
+    eprintln!(
+        "Table 6.1's row {:.3} J, best {:.3} J at episode {} ({:?})",
+        first.energy_j,
+        best.energy_j,
+        learning.best.index + 1,
+        start.at(&best.theta)
+    );
+    assert!(best.through);
+    assert!(
+        best.energy_j < 0.8 * first.energy_j,
+        "best {} J vs Table 6.1's row {} J",
+        best.energy_j,
+        first.energy_j
+    );
 }

@@ -1,6 +1,7 @@
-//! `sous learn cut --food F [--episodes 130] [--seed N] [--jobs N] [--out DIR]`: seed 002's
-//! cutting skill learned by CMA-ES on the simulated arm (`sous::learn` does the work); writes
-//! `learned.yaml`, `report.json`, `learning_curve.png` and `summary.md`.
+//! `sous learn cut|slice --food F [--episodes 130] [--seed N] [--jobs N] [--out DIR]`: seed
+//! 002's cutting skill (or the richer variant, seed 001's saw) learned by CMA-ES on the
+//! simulated arm (`sous::learn` does the work); writes `learned.yaml`, `report.json`,
+//! `learning_curve.png` and `summary.md`.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -8,6 +9,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 use sous::learn::figure::learning_curve;
+use sous::learn::saw::{run_saw_episode, SawParameters};
 use sous::learn::{learn, run_episode, Episode, EpisodeSetup, LearnOptions, Learning};
 use sous_sim::food::catalogue;
 use sous_sim::Scene;
@@ -26,18 +28,14 @@ pub enum Skill {
     /// Seed 002's 1-D force-based cut: ΔF_z = θ1·x + θ2·ẋ + θ3·ẍ + θ4 every 10 ms (x the
     /// knife's height above the board in cm, ẋ in cm/s, ẍ in m/s²), reward −∫F_z v_z dt.
     Cut(CutArgs),
+    /// The richer variant: seed 001's saw (the `slice` skill), its stroke amplitude, its
+    /// height per action and the arm's stiffness during the stroke, with the same reward.
+    Slice(SliceArgs),
 }
 
+/// What every learning run takes.
 #[derive(clap::Args)]
-#[command(
-    after_help = "An episode cuts one catalogue item on the knife scene's board (same \
-                        placement and sensor noise every episode, from --seed) and ends when \
-                        the knife reaches the board, rises 20 cm or 30 s pass. Reward: \
-                        −∫F_z v_z dt (J) when the item is cut through; −100 when the knife \
-                        never touched it; −100…−50 by the depth reached otherwise. Same seed, \
-                        same result, whatever --jobs. --episodes 0 only runs --init once."
-)]
-pub struct CutArgs {
+pub struct CommonArgs {
     /// The catalogue food to cut.
     #[arg(long, default_value = "cucumber")]
     pub food: String,
@@ -50,12 +48,59 @@ pub struct CutArgs {
     /// Worker threads [default: all cores].
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Output directory [default: out/learn-cut-FOOD].
+    /// Output directory [default: out/learn-SKILL-FOOD].
     #[arg(long, short)]
     pub out: Option<PathBuf>,
     /// The knife scene.
     #[arg(long, default_value = "trees/scenes/arm_knife.yaml")]
     pub scene: PathBuf,
+    /// Initial step size σ0 of the search [default: 0.1 for cut, 0.5 for slice].
+    #[arg(long)]
+    pub sigma: Option<f64>,
+    /// Episodes per generation [default: CMA-ES's 4 + ⌊3 ln n⌋ for n parameters: 8 for
+    /// cut, 7 for slice].
+    #[arg(long)]
+    pub population: Option<usize>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(clap::Args)]
+#[command(
+    after_help = "An episode saws one catalogue item on the knife scene's board (same \
+                        placement and sensor noise every episode, from --seed): down to \
+                        contact, then `slice` actions until the item is cut through, a safety \
+                        stop, or 8 actions. θ = 0 is the food's row of seed 001's Table 6.1 \
+                        and the skill's 1500 N/m; a unit of θ is 5 cm of amplitude, 1 cm of \
+                        height, a factor e of stiffness. Reward as for `cut`, the tool's work \
+                        ∫F·v dt along all three axes (a saw's stroke works along the blade too)."
+)]
+pub struct SliceArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
+    /// Initial mean of the search, θ_amplitude,θ_height,θ_stiffness.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        allow_hyphen_values = true,
+        default_value = "0,0,0"
+    )]
+    pub init: Vec<f64>,
+}
+
+#[derive(clap::Args)]
+#[command(
+    after_help = "An episode cuts one catalogue item on the knife scene's board (same \
+                        placement and sensor noise every episode, from --seed) and ends when \
+                        the knife reaches the board, rises 20 cm or 30 s pass. Reward: \
+                        −∫F_z v_z dt (J) when the item is cut through; −100 when the knife \
+                        never touched it; −100…−50 by the depth reached otherwise. Same seed, \
+                        same result, whatever --jobs. --episodes 0 only runs --init once."
+)]
+pub struct CutArgs {
+    #[command(flatten)]
+    pub common: CommonArgs,
     /// Initial mean of the search, θ1,θ2,θ3,θ4 (a warm start: another food's learned θ).
     #[arg(
         long,
@@ -72,20 +117,95 @@ pub struct CutArgs {
     /// created if missing; other levels are kept).
     #[arg(long, value_name = "TABLE")]
     pub table: Option<PathBuf>,
-    /// Initial step size σ0 of the search.
-    #[arg(long, default_value_t = 0.1)]
-    pub sigma: f64,
-    /// Episodes per generation [default: CMA-ES's 8 for four parameters].
-    #[arg(long)]
-    pub population: Option<usize>,
-    /// No progress bar.
-    #[arg(long, short)]
-    pub quiet: bool,
 }
 
 pub fn run(args: &Args) -> CliResult {
     match &args.skill {
         Skill::Cut(cut) => run_cut(cut),
+        Skill::Slice(slice) => run_slice(slice),
+    }
+}
+
+/// The skill being learned: how an episode runs and how its θ reads.
+enum Learner {
+    /// Seed 002's force policy.
+    Cut,
+    /// Seed 001's saw, from these parameters at θ = 0.
+    Saw(SawParameters),
+}
+
+impl Learner {
+    fn name(&self) -> &'static str {
+        match self {
+            Learner::Cut => "cut",
+            Learner::Saw(_) => "slice",
+        }
+    }
+
+    fn episode(&self, setup: &EpisodeSetup, theta: &[f64]) -> Result<Episode, String> {
+        match self {
+            Learner::Cut => {
+                let theta = <[f64; 4]>::try_from(theta).map_err(|_| {
+                    format!(
+                        "the force policy takes four parameters, found {}",
+                        theta.len()
+                    )
+                })?;
+                run_episode(setup, theta)
+            }
+            Learner::Saw(start) => run_saw_episode(setup, start, theta),
+        }
+    }
+
+    /// θ as a reader wants it: the policy's numbers, or the saw's parameters in their units.
+    fn describe(&self, theta: &[f64]) -> String {
+        match self {
+            Learner::Cut => format!(
+                "[{}]",
+                theta
+                    .iter()
+                    .map(|x| format!("{x:.4}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            Learner::Saw(start) => match start.at(theta) {
+                Ok(p) => format!(
+                    "amplitude {:.1} mm, height {:.1} mm, stiffness {:.0} N/m",
+                    p.amplitude * 1e3,
+                    p.height * 1e3,
+                    p.stiffness
+                ),
+                Err(e) => e,
+            },
+        }
+    }
+
+    fn parameters(&self, theta: &[f64]) -> Option<SawParameters> {
+        match self {
+            Learner::Cut => None,
+            Learner::Saw(start) => start.at(theta).ok(),
+        }
+    }
+
+    /// The comment `learned.yaml` starts with.
+    fn header(&self) -> &'static str {
+        match self {
+            Learner::Cut => {
+                "# sous learn cut: seed 002's force policy, ΔF_z [N per 10 ms] = θ1·x [cm] + θ2·ẋ [cm/s]\n\
+                 # + θ3·ẍ [m/s²] + θ4, x the knife's height above the board.\n"
+            }
+            Learner::Saw(_) => {
+                "# sous learn slice: seed 001's saw (the `slice` skill) with learned parameters: use\n\
+                 # `parameters` as the slice node's amplitude (m), height (m) and stiffness (N/m).\n"
+            }
+        }
+    }
+
+    fn default_sigma(&self) -> f64 {
+        match self {
+            Learner::Cut => 0.1,
+            Learner::Saw(_) => 0.5,
+        }
     }
 }
 
@@ -94,12 +214,17 @@ pub fn run(args: &Args) -> CliResult {
 struct Learned<'a> {
     skill: &'static str,
     food: &'a str,
-    /// The learned policy (the search's final mean).
-    theta: [f64; 4],
+    /// The learned θ (the search's final mean).
+    theta: &'a [f64],
+    /// What it stands for, for the saw.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    parameters: Option<SawParameters>,
     reward: f64,
     energy_j: f64,
     through: bool,
-    initial_theta: [f64; 4],
+    initial_theta: &'a [f64],
+    #[serde(skip_serializing_if = "Option::is_none")]
+    initial_parameters: Option<SawParameters>,
     initial_reward: f64,
     episodes: usize,
     seed: u64,
@@ -115,90 +240,81 @@ struct Report<'a> {
     wall_time_s: f64,
 }
 
-fn run_cut(args: &CutArgs) -> CliResult {
-    if catalogue::lookup(&args.food).is_none() {
-        eprintln!(
-            "error: unknown food `{}`{}; the catalogue has {}",
-            args.food,
-            did_you_mean(
-                &args.food,
-                catalogue::CATALOGUE.iter().map(|e| e.material.name)
-            ),
-            catalogue::names()
-        );
-        return Ok(Outcome::Failed);
-    }
-    let Ok(mut initial) = <[f64; 4]>::try_from(args.init.as_slice()) else {
-        eprintln!(
-            "error: --init takes four numbers, θ1,θ2,θ3,θ4; found {}",
-            args.init.len()
-        );
-        return Ok(Outcome::Failed);
-    };
-    let level = catalogue::lookup(&args.food).map_or(1, |e| level_of(e.material.hardness_w()));
-    if let Some(path) = &args.warm_start {
-        match read_table(path).and_then(|t| {
-            t.nearest(level)
-                .map(|(l, e)| (l, e.theta, e.food.clone()))
-                .ok_or_else(|| format!("{}: the table has no level", path.display()))
-        }) {
-            Ok((from, theta, food)) => {
-                println!(
-                    "warm start: level {from} (learned on {food}) for {}'s level {level}",
-                    args.food
-                );
-                initial = theta;
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                return Ok(Outcome::Failed);
-            }
+/// What a learning run did.
+struct Outcomes {
+    first: Episode,
+    last: Episode,
+    learning: Option<Learning>,
+    level: u8,
+}
+
+/// The food's check, printed; `None` when it is not in the catalogue.
+fn known_food(food: &str) -> Option<u8> {
+    match catalogue::lookup(food) {
+        Some(e) => Some(level_of(e.material.hardness_w())),
+        None => {
+            eprintln!(
+                "error: unknown food `{food}`{}; the catalogue has {}",
+                did_you_mean(food, catalogue::CATALOGUE.iter().map(|e| e.material.name)),
+                catalogue::names()
+            );
+            None
         }
     }
-    let mut scene = match Scene::load(&args.scene) {
+}
+
+/// Loads the scene, learns from `initial` and writes the outputs; `None` when the scene is
+/// refused or the run was interrupted (the reason printed).
+fn learn_and_write(
+    common: &CommonArgs,
+    learner: &Learner,
+    initial: Vec<f64>,
+    level: u8,
+) -> Result<Option<Outcomes>, Box<dyn std::error::Error>> {
+    let mut scene = match Scene::load(&common.scene) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
-            return Ok(Outcome::Failed);
+            return Ok(None);
         }
     };
     if !matches!(scene.tool, sous_sim::scene::ToolConfig::Knife { .. }) || scene.board.is_none() {
         eprintln!(
             "error: {}: the scene needs a knife (`tool: {{ knife: … }}`) and a `board:`, as \
              trees/scenes/arm_knife.yaml has",
-            args.scene.display()
+            common.scene.display()
         );
-        return Ok(Outcome::Failed);
+        return Ok(None);
     }
-    scene.seed = args.seed;
+    scene.seed = common.seed;
     let setup = EpisodeSetup {
         scene,
-        food: args.food.clone(),
+        food: common.food.clone(),
     };
     let options = LearnOptions {
-        episodes: args.episodes,
-        seed: args.seed,
-        initial,
-        sigma: args.sigma,
-        population: args.population,
+        episodes: common.episodes,
+        seed: common.seed,
+        initial: initial.clone(),
+        sigma: common.sigma.unwrap_or(learner.default_sigma()),
+        population: common.population,
     };
-    let jobs = args
+    let jobs = common
         .jobs
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let out = args
+    let out = common
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("out/learn-cut-{}", args.food)));
+        .unwrap_or_else(|| PathBuf::from(format!("out/learn-{}-{}", learner.name(), common.food)));
     super::interrupt::install()?;
     let started = Instant::now();
-    let first = run_episode(&setup, initial)?;
-    let learning = if args.episodes == 0 {
+    let first = learner.episode(&setup, &initial)?;
+    let learning = if common.episodes == 0 {
         None
     } else {
-        let bar = progress_bar(args.episodes as u64, "episodes", args.quiet);
+        let bar = progress_bar(common.episodes as u64, "episodes", common.quiet);
         let best = std::sync::Mutex::new(f64::NEG_INFINITY);
         let result = learn(
-            &setup,
+            |theta| learner.episode(&setup, theta),
             &options,
             jobs,
             || super::interrupt::requested().is_some(),
@@ -215,56 +331,34 @@ fn run_cut(args: &CutArgs) -> CliResult {
             Some(l) => Some(l),
             None => {
                 eprintln!("interrupted: nothing written");
-                return Ok(Outcome::Failed);
+                return Ok(None);
             }
         }
     };
-    let learned_theta = learning.as_ref().map_or(initial, |l| l.learned);
-    let last = run_episode(&setup, learned_theta)?;
+    let learned_theta = learning.as_ref().map_or(initial, |l| l.learned.clone());
+    let last = learner.episode(&setup, &learned_theta)?;
     let wall = started.elapsed().as_secs_f64();
-    write_outputs(&out, args, &options, &first, &last, learning.as_ref(), wall)?;
-    if let (Some(path), false) = (&args.table, last.through) {
-        eprintln!(
-            "{}: unchanged: the learned policy did not cut {} through ({})",
-            path.display(),
-            args.food,
-            last.end
-        );
-    } else if let Some(path) = &args.table {
-        let mut table = if path.exists() {
-            read_table(path)?
-        } else {
-            PolicyTable::default()
-        };
-        table.levels.insert(
-            level,
-            PolicyEntry {
-                theta: last.theta,
-                food: args.food.clone(),
-                reward: last.reward,
-            },
-        );
-        std::fs::write(path, table.to_yaml()).map_err(|e| format!("{}: {e}", path.display()))?;
-        println!(
-            "{}: level {level} is now {}'s policy",
-            path.display(),
-            args.food
-        );
-    }
+    let done = Outcomes {
+        first,
+        last,
+        learning,
+        level,
+    };
+    write_outputs(&out, common, learner, &options, &done, wall)?;
     println!(
-        "initial θ {}: reward {:.3}{}",
-        fmt_theta(&initial),
-        first.reward,
-        outcome(&first)
+        "initial {}: reward {:.3}{}",
+        learner.describe(&done.first.theta),
+        done.first.reward,
+        outcome(&done.first)
     );
-    if let Some(l) = &learning {
+    if let Some(l) = &done.learning {
         println!(
-            "learned θ {} after {} episodes ({} generations): reward {:.3}{}",
-            fmt_theta(&l.learned),
+            "learned {} after {} episodes ({} generations): reward {:.3}{}",
+            learner.describe(&l.learned),
             l.episodes.len(),
             l.generations,
-            last.reward,
-            outcome(&last)
+            done.last.reward,
+            outcome(&done.last)
         );
     }
     println!(
@@ -272,7 +366,98 @@ fn run_cut(args: &CutArgs) -> CliResult {
         out.display(),
         if jobs == 1 { "" } else { "s" }
     );
+    Ok(Some(done))
+}
+
+fn run_cut(args: &CutArgs) -> CliResult {
+    let Some(level) = known_food(&args.common.food) else {
+        return Ok(Outcome::Failed);
+    };
+    let Ok(mut initial) = <[f64; 4]>::try_from(args.init.as_slice()) else {
+        eprintln!(
+            "error: --init takes four numbers, θ1,θ2,θ3,θ4; found {}",
+            args.init.len()
+        );
+        return Ok(Outcome::Failed);
+    };
+    if let Some(path) = &args.warm_start {
+        match read_table(path).and_then(|t| {
+            t.nearest(level)
+                .map(|(l, e)| (l, e.theta, e.food.clone()))
+                .ok_or_else(|| format!("{}: the table has no level", path.display()))
+        }) {
+            Ok((from, theta, food)) => {
+                println!(
+                    "warm start: level {from} (learned on {food}) for {}'s level {level}",
+                    args.common.food
+                );
+                initial = theta;
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                return Ok(Outcome::Failed);
+            }
+        }
+    }
+    let Some(done) = learn_and_write(&args.common, &Learner::Cut, initial.to_vec(), level)? else {
+        return Ok(Outcome::Failed);
+    };
+    let Some(path) = &args.table else {
+        return Ok(Outcome::Ok);
+    };
+    let last = &done.last;
+    match <[f64; 4]>::try_from(last.theta.as_slice()) {
+        Ok(theta) if last.through => {
+            let mut table = if path.exists() {
+                read_table(path)?
+            } else {
+                PolicyTable::default()
+            };
+            table.levels.insert(
+                done.level,
+                PolicyEntry {
+                    theta,
+                    food: args.common.food.clone(),
+                    reward: last.reward,
+                },
+            );
+            std::fs::write(path, table.to_yaml())
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+            println!(
+                "{}: level {} is now {}'s policy",
+                path.display(),
+                done.level,
+                args.common.food
+            );
+        }
+        _ => eprintln!(
+            "{}: unchanged: the learned policy did not cut {} through ({})",
+            path.display(),
+            args.common.food,
+            last.end
+        ),
+    }
     Ok(Outcome::Ok)
+}
+
+fn run_slice(args: &SliceArgs) -> CliResult {
+    let Some(level) = known_food(&args.common.food) else {
+        return Ok(Outcome::Failed);
+    };
+    if args.init.len() != 3 {
+        eprintln!(
+            "error: --init takes three numbers, θ_amplitude,θ_height,θ_stiffness; found {}",
+            args.init.len()
+        );
+        return Ok(Outcome::Failed);
+    }
+    let learner = Learner::Saw(SawParameters::start_for(&args.common.food));
+    Ok(
+        match learn_and_write(&args.common, &learner, args.init.clone(), level)? {
+            Some(_) => Outcome::Ok,
+            None => Outcome::Failed,
+        },
+    )
 }
 
 fn read_table(path: &Path) -> Result<PolicyTable, String> {
@@ -291,17 +476,12 @@ fn outcome(e: &Episode) -> String {
     }
 }
 
-fn fmt_theta(t: &[f64; 4]) -> String {
-    format!("[{:.4}, {:.4}, {:.4}, {:.4}]", t[0], t[1], t[2], t[3])
-}
-
 fn write_outputs(
     out: &Path,
-    args: &CutArgs,
+    common: &CommonArgs,
+    learner: &Learner,
     options: &LearnOptions,
-    first: &Episode,
-    last: &Episode,
-    learning: Option<&Learning>,
+    done: &Outcomes,
     wall: f64,
 ) -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
@@ -309,26 +489,25 @@ fn write_outputs(
         let path = out.join(name);
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
+    let (first, last, learning) = (&done.first, &done.last, done.learning.as_ref());
     let learned = Learned {
-        skill: "cut",
-        food: &args.food,
-        theta: last.theta,
+        skill: learner.name(),
+        food: &common.food,
+        theta: &last.theta,
+        parameters: learner.parameters(&last.theta),
         reward: last.reward,
         energy_j: last.energy_j,
         through: last.through,
-        initial_theta: first.theta,
+        initial_theta: &first.theta,
+        initial_parameters: learner.parameters(&first.theta),
         initial_reward: first.reward,
         episodes: learning.map_or(0, |l| l.episodes.len()),
-        seed: args.seed,
+        seed: common.seed,
     };
-    let yaml = format!(
-        "# sous learn cut: seed 002's force policy, ΔF_z [N per 10 ms] = θ1·x [cm] + θ2·ẋ [cm/s]\n\
-         # + θ3·ẍ [m/s²] + θ4, x the knife's height above the board.\n{}",
-        serde_yaml::to_string(&learned)?
-    );
+    let yaml = format!("{}{}", learner.header(), serde_yaml::to_string(&learned)?);
     write("learned.yaml", &yaml)?;
     let report = Report {
-        food: &args.food,
+        food: &common.food,
         options,
         initial: first,
         learned: last,
@@ -340,33 +519,30 @@ fn write_outputs(
         &(serde_json::to_string_pretty(&report)? + "\n"),
     )?;
     if let Some(l) = learning {
-        learning_curve(
-            l,
-            &format!("Learning to cut {} (seed 002 Fig. 8)", args.food),
-        )
-        .render()
-        .and_then(|r| r.save(&out.join("learning_curve.png")))
-        .map_err(|e| format!("learning_curve.png: {e}"))?;
+        let title = match learner {
+            Learner::Cut => format!("Learning to cut {} (seed 002 Fig. 8)", common.food),
+            Learner::Saw(_) => format!("Learning to saw {} (seed 002's reward)", common.food),
+        };
+        learning_curve(l, &title)
+            .render()
+            .and_then(|r| r.save(&out.join("learning_curve.png")))
+            .map_err(|e| format!("learning_curve.png: {e}"))?;
     }
-    write("summary.md", &summary(args, first, last, learning, wall))?;
+    write("summary.md", &summary(common, learner, done, wall))?;
     Ok(())
 }
 
-fn summary(
-    args: &CutArgs,
-    first: &Episode,
-    last: &Episode,
-    learning: Option<&Learning>,
-    wall: f64,
-) -> String {
+fn summary(common: &CommonArgs, learner: &Learner, done: &Outcomes, wall: f64) -> String {
+    let (first, last) = (&done.first, &done.last);
     let mut s = String::new();
     let better = last.reward > first.reward;
     let _ = writeln!(
         s,
-        "# {} learning to cut {} (seed {}): reward {:.3} → {:.3}\n",
+        "# {} learning to {} {} (seed {}): reward {:.3} → {:.3}\n",
         if better { "✅" } else { "➖" },
-        args.food,
-        args.seed,
+        learner.name(),
+        common.food,
+        common.seed,
         first.reward,
         last.reward
     );
@@ -379,7 +555,7 @@ fn summary(
         let _ = writeln!(
             s,
             "| {name} | {} | {:.3} | {} | {:.3} | {:.1} | {:.1} |",
-            fmt_theta(&e.theta),
+            learner.describe(&e.theta),
             e.reward,
             if e.through { "yes" } else { e.end.as_str() },
             e.energy_j,
@@ -387,7 +563,7 @@ fn summary(
             e.peak_force_n
         );
     }
-    if let Some(l) = learning {
+    if let Some(l) = &done.learning {
         let best = &l.best;
         let _ = writeln!(
             s,

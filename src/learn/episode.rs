@@ -7,7 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 use sous_sim::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
-use sous_sim::{Scene, CONTROL_DT};
+use sous_sim::food::CuttingBoard;
+use sous_sim::{Cell, ModelHandle, Scene, CONTROL_DT};
 use sous_skills::generators::force_policy::{ForcePolicy, ForcePolicyConfig, PolicyParameters};
 use sous_skills::{MotionStatus, Robot};
 
@@ -22,7 +23,7 @@ pub const NO_TOUCH_REWARD: f64 = -100.0;
 /// optimiser nothing to climb until an episode happens to cut through (an assumption).
 const DEPTH_CREDIT: f64 = 50.0;
 /// Height of the start above the item's top, m.
-const START_ABOVE: f64 = 0.02;
+pub(crate) const START_ABOVE: f64 = 0.02;
 /// Force norm that counts as touching, N.
 const TOUCH: f64 = 0.5;
 
@@ -37,7 +38,8 @@ pub struct EpisodeSetup {
 /// One episode's result. SI units.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Episode {
-    pub theta: PolicyParameters,
+    /// The skill's parameters (the force policy's θ1–θ4, or the saw's, see `saw.rs`).
+    pub theta: Vec<f64>,
     pub reward: f64,
     /// ∫F_z v_z dt of the press, J (the reward when the cut went through).
     pub energy_j: f64,
@@ -51,54 +53,101 @@ pub struct Episode {
     pub peak_force_n: f64,
 }
 
+/// A fresh knife cell holding one `setup.food` item, the knife brought [`START_ABOVE`] over
+/// the item's top by the `approach` node: where every episode starts.
+pub(crate) struct EpisodeStart {
+    pub cell: Cell,
+    pub board: ModelHandle<CuttingBoard>,
+    /// The board's surface under the item (world z, m).
+    pub board_z: f64,
+}
+
+impl EpisodeStart {
+    pub fn new(setup: &EpisodeSetup) -> Result<Self, String> {
+        let mut scene = setup.scene.clone();
+        scene.disturbances.clear();
+        let board_cell = BoardCell::new(scene, &setup.food, DEMO_ITEM_ON_BOARD)?;
+        let item = board_cell.item()?;
+        let BoardCell {
+            mut cell, board, ..
+        } = board_cell;
+        let origin = item.pose.translation.vector;
+        let start = origin + nalgebra::Vector3::new(0.0, 0.0, item.height + START_ABOVE);
+        approach(&registry()?, &mut cell, &start)?
+            .map_err(|e| format!("the approach to the item failed: {e}"))?;
+        Ok(EpisodeStart {
+            cell,
+            board,
+            board_z: origin.z,
+        })
+    }
+
+    /// Whether the item is cut through, and the deepest cut's fraction of the item's height.
+    pub fn cut(&self) -> Result<(bool, f64), String> {
+        let food = self
+            .cell
+            .contact_model(self.board)
+            .and_then(|b| b.items().first())
+            .ok_or("the item is gone")?;
+        let depth_fraction = food
+            .cuts()
+            .iter()
+            .filter(|c| c.top > 0.0)
+            .map(|c| c.depth() / c.top)
+            .fold(0.0, f64::max);
+        Ok((food.is_cut_through(), depth_fraction))
+    }
+
+    /// Whether the knife engages the item, or feels more than a touch.
+    pub fn touching(&self) -> bool {
+        self.cell
+            .contact_model(self.board)
+            .and_then(|b| b.items().first())
+            .is_some_and(|i| i.knife_contact().engaged)
+            || self.cell.contact_wrench().fixed_rows::<3>(0).norm() > TOUCH
+    }
+}
+
+/// Seed 002's reward: the energy spent when the cut went through without a safety stop,
+/// [`NO_TOUCH_REWARD`] when the knife never touched, and the depth's credit otherwise.
+pub(crate) fn reward(through: bool, stopped: bool, touched: bool, depth: f64, energy: f64) -> f64 {
+    if through && !stopped {
+        -energy
+    } else if touched {
+        NO_TOUCH_REWARD + DEPTH_CREDIT * depth.min(1.0)
+    } else {
+        NO_TOUCH_REWARD
+    }
+}
+
 /// Runs the policy `theta` once.
 pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Episode, String> {
-    let mut scene = setup.scene.clone();
-    scene.disturbances.clear();
-    let board_cell = BoardCell::new(scene, &setup.food, DEMO_ITEM_ON_BOARD)?;
-    let item = board_cell.item()?;
-    let BoardCell {
-        mut cell, board, ..
-    } = board_cell;
-    let origin = item.pose.translation.vector;
-    let start = origin + nalgebra::Vector3::new(0.0, 0.0, item.height + START_ABOVE);
-    approach(&registry()?, &mut cell, &start)?
-        .map_err(|e| format!("the approach to the item failed: {e}"))?;
-
+    let mut start = EpisodeStart::new(setup)?;
     let config = ForcePolicyConfig {
-        board_z: origin.z,
+        board_z: start.board_z,
         ..ForcePolicyConfig::default()
     };
+    let cell = &mut start.cell;
     let tcp = cell.state().tcp;
     cell.execute(Box::new(ForcePolicy::new(theta, tcp, config)))
         .map_err(|e| e.to_string())?;
     let (mut energy, mut touched, mut peak, mut steps) = (0.0, false, 0.0f64, 0u64);
     let max_steps = ((config.time_limit + 1.0) / CONTROL_DT) as u64;
-    while cell.motion_status().is_running() && cell.stop_reason().is_none() && steps < max_steps {
+    while start.cell.motion_status().is_running()
+        && start.cell.stop_reason().is_none()
+        && steps < max_steps
+    {
+        let cell = &mut start.cell;
         let press = -cell.setpoint().wrench[2];
         cell.step();
         steps += 1;
         let down = -cell.state().tcp_twist[2];
         energy += press * down * CONTROL_DT;
-        let force = cell.contact_wrench().fixed_rows::<3>(0).norm();
-        peak = peak.max(force);
-        touched |= cell
-            .contact_model(board)
-            .and_then(|b| b.items().first())
-            .is_some_and(|i| i.knife_contact().engaged)
-            || force > TOUCH;
+        peak = peak.max(cell.contact_wrench().fixed_rows::<3>(0).norm());
+        touched |= start.touching();
     }
-    let food = cell
-        .contact_model(board)
-        .and_then(|b| b.items().first())
-        .ok_or("the item is gone")?;
-    let through = food.is_cut_through();
-    let depth_fraction = food
-        .cuts()
-        .iter()
-        .filter(|c| c.top > 0.0)
-        .map(|c| c.depth() / c.top)
-        .fold(0.0, f64::max);
+    let (through, depth_fraction) = start.cut()?;
+    let cell = &start.cell;
     let end = match (cell.stop_reason(), cell.motion_status()) {
         (Some(reason), _) => reason.to_string(),
         (None, MotionStatus::Succeeded) => "on_board".to_string(),
@@ -107,16 +156,15 @@ pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Epis
         }
         (None, MotionStatus::Running { .. }) => "timeout".to_string(),
     };
-    let reward = if through && cell.stop_reason().is_none() {
-        -energy
-    } else if touched {
-        NO_TOUCH_REWARD + DEPTH_CREDIT * depth_fraction.min(1.0)
-    } else {
-        NO_TOUCH_REWARD
-    };
     Ok(Episode {
-        theta,
-        reward,
+        theta: theta.to_vec(),
+        reward: reward(
+            through,
+            cell.stop_reason().is_some(),
+            touched,
+            depth_fraction,
+            energy,
+        ),
         energy_j: energy,
         through,
         touched,

@@ -1,5 +1,5 @@
 //! The learning curve (seed 002 Fig. 8): the reward of every episode and the best so far,
-//! and the policy's four parameters per episode (its Fig. 9).
+//! and the skill's parameters per episode (its Fig. 9).
 
 use super::Learning;
 use crate::report::plots::{LinePlot, LineStyle, Panel, Series, PALETTE};
@@ -42,7 +42,11 @@ pub fn learning_curve(learning: &Learning, title: &str) -> LinePlot {
     }
     // The plots' font has no Greek: theta spelled out.
     let mut params = Panel::new("theta");
-    for i in 0..4 {
+    let n = learning
+        .episodes
+        .first()
+        .map_or(0, |e| e.episode.theta.len());
+    for i in 0..n {
         let y: Vec<f64> = learning
             .episodes
             .iter()

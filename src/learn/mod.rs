@@ -1,18 +1,17 @@
-//! Learning a cutting skill by trial (seed 002): CMA-ES (the `cmaes` crate) searches the four
-//! parameters θ of the force policy, each generation's episodes run in parallel on the
-//! simulated arm, deterministic from the seed whatever the number of threads. `sous learn
-//! cut` is its command line.
+//! Learning a cutting skill by trial (seed 002): CMA-ES (the `cmaes` crate) searches a
+//! skill's parameters θ (the force policy's four, or the saw's amplitude, height and
+//! stiffness), each generation's episodes run in parallel on the simulated arm, deterministic
+//! from the seed whatever the number of threads. `sous learn cut|slice` is its command line.
 
 pub mod episode;
 pub mod figure;
+pub mod saw;
 
 use std::sync::Mutex;
 
 use cmaes::{CMAESOptions, DVector, Mode};
-use serde::{Deserialize, Serialize};
-use sous_skills::generators::force_policy::PolicyParameters;
-
 pub use episode::{run_episode, Episode, EpisodeSetup};
+use serde::{Deserialize, Serialize};
 
 /// How to search.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -20,8 +19,8 @@ pub struct LearnOptions {
     /// Episodes to run at least (whole generations: the last one may overshoot).
     pub episodes: usize,
     pub seed: u64,
-    /// Initial mean of the search and its step size σ0 (θ's units, see `PolicyState`).
-    pub initial: PolicyParameters,
+    /// Initial mean of the search and its step size σ0 (in θ's units: the skill's).
+    pub initial: Vec<f64>,
     pub sigma: f64,
     /// Episodes per generation; `None`: CMA-ES's default 4 + ⌊3 ln 4⌋ = 8.
     pub population: Option<usize>,
@@ -43,7 +42,7 @@ pub struct Learning {
     pub episodes: Vec<LoggedEpisode>,
     /// The search distribution's mean at the end: the learned policy (seed 002 takes the
     /// mean of the last episodes' parameters).
-    pub learned: PolicyParameters,
+    pub learned: Vec<f64>,
     /// The best episode seen.
     pub best: LoggedEpisode,
     pub generations: usize,
@@ -80,11 +79,12 @@ impl Learning {
     }
 }
 
-/// Runs CMA-ES on `setup` with `jobs` worker threads, calling `done` after each episode.
-/// Episodes of a generation are ordered by their parameters (their evaluation order depends
-/// on the threads), so the learning curve and the result depend on the seed alone.
+/// Runs CMA-ES on the episodes `run` runs (θ → episode) with `jobs` worker threads, calling
+/// `done` after each episode. Episodes of a generation are ordered by their parameters (their
+/// evaluation order depends on the threads), so the learning curve and the result depend on
+/// the seed alone.
 pub fn learn(
-    setup: &EpisodeSetup,
+    run: impl Fn(&[f64]) -> Result<Episode, String> + Sync,
     options: &LearnOptions,
     jobs: usize,
     stop: impl Fn() -> bool + Sync,
@@ -109,8 +109,7 @@ pub fn learn(
         if stop() {
             return f64::NEG_INFINITY;
         }
-        let theta = [x[0], x[1], x[2], x[3]];
-        match run_episode(setup, theta) {
+        match run(x.as_slice()) {
             Ok(e) => {
                 let reward = e.reward;
                 done(&e);
@@ -127,7 +126,7 @@ pub fn learn(
             }
         }
     };
-    let mut builder = CMAESOptions::new(options.initial.to_vec(), options.sigma)
+    let mut builder = CMAESOptions::new(options.initial.clone(), options.sigma)
         .mode(Mode::Maximize)
         .seed(options.seed)
         // Rewards repeat exactly (−100 for every policy that never touches): no stop on
@@ -157,7 +156,7 @@ pub fn learn(
             .map(|mut l| std::mem::take(&mut *l))
             .unwrap_or_default();
         this.sort_by(|a, b| {
-            let key = |e: &Episode| e.theta.map(f64::to_bits);
+            let key = |e: &Episode| e.theta.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             key(a).cmp(&key(b))
         });
         for e in this {
@@ -173,8 +172,7 @@ pub fn learn(
             break;
         }
     }
-    let m = cmaes.mean();
-    let learned = [m[0], m[1], m[2], m[3]];
+    let learned = cmaes.mean().as_slice().to_vec();
     let best = episodes
         .iter()
         .max_by(|a, b| {

@@ -38,6 +38,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("materials", ValueType::String, "slicing-table YAML file to read `material` from (default: the skills' table, built in from trees/materials/slicing.yaml)").optional())
         .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0))
         .port(PortDecl::input("descent_speed", ValueType::Float, "fastest descent of the stroke, m/s: a deeper stroke than the demonstration's is slowed (τ grows) to stay under it").default(0.015))
+        .port(PortDecl::input("stiffness", ValueType::Float, "translational stiffness of the arm's impedance during the stroke, N/m (the knife follows the stroke less stiffly where the food resists)").default(1500.0).above(0.0))
         .port(tau_port())
         .needs(Capability::Robot)
 }
@@ -94,13 +95,19 @@ impl<W: Robot> Action<W> for Slice {
                 0.0
             };
             let tau = read_tau(ctx)?.max(descent / descent_speed);
+            let stiffness: f64 = ctx.input("stiffness").map_err(invalid)?;
+            if !(stiffness.is_finite() && stiffness > 0.0) {
+                return Err(format!(
+                    "invalid_input: stiffness {stiffness} N/m: expected a positive number"
+                ));
+            }
             let state = measured(ctx)?;
             let config = DmpMotionConfig {
                 tau,
                 max_force,
                 admittance: Some(Admittance::seed000()),
                 gains: Gains {
-                    translational: Vector3::repeat(1500.0),
+                    translational: Vector3::repeat(stiffness),
                     rotational: Vector3::repeat(60.0),
                     ..Gains::default()
                 },
