@@ -125,6 +125,8 @@ fn cases() -> Vec<Case> {
                     span: def.root.span.clone(),
                     script: vec![Success],
                     set: [("value".to_string(), Value::from("dessert"))].into(),
+                    // Places of the `set` ports, for the loader's check; none here.
+                    set_spans: Default::default(),
                 })
             },
             expect: Expect {

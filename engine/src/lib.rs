@@ -28,7 +28,7 @@ pub use context::{PortError, PortIo, TickContext};
 pub use def::{NodeDef, Param, ParamValue, Span, SubtreeDef, TreeDef};
 pub use node::{Action, Capability, Category, NodeSpec};
 pub use observer::{BlackboardWrite, Observer, Transition};
-pub use ports::{Bounds, PortDecl, PortDirection};
+pub use ports::{Bounds, Choices, LiteralKind, PortDecl, PortDirection};
 pub use registry::{ActionBuilder, Registry, RegistryError};
 pub use runner::{RunOutcome, Runner, RunnerError, Stop};
 pub use status::Status;

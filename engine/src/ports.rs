@@ -56,6 +56,46 @@ pub struct PortDecl {
     /// The numbers a literal may take (numeric ports only); the loader refuses others, and
     /// NaN, with the literal's line and column.
     pub bounds: Option<Bounds>,
+    /// The words a literal string may be (string ports only); the loader refuses others.
+    pub choices: Option<Choices>,
+    /// What a literal string is, beyond its type: the loader checks it as such.
+    pub literal: LiteralKind,
+}
+
+/// The values a string port takes: one of `values`, or (`joined`) several of them joined by
+/// `|` (`through|on_board`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Choices {
+    pub values: &'static [&'static str],
+    pub joined: bool,
+}
+
+impl Choices {
+    /// The words of `s` that are not among the choices (all of `s` when not joined).
+    pub fn unknown<'s>(&self, s: &'s str) -> Vec<&'s str> {
+        let words: Vec<&str> = if self.joined {
+            s.split('|').map(str::trim).collect()
+        } else {
+            vec![s]
+        };
+        words
+            .into_iter()
+            .filter(|w| !self.values.contains(w))
+            .collect()
+    }
+}
+
+/// What a literal string port holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LiteralKind {
+    /// Text.
+    #[default]
+    Text,
+    /// A boolean expression over blackboard entries (`check`'s `expr`): parsed at load, its
+    /// entry names read.
+    Expression,
+    /// The name of the blackboard entry the node writes (`set_blackboard`'s `key`).
+    EntryWritten,
 }
 
 /// The range of a numeric port: `min` (inclusive or not), and one sentinel allowed outside it
@@ -101,6 +141,8 @@ impl PortDecl {
             required: true,
             doc,
             bounds: None,
+            choices: None,
+            literal: LiteralKind::Text,
         }
     }
 
@@ -114,6 +156,8 @@ impl PortDecl {
             required: false,
             doc,
             bounds: None,
+            choices: None,
+            literal: LiteralKind::Text,
         }
     }
 
@@ -127,6 +171,8 @@ impl PortDecl {
             required: true,
             doc,
             bounds: None,
+            choices: None,
+            literal: LiteralKind::Text,
         }
     }
 
@@ -165,6 +211,30 @@ impl PortDecl {
             min_inclusive,
             sentinel: None,
         });
+        self
+    }
+
+    /// Literals must be one of `values`.
+    pub fn one_of(mut self, values: &'static [&'static str]) -> Self {
+        self.choices = Some(Choices {
+            values,
+            joined: false,
+        });
+        self
+    }
+
+    /// Literals must be one or several of `values`, joined by `|`.
+    pub fn some_of(mut self, values: &'static [&'static str]) -> Self {
+        self.choices = Some(Choices {
+            values,
+            joined: true,
+        });
+        self
+    }
+
+    /// Says what a literal string of this port is, for the loader to check.
+    pub fn literal(mut self, kind: LiteralKind) -> Self {
+        self.literal = kind;
         self
     }
 

@@ -39,6 +39,7 @@ fn mock(target: &str, script: &[sous_engine::Status]) -> MockSpec {
         span: span(),
         script: script.to_vec(),
         set: BTreeMap::new(),
+        set_spans: BTreeMap::new(),
     }
 }
 

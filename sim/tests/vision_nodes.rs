@@ -115,8 +115,11 @@ tree:
         b.centre[1] += 0.02;
     }
     // Against the pose from before, the board has moved.
-    let mut t2 = tree("tree:\n  board_moved: { reference: $board, pose: $board_now }\n");
-    t2.set_blackboard("board", Value::Pose(board), 1.0).unwrap();
+    // The reference is the pose from before, given to the tree as its initial entry.
+    let mut t2 = tree(&format!(
+        "blackboard:\n  board: {{ position: {:?}, orientation: {:?} }}\ntree:\n  board_moved: {{ reference: $board, pose: $board_now }}\n",
+        board.position, board.orientation
+    ));
     assert_eq!(t2.tick(&mut world, 1.0), Status::Success);
     let Some(Value::Pose(now)) = t2.blackboard().get("board_now") else {
         panic!("no current pose")

@@ -145,7 +145,8 @@ tree:
 
     let mut cell = TestCell::new(home(), None);
     let (outcome, _) = run_tree(
-        "tree:\n  cut: { method: q, target: [0.5, 0.0, 0.02] }\n",
+        // A literal `q` is refused at load; one read from the blackboard, at run time.
+        "blackboard: { m: q }\ntree:\n  cut: { method: $m, target: [0.5, 0.0, 0.02] }\n",
         &mut cell,
     );
     assert_eq!(outcome.status, Status::Failure);

@@ -30,11 +30,74 @@ pub(crate) struct Expression {
     last: Option<bool>,
 }
 
+/// Parses `source` as a condition: every operator with its operands (evalexpr itself parses
+/// `x >= ` and only fails when evaluating), no assignment (a condition only reads). Returns
+/// the parsed tree; the error names what is wrong.
+fn parse(source: &str) -> Result<Node<DefaultNumericTypes>, String> {
+    let tree = build_operator_tree::<DefaultNumericTypes>(source)
+        .map_err(|e| format!("cannot parse expression `{source}`: {e}"))?;
+    if tree.children().is_empty() {
+        return Err(format!("expression `{source}` is empty"));
+    }
+    check_operands(&tree).map_err(|e| format!("expression `{source}`: {e}"))?;
+    Ok(tree)
+}
+
+fn check_operands(node: &Node<DefaultNumericTypes>) -> Result<(), String> {
+    use evalexpr::Operator::*;
+    let operator = node.operator();
+    let shown = operator.to_string();
+    let operator = shown.trim();
+    let wanted = match node.operator() {
+        Add | Sub | Mul | Div | Mod | Exp | Eq | Neq | Gt | Lt | Geq | Leq | And | Or => Some(2),
+        Not | Neg | FunctionIdentifier { .. } => Some(1),
+        Assign
+        | AddAssign
+        | SubAssign
+        | MulAssign
+        | DivAssign
+        | ModAssign
+        | ExpAssign
+        | AndAssign
+        | OrAssign
+        | VariableIdentifierWrite { .. } => {
+            return Err(format!(
+                "`{operator}` assigns; a condition only reads entries (write them with \
+                 `set_blackboard`)"
+            ))
+        }
+        _ => None,
+    };
+    if let Some(n) = wanted {
+        if node.children().len() != n {
+            return Err(format!(
+                "`{operator}` needs {n} operand{}, found {}",
+                if n == 1 { "" } else { "s" },
+                node.children().len()
+            ));
+        }
+    }
+    node.children().iter().try_for_each(check_operands)
+}
+
+/// The blackboard entries `source` reads (the part of each identifier before its first
+/// `.`), once each, after checking it parses as a condition.
+pub(crate) fn entries_read(source: &str) -> Result<Vec<String>, String> {
+    let tree = parse(source)?;
+    let mut keys: Vec<String> = Vec::new();
+    for identifier in tree.iter_variable_identifiers() {
+        let key = identifier.split('.').next().unwrap_or(identifier);
+        if !keys.iter().any(|k| k == key) {
+            keys.push(key.to_string());
+        }
+    }
+    Ok(keys)
+}
+
 impl Expression {
     /// Parses `source`; a syntax error is returned as a message naming the expression.
     pub(crate) fn compile(source: &str, cx: &mut BuildCx<'_>) -> Result<Expression, String> {
-        let tree = build_operator_tree::<DefaultNumericTypes>(source)
-            .map_err(|e| format!("cannot parse expression `{source}`: {e}"))?;
+        let tree = parse(source)?;
         let mut variables: Vec<Variable> = Vec::new();
         for identifier in tree.iter_variable_identifiers() {
             if variables.iter().any(|v| v.identifier == identifier) {

@@ -365,6 +365,7 @@ impl<'r, W: World + 'static> Harness<'r, W> {
             span,
             script: script.to_vec(),
             set: BTreeMap::new(),
+            set_spans: BTreeMap::new(),
         })
     }
 

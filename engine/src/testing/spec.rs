@@ -5,7 +5,8 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use crate::def::{NodeDef, Span, TreeDef};
+use crate::def::{NodeDef, ParamValue, Span, TreeDef};
+use crate::ports::PortDirection;
 use crate::registry::Registry;
 use crate::status::Status;
 use crate::testing::harness::{run_case, CaseReport};
@@ -13,7 +14,7 @@ use crate::value::Value;
 use crate::world::World;
 use crate::yaml::diagnostics::{did_you_mean, Diagnostic, LoadFailure, Sources};
 use crate::yaml::include::{DiskReader, FileReader};
-use crate::yaml::loader::{literal, Catalog};
+use crate::yaml::loader::{literal, Catalog, SUBTREE_KIND};
 use crate::yaml::spanned::{self, Key, Yaml, YamlData};
 
 /// A test file: the tree under test and its cases.
@@ -52,6 +53,8 @@ pub struct MockSpec {
     pub script: Vec<Status>,
     /// Output ports written (through the node's own bindings) when the mock completes.
     pub set: BTreeMap<String, Value>,
+    /// Where each port of `set` is named, for the check that the node declares it.
+    pub set_spans: BTreeMap<String, Span>,
 }
 
 /// `ticks: 5`, `ticks: { max: 5 }` or `ticks: { min: 2 }`.
@@ -153,6 +156,7 @@ pub fn load_test_with(
     };
     sources.merge(loaded.sources);
     check_targets(&spec, &loaded.tree, &mut diagnostics);
+    check_mock_outputs(&spec, &loaded.tree, catalog, &mut diagnostics);
     if diagnostics.iter().any(Diagnostic::is_error) {
         return Err(LoadFailure {
             diagnostics,
@@ -219,6 +223,94 @@ fn check_targets(spec: &TestFile, tree: &TreeDef, diagnostics: &mut Vec<Diagnost
         }
         for (target, span) in &case.expect_targets {
             check(target, span, "expectation for");
+        }
+    }
+}
+
+/// A mock's `set` writes through the node's own output ports: each port it names must be an
+/// output (or in-out) port of every node the mock replaces.
+fn check_mock_outputs(
+    spec: &TestFile,
+    tree: &TreeDef,
+    catalog: &dyn Catalog,
+    diagnostics: &mut Vec<Diagnostic>,
+) {
+    fn walk<'t>(node: &'t NodeDef, out: &mut Vec<&'t NodeDef>) {
+        out.push(node);
+        for child in &node.children {
+            walk(child, out);
+        }
+    }
+    let mut nodes = Vec::new();
+    walk(&tree.root, &mut nodes);
+    for sub in tree.subtrees.values() {
+        walk(&sub.root, &mut nodes);
+    }
+    // The ports a node writes, by name.
+    let outputs = |node: &NodeDef| -> Vec<String> {
+        let written = |d: PortDirection| d != PortDirection::In;
+        if node.kind == SUBTREE_KIND {
+            let name = match node.params.get("tree").map(|p| &p.value) {
+                Some(ParamValue::Literal(Value::String(n))) => n.clone(),
+                _ => return Vec::new(),
+            };
+            tree.subtrees.get(&name).map_or(Vec::new(), |s| {
+                s.ports
+                    .iter()
+                    .filter(|(_, d)| written(**d))
+                    .map(|(p, _)| p.clone())
+                    .collect()
+            })
+        } else {
+            catalog.spec(&node.kind).map_or(Vec::new(), |s| {
+                s.ports
+                    .iter()
+                    .filter(|p| written(p.direction))
+                    .map(|p| p.name.to_string())
+                    .collect()
+            })
+        }
+    };
+    for case in &spec.cases {
+        for mock in &case.mocks {
+            let replaced = nodes
+                .iter()
+                .filter(|n| n.id() == mock.target || n.kind == mock.target);
+            for node in replaced {
+                let ports = outputs(node);
+                for (port, span) in &mock.set_spans {
+                    if ports.iter().any(|p| p == port) {
+                        continue;
+                    }
+                    let hint =
+                        did_you_mean(port, ports.iter().map(String::as_str)).unwrap_or_else(|| {
+                            if ports.is_empty() {
+                                format!("`{}` has no output ports", node.kind)
+                            } else {
+                                format!(
+                                    "its output ports are {}",
+                                    ports
+                                        .iter()
+                                        .map(|p| format!("`{p}`"))
+                                        .collect::<Vec<_>>()
+                                        .join(", ")
+                                )
+                            }
+                        });
+                    diagnostics.push(
+                        Diagnostic::error(
+                            span,
+                            format!(
+                                "mock `{}` sets `{port}`, which is not an output port of `{}` ({})",
+                                mock.target,
+                                node.id(),
+                                node.kind
+                            ),
+                        )
+                        .with_hint(hint),
+                    );
+                }
+            }
         }
     }
 }
@@ -469,6 +561,7 @@ impl SpecReader {
         };
         let mut out = Vec::new();
         for (key, value) in entries {
+            let mut set_spans = BTreeMap::new();
             let (script, set) = match &value.data {
                 YamlData::Map(fields) => {
                     let mut script = None;
@@ -476,7 +569,17 @@ impl SpecReader {
                     for (k, f) in fields {
                         match k.text.as_str() {
                             "status" => script = self.script(f),
-                            "set" => set = self.values(f, "set"),
+                            "set" => {
+                                set = self.values(f, "set");
+                                set_spans = f
+                                    .as_map()
+                                    .map(|m| {
+                                        m.iter()
+                                            .map(|(k, _)| (k.text.clone(), k.span.clone()))
+                                            .collect()
+                                    })
+                                    .unwrap_or_default();
+                            }
                             other => self.unknown_key(k, other, &["status", "set"], "a mock"),
                         }
                     }
@@ -496,6 +599,7 @@ impl SpecReader {
                     span: key.span.clone(),
                     script,
                     set,
+                    set_spans,
                 });
             }
         }
@@ -614,7 +718,7 @@ mod tests {
         }
     }
 
-    const TREE: &str = "tree:\n  sequence:\n    - wait: { name: pause, seconds: 0.02 }\n    - always_success: { name: done }\n";
+    const TREE: &str = "blackboard: { q: [1] }\ntree:\n  sequence:\n    - wait: { name: pause, seconds: 0.02 }\n    - pop_front: { name: done, queue: $q, value: $x }\n";
 
     fn load(test: &str) -> Result<LoadedTest, LoadFailure> {
         let files = Files(BTreeMap::from([(
@@ -639,14 +743,14 @@ mod tests {
     #[test]
     fn reads_every_field_of_a_case() {
         let t = load(
-            "tree: tree.yaml\ncases:\n  - name: all\n    blackboard: { n: 2 }\n    mocks:\n      pause: [running, success]\n      done: { status: success, set: { x: 1 } }\n    max_ticks: 50\n    world: sim\n    expect:\n      status: success\n      ticks: { max: 5 }\n      ticked: { pause: 2 }\n      halted: [done]\n      blackboard: { n: 2 }\n      trace: [\"pause: running\"]\n",
+            "tree: tree.yaml\ncases:\n  - name: all\n    blackboard: { n: 2 }\n    mocks:\n      pause: [running, success]\n      done: { status: success, set: { value: 1 } }\n    max_ticks: 50\n    world: sim\n    expect:\n      status: success\n      ticks: { max: 5 }\n      ticked: { pause: 2 }\n      halted: [done]\n      blackboard: { n: 2 }\n      trace: [\"pause: running\"]\n",
         )
         .unwrap_or_else(|f| panic!("{f}"));
         assert_eq!(t.file.tree, PathBuf::from("t/tree.yaml"));
         let case = &t.file.cases[0];
         assert_eq!(case.blackboard["n"], Value::Int(2));
         assert_eq!(case.mocks[0].script, vec![Status::Running, Status::Success]);
-        assert_eq!(case.mocks[1].set["x"], Value::Int(1));
+        assert_eq!(case.mocks[1].set["value"], Value::Int(1));
         assert_eq!((case.max_ticks, case.world_sim), (Some(50), true));
         assert_eq!(case.expect.ticks, Some(TickBound::AtMost(5)));
         assert_eq!(case.expect.ticked["pause"], 2);
@@ -695,6 +799,17 @@ mod tests {
         assert_eq!(
             missing_tree.diagnostics[0].short(),
             "1:7: the tree under test does not load"
+        );
+    }
+
+    #[test]
+    fn a_mock_setting_a_port_its_node_does_not_write_is_refused_where_it_is_named() {
+        assert_eq!(
+            errors("tree: tree.yaml\ncases:\n  - name: a\n    mocks:\n      done: { status: success, set: { valeu: 1 } }\n      pause: { status: success, set: { seconds: 1 } }\n"),
+            vec![
+                "5:39: mock `done` sets `valeu`, which is not an output port of `done` (pop_front)",
+                "6:40: mock `pause` sets `seconds`, which is not an output port of `pause` (wait)",
+            ]
         );
     }
 }

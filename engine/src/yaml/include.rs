@@ -14,6 +14,11 @@ pub const MAX_FILE_BYTES: u64 = 4 << 20;
 /// Where the loader reads files from (the disk, or a map in tests and the fuzzer).
 pub trait FileReader {
     fn read(&self, path: &Path) -> Result<Vec<u8>, String>;
+
+    /// Whether `path` names a file this reader can read (a tree's `scene:` is checked so).
+    fn is_file(&self, path: &Path) -> bool {
+        self.read(path).is_ok()
+    }
 }
 
 /// Reads regular files from the disk, at most [`MAX_FILE_BYTES`] each.
@@ -53,6 +58,11 @@ impl<'r> Includes<'r> {
     }
 
     /// Reads the main file (or takes `text` for it).
+    /// Whether `path` names a readable file.
+    pub fn is_file(&self, path: &Path) -> bool {
+        self.reader.is_file(path)
+    }
+
     pub fn read_main(&mut self, path: &Path, text: Option<&str>) -> Option<SourceDoc> {
         let file: Arc<str> = path.display().to_string().into();
         let at = Span {

@@ -1,5 +1,5 @@
 tree:
-  subtree: { tree: roll, stroke: $stroke, speed: 0.1 }
+  subtree: { tree: roll, stroke: 1, speed: 0.1 }
 subtrees:
   roll:
     ports: { stroke: in }

@@ -47,16 +47,14 @@ impl CutEvent {
         CutEvent::Through,
     ];
 
+    /// The names trees use, in the order of [`CutEvent::ALL`] (and of the declaration).
+    pub const NAMES: [&'static str; 6] = [
+        "in_air", "on_item", "slicing", "slipping", "on_board", "through",
+    ];
+
     /// The name trees use.
     pub fn as_str(self) -> &'static str {
-        match self {
-            CutEvent::InAir => "in_air",
-            CutEvent::OnItem => "on_item",
-            CutEvent::Slicing => "slicing",
-            CutEvent::Slipping => "slipping",
-            CutEvent::OnBoard => "on_board",
-            CutEvent::Through => "through",
-        }
+        CutEvent::NAMES[self as usize]
     }
 
     /// Whether the knife touches an item and nothing else (the events a slicing skill runs in).

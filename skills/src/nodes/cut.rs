@@ -52,8 +52,8 @@ pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
 
 pub fn spec() -> NodeSpec {
     NodeSpec::new("cut", Category::Action, "Cuts with a learned knife skill (cut_off | cut_in | shear) by p-, f- or cr-DMP (seed 000), ending at `target`; cr re-plans when the target moves.")
-        .port(PortDecl::input("skill", ValueType::String, "`cut_off` (through to the board), `cut_in` (oblique, partway) or `shear` (along the surface)").default("cut_off"))
-        .port(PortDecl::input("method", ValueType::String, "`p` (positions only), `f` (+ force compensation) or `cr` (+ re-planning)").default("cr"))
+        .port(PortDecl::input("skill", ValueType::String, "`cut_off` (through to the board), `cut_in` (oblique, partway) or `shear` (along the surface)").default("cut_off").one_of(&["cut_off", "cut_in", "shear"]))
+        .port(PortDecl::input("method", ValueType::String, "`p` (positions only), `f` (+ force compensation) or `cr` (+ re-planning)").default("cr").one_of(&["p", "f", "cr"]))
         .port(PortDecl::input("target", ValueType::Vector3, "where the knife edge ends (m, world frame): for cut_off, the board under the cut line; read every tick"))
         .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0))
         .port(tau_port())

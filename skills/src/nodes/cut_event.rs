@@ -9,7 +9,7 @@ use crate::events::CutEvent;
 
 pub fn spec() -> NodeSpec {
     NodeSpec::new("cut_event", Category::Condition, "Succeeds iff `event` (written by `monitor_cut`) is `is`, or one of its `|`-separated events; fails otherwise, and fails with `invalid_input` on a name that is no cut event.")
-        .port(PortDecl::input("is", ValueType::String, "the event to wait for: in_air | on_item | slicing | slipping | on_board | through, or several joined by `|`"))
+        .port(PortDecl::input("is", ValueType::String, "the event to wait for: in_air | on_item | slicing | slipping | on_board | through, or several joined by `|`").some_of(&CutEvent::NAMES))
         .port(PortDecl::input("event", ValueType::String, "the current event, as `monitor_cut` writes it (e.g. `$event`)"))
 }
 

@@ -20,7 +20,7 @@ use crate::robot::Robot;
 pub fn spec() -> NodeSpec {
     NodeSpec::new("roll", Category::Action, "Rolls along `stroke` ({start, end} or {start, direction, length}; m, world frame), forward to its end or back to its start, the pin's axis `height` above the stroke's points, stiffly held there.")
         .port(PortDecl::input("stroke", ValueType::Map, "{start: [x,y,z], end: [x,y,z]} or {start, direction: [dx,dy,dz], length}"))
-        .port(PortDecl::input("direction", ValueType::String, "`forward` (start → end) or `back` (end → start)").default("forward"))
+        .port(PortDecl::input("direction", ValueType::String, "`forward` (start → end) or `back` (end → start)").default("forward").one_of(&["forward", "back"]))
         .port(PortDecl::input("force", ValueType::Float, "extra force pressed along −z on top of the height setpoint, N").default(0.0))
         .port(PortDecl::input("height", ValueType::Float, "height of the TCP (the pin's axis) above the stroke's points, m: a pin of radius r rolling dough down to thickness h on the stroke's plane wants r + h").default(0.0))
         .port(tau_port())

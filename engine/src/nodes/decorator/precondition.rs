@@ -8,7 +8,7 @@ use crate::node_cx::Behavior;
 use crate::node_cx::{BuildCx, NodeCx};
 use crate::nodes::decorator::expect_child;
 use crate::nodes::expr::Expression;
-use crate::ports::PortDecl;
+use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;
 use crate::value::{Value, ValueType};
 
@@ -19,18 +19,22 @@ pub(crate) fn spec() -> NodeSpec {
         "Starts its child if the expression `if` is true, otherwise returns `else`; once \
          started, the child runs to completion without the expression being checked again.",
     )
-    .port(PortDecl::input(
-        "if",
-        ValueType::String,
-        "Boolean expression over blackboard entries, named without `$` (`force < 5.0`).",
-    ))
+    .port(
+        PortDecl::input(
+            "if",
+            ValueType::String,
+            "Boolean expression over blackboard entries, named without `$` (`force < 5.0`).",
+        )
+        .literal(LiteralKind::Expression),
+    )
     .port(
         PortDecl::input(
             "else",
             ValueType::String,
             "Status when the expression is false: failure, success, skipped or running.",
         )
-        .default("failure"),
+        .default("failure")
+        .one_of(&["failure", "success", "skipped", "running"]),
     )
 }
 

@@ -7,7 +7,7 @@ use crate::node_cx::Behavior;
 use crate::node_cx::{BuildCx, NodeCx};
 use crate::nodes::expect_children;
 use crate::nodes::expr::Expression;
-use crate::ports::PortDecl;
+use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;
 use crate::value::{Value, ValueType};
 
@@ -18,12 +18,15 @@ pub(crate) fn spec() -> NodeSpec {
         "Succeeds when the expression `expr` is true, fails when false; fails with a reason \
          when an entry it names was never written or the result is not a boolean.",
     )
-    .port(PortDecl::input(
-        "expr",
-        ValueType::String,
-        "Boolean expression over blackboard entries, named without `$` \
+    .port(
+        PortDecl::input(
+            "expr",
+            ValueType::String,
+            "Boolean expression over blackboard entries, named without `$` \
          (`diameter > 0.9 * target_diameter && passes < 40`).",
-    ))
+        )
+        .literal(LiteralKind::Expression),
+    )
 }
 
 pub(crate) fn build<W>(

@@ -6,7 +6,7 @@ use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
 use crate::node_cx::{BuildCx, NodeCx};
 use crate::nodes::expect_children;
-use crate::ports::PortDecl;
+use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;
 use crate::value::{Value, ValueType};
 
@@ -17,11 +17,14 @@ pub(crate) fn spec() -> NodeSpec {
         "Writes `value` to the blackboard entry `key` and succeeds; fails if the entry already \
          holds a value of another type.",
     )
-    .port(PortDecl::input(
-        "key",
-        ValueType::String,
-        "Name of the entry to write, without `$`.",
-    ))
+    .port(
+        PortDecl::input(
+            "key",
+            ValueType::String,
+            "Name of the entry to write, without `$`.",
+        )
+        .literal(LiteralKind::EntryWritten),
+    )
     .port(PortDecl::input(
         "value",
         ValueType::Any,

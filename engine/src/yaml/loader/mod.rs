@@ -10,7 +10,7 @@ mod node;
 mod subtrees;
 mod words;
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use crate::def::{Span, SubtreeDef, TreeDef};
@@ -115,6 +115,10 @@ struct TreeCx<'b> {
     names: BTreeMap<String, Span>,
     /// Subtrees this tree instantiates, with the place of each `subtree` node.
     uses: Vec<(String, Span)>,
+    /// Entries the tree's nodes read (`$key` on an input port, names in an expression),
+    /// with the place of each read, and the entries its nodes write.
+    reads: Vec<(String, Span)>,
+    writes: BTreeSet<String>,
 }
 
 impl<'b> TreeCx<'b> {
@@ -124,6 +128,8 @@ impl<'b> TreeCx<'b> {
             main,
             names: BTreeMap::new(),
             uses: Vec::new(),
+            reads: Vec::new(),
+            writes: BTreeSet::new(),
         }
     }
 }
@@ -150,9 +156,31 @@ impl Loader<'_> {
         })?;
         self.check_top_keys(top);
         let name = self.top_string(&main.doc, "name");
-        let scene = self
-            .top_string(&main.doc, "scene")
-            .map(|s| main.path.parent().unwrap_or(Path::new("")).join(s));
+        let folder = main.path.parent().unwrap_or(Path::new(""));
+        let scene_name = self.top_string(&main.doc, "scene");
+        let scene = scene_name.as_ref().map(|s| folder.join(s));
+        if let (Some(name), Some(path), Some(v)) = (&scene_name, &scene, main.doc.get("scene")) {
+            if !includes.is_file(path) {
+                self.error(
+                    Diagnostic::error(
+                        &v.span,
+                        format!(
+                            "scene `{name}` not found: there is no file `{}`",
+                            path.display()
+                        ),
+                    )
+                    .with_hint(format!(
+                        "a tree's paths are relative to the tree file's folder, `{}`",
+                        if folder.as_os_str().is_empty() {
+                            Path::new(".")
+                        } else {
+                            folder
+                        }
+                        .display()
+                    )),
+                );
+            }
+        }
         let blackboard = main
             .doc
             .get("blackboard")
@@ -183,6 +211,9 @@ impl Loader<'_> {
                 Some(body) => self.node(body, &header.name, &mut cx),
                 None => None,
             };
+            // A subtree's own entries are its ports, bound by each `subtree` node.
+            cx.writes.extend(header.ports.keys().cloned());
+            self.check_reads(&cx, &format!("subtree `{}`", header.name));
             uses.insert(header.name.clone(), cx.uses);
             if let Some(root) = root {
                 subtrees.insert(
@@ -208,6 +239,8 @@ impl Loader<'_> {
                 None
             }
         };
+        cx.writes.extend(blackboard.keys().cloned());
+        self.check_reads(&cx, "the tree");
         self.check_recursion(&uses);
         let report = main
             .doc
@@ -224,6 +257,40 @@ impl Loader<'_> {
         };
         super::report::check_report_nodes(&tree, &mut self.diagnostics);
         Some(tree)
+    }
+
+    /// An entry a node reads must be written by a node of the same tree, be one of its
+    /// ports (a subtree) or be in the initial blackboard (the main tree): else the read fails
+    /// at run time, a fault a fallback would take for a decision. Reported once per entry.
+    fn check_reads(&mut self, cx: &TreeCx<'_>, scope: &str) {
+        let mut reported = BTreeSet::new();
+        for (key, span) in &cx.reads {
+            if cx.writes.contains(key) || !reported.insert(key.as_str()) {
+                continue;
+            }
+            let hint =
+                did_you_mean(key, cx.writes.iter().map(String::as_str)).unwrap_or_else(|| {
+                    if scope == "the tree" {
+                        format!("add `{key}` to `blackboard:`, or bind it to a node's output")
+                    } else {
+                        format!("declare a port `{key}` and bind it where the subtree is used")
+                    }
+                });
+            self.error(
+                Diagnostic::error(
+                    span,
+                    format!(
+                        "nothing in {scope} writes `{key}`{}",
+                        if scope == "the tree" {
+                            " and the blackboard has no such entry"
+                        } else {
+                            ", and it is not one of the subtree's ports"
+                        }
+                    ),
+                )
+                .with_hint(hint),
+            );
+        }
     }
 
     fn check_top_keys(&mut self, top: &[(Key, Yaml)]) {

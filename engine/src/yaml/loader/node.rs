@@ -9,7 +9,8 @@ use super::words::{
 use super::{Loader, TreeCx, SUBTREE_KIND};
 use crate::def::{NodeDef, Param, ParamValue, Span};
 use crate::node::{Category, NodeSpec};
-use crate::ports::{Bounds, PortDirection};
+use crate::nodes::expr::entries_read;
+use crate::ports::{LiteralKind, PortDecl, PortDirection};
 use crate::value::{Value, ValueType};
 use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
 use crate::yaml::spanned::{Key, Yaml, YamlData};
@@ -21,8 +22,9 @@ pub(super) struct PortTarget<'a> {
     pub(super) ty: ValueType,
     /// How messages name the node: `` `roll` `` or ``subtree `roll_stroke` ``.
     pub(super) owner: &'a str,
-    /// The numbers a literal may take, when the port declares them.
-    pub(super) bounds: Option<Bounds>,
+    /// The node's declaration of the port (`None` for a subtree's ports): its bounds,
+    /// choices and what its literal is.
+    pub(super) decl: Option<&'a PortDecl>,
 }
 
 impl Loader<'_> {
@@ -314,7 +316,14 @@ impl Loader<'_> {
     }
 
     /// One parameter of a registered node kind.
-    fn param(&mut self, def: &mut NodeDef, spec: &NodeSpec, key: &Key, v: &Yaml, cx: &TreeCx<'_>) {
+    fn param(
+        &mut self,
+        def: &mut NodeDef,
+        spec: &NodeSpec,
+        key: &Key,
+        v: &Yaml,
+        cx: &mut TreeCx<'_>,
+    ) {
         let Some(port) = spec.find_port(&key.text) else {
             let names = spec.ports.iter().map(|p| p.name);
             let hint = did_you_mean(&key.text, names.clone()).unwrap_or_else(|| {
@@ -339,7 +348,7 @@ impl Loader<'_> {
             direction: port.direction,
             ty: port.ty,
             owner: &owner,
-            bounds: port.bounds,
+            decl: Some(port),
         };
         if let Some(value) = self.binding(v, &target, cx) {
             def.params.insert(
@@ -357,21 +366,27 @@ impl Loader<'_> {
         &mut self,
         v: &Yaml,
         target: &PortTarget<'_>,
-        cx: &TreeCx<'_>,
+        cx: &mut TreeCx<'_>,
     ) -> Option<ParamValue> {
         let PortTarget {
             name: port,
             direction,
             ty,
             owner,
-            bounds,
+            decl,
         } = *target;
+        let bounds = decl.and_then(|d| d.bounds);
         if let Some(s) = v.as_str() {
             if s.starts_with('$') && !s.starts_with("$$") {
                 return match parse_ref(s) {
                     Some((key, fields)) => {
                         if cx.main {
                             self.check_ref_type(v, target, &key, &fields, cx);
+                        }
+                        if direction == PortDirection::In {
+                            cx.reads.push((key.clone(), v.span.clone()));
+                        } else {
+                            cx.writes.insert(key.clone());
                         }
                         Some(ParamValue::Ref { key, fields })
                     }
@@ -427,6 +442,11 @@ impl Loader<'_> {
                         return None;
                     }
                 }
+                if let (Value::String(text), Some(decl)) = (&coerced, decl) {
+                    if !self.string_literal(v, text, decl, owner, cx) {
+                        return None;
+                    }
+                }
                 Some(ParamValue::Literal(coerced))
             }
             None => {
@@ -444,6 +464,67 @@ impl Loader<'_> {
                 None
             }
         }
+    }
+
+    /// Checks a literal string against what its port says it is; records the entries an
+    /// expression reads and the entry a `set_blackboard` writes. False when refused.
+    fn string_literal(
+        &mut self,
+        v: &Yaml,
+        text: &str,
+        decl: &PortDecl,
+        owner: &str,
+        cx: &mut TreeCx<'_>,
+    ) -> bool {
+        let port = decl.name;
+        if let Some(choices) = decl.choices {
+            let unknown = choices.unknown(text);
+            if let Some(word) = unknown.first() {
+                let hint =
+                    did_you_mean(word, choices.values.iter().copied()).unwrap_or_else(|| {
+                        format!(
+                            "{} {}",
+                            if choices.joined {
+                                "one or several of"
+                            } else {
+                                "one of"
+                            },
+                            quoted(choices.values.iter().copied())
+                        ) + if choices.joined {
+                            ", joined by `|`"
+                        } else {
+                            ""
+                        }
+                    });
+                self.error(
+                    Diagnostic::error(
+                        &v.span,
+                        format!("port `{port}` of {owner} does not take `{word}`"),
+                    )
+                    .with_hint(hint),
+                );
+                return false;
+            }
+        }
+        match decl.literal {
+            LiteralKind::Text => {}
+            LiteralKind::EntryWritten => {
+                cx.writes.insert(text.to_string());
+            }
+            LiteralKind::Expression => match entries_read(text) {
+                Ok(keys) => cx
+                    .reads
+                    .extend(keys.into_iter().map(|k| (k, v.span.clone()))),
+                Err(e) => {
+                    self.error(Diagnostic::error(&v.span, e).with_hint(
+                        "a condition compares entries named without `$`: \
+                             `diameter >= 0.9 * target_diameter && passes < 40`",
+                    ));
+                    return false;
+                }
+            },
+        }
+        true
     }
 
     /// A reference to an initial blackboard entry must fit the port it feeds.

@@ -251,7 +251,7 @@ impl Loader<'_> {
                         direction,
                         ty: ValueType::Any,
                         owner: &owner,
-                        bounds: None,
+                        decl: None,
                     };
                     if let Some(value) = self.binding(v, &target, cx) {
                         def.params.insert(

@@ -83,8 +83,13 @@ subtrees:
         - retract: { height: 0.05 }
 ";
 
+/// Loads `text` as `trees/t.yaml`, beside which only the design example's scene exists.
 fn load(text: &str) -> Result<Loaded, LoadFailure> {
-    load_str(text, Path::new("trees/t.yaml"), &registry())
+    let files = Files(BTreeMap::from([(
+        PathBuf::from("trees/scenes/pizza_dough.yaml"),
+        String::new(),
+    )]));
+    load_with(Path::new("trees/t.yaml"), Some(text), &registry(), &files)
 }
 
 /// `line:column: message` of every diagnostic of a failed load.
@@ -269,7 +274,7 @@ fn checks_ref_types_against_initial_entries() {
 #[test]
 fn checks_subtrees_ports_and_recursion() {
     let errs = errors(
-        "tree:\n  sequence:\n    - subtree: { tree: rol }\n    - subtree: { tree: a, x: 1, stroke: $s }\nsubtrees:\n  a:\n    ports: { stroke: in }\n    tree: { subtree: { tree: b, p: $stroke } }\n  b:\n    ports: { p: in }\n    tree: { subtree: { tree: a, stroke: $p } }\n",
+        "tree:\n  sequence:\n    - subtree: { tree: rol }\n    - subtree: { tree: a, x: 1, stroke: 0.1 }\nsubtrees:\n  a:\n    ports: { stroke: in }\n    tree: { subtree: { tree: b, p: $stroke } }\n  b:\n    ports: { p: in }\n    tree: { subtree: { tree: a, stroke: $p } }\n",
     );
     assert_eq!(
         errs,
@@ -284,6 +289,80 @@ fn checks_subtrees_ports_and_recursion() {
             "tree: { subtree: { tree: a } }\nsubtrees:\n  a: { ports: { s: in }, tree: retract }\n"
         ),
         vec!["1:9: subtree `a` needs its in port `s` bound"]
+    );
+}
+
+#[test]
+fn an_entry_nothing_writes_is_reported_where_it_is_read() {
+    // Main tree: neither the blackboard nor a node writes `target_diamter`.
+    assert_eq!(
+        errors("blackboard: { target_diameter: 0.3 }\ntree:\n  set_blackboard: { key: x, value: $target_diamter }\n"),
+        vec!["3:36: nothing in the tree writes `target_diamter` and the blackboard has no such entry"]
+    );
+    // Written by a node (an output port, set_blackboard's key) anywhere in the tree: fine,
+    // and so is an expression's entry.
+    assert_eq!(
+        errors("tree:\n  sequence:\n    - set_blackboard: { key: n, value: 1 }\n    - check: { expr: \"n > 0\" }\n    - set_blackboard: { key: m, value: $n }\n"),
+        Vec::<String>::new()
+    );
+    assert_eq!(
+        errors("tree:\n  check: { expr: \"passes < 3\" }\n"),
+        vec!["2:18: nothing in the tree writes `passes` and the blackboard has no such entry"]
+    );
+    // A subtree reads its ports and what its own nodes write, not the caller's entries.
+    assert_eq!(
+        errors("blackboard: { v: 1 }\ntree: { subtree: { tree: a, p: $v } }\nsubtrees:\n  a:\n    ports: { p: in }\n    tree:\n      sequence:\n        - set_blackboard: { key: y, value: $p }\n        - set_blackboard: { key: z, value: $v }\n"),
+        vec!["9:44: nothing in subtree `a` writes `v`, and it is not one of the subtree's ports"]
+    );
+}
+
+#[test]
+fn an_expression_that_cannot_be_evaluated_is_refused_at_load() {
+    assert_eq!(
+        errors("blackboard: { oven_temp: 3 }\ntree:\n  check: { expr: \"oven_temp >= \" }\n"),
+        vec!["3:18: expression `oven_temp >= `: `>=` needs 2 operands, found 1"]
+    );
+    assert_eq!(
+        errors("blackboard: { a: 1 }\ntree:\n  precondition: { if: \"a = 2\", child: always_success }\n"),
+        vec!["3:23: expression `a = 2`: `=` assigns; a condition only reads entries (write them with `set_blackboard`)"]
+    );
+    assert_eq!(
+        errors("tree:\n  check: { expr: \"\" }\n"),
+        vec!["2:18: expression `` is empty"]
+    );
+}
+
+#[test]
+fn a_string_outside_its_ports_choices_is_refused_with_the_nearest_one() {
+    let failure = load("blackboard: { a: 1 }\ntree:\n  precondition: { if: \"a > 2\", else: skiped, child: always_success }\n")
+        .expect_err("refused");
+    assert_eq!(
+        failure
+            .diagnostics
+            .iter()
+            .map(Diagnostic::short)
+            .collect::<Vec<_>>(),
+        vec!["3:38: port `else` of `precondition` does not take `skiped`"]
+    );
+    assert!(
+        failure.to_string().contains("did you mean `skipped`?"),
+        "{failure}"
+    );
+}
+
+#[test]
+fn a_scene_that_does_not_exist_is_reported_with_the_folder_it_is_relative_to() {
+    let failure =
+        load("scene: scenes/pizza_ball.yaml\ntree: always_success\n").expect_err("refused");
+    assert_eq!(
+        failure.diagnostics.iter().map(Diagnostic::short).collect::<Vec<_>>(),
+        vec!["1:8: scene `scenes/pizza_ball.yaml` not found: there is no file `trees/scenes/pizza_ball.yaml`"]
+    );
+    assert!(
+        failure
+            .to_string()
+            .contains("relative to the tree file's folder, `trees`"),
+        "{failure}"
     );
 }
 
