@@ -6,8 +6,9 @@
 
 use std::path::{Path, PathBuf};
 
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use sous_engine::testing::mutate::mutate;
 use sous_engine::testing::spec::load_test_with;
 use sous_engine::yaml::include::DiskReader;
 use sous_engine::{yaml, Clock, Registry, Tree};
@@ -20,9 +21,6 @@ fn mutants() -> usize {
         .and_then(|n| n.parse().ok())
         .unwrap_or(300)
 }
-/// Characters that change YAML structure when inserted.
-const PUNCTUATION: &[u8] = b":-{}[],$\"'&*!|>#\n \t.";
-
 fn seeds() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in [
@@ -40,54 +38,6 @@ fn seeds() -> Vec<PathBuf> {
     }
     files.sort();
     files
-}
-
-fn mutate(rng: &mut ChaCha8Rng, text: &str) -> String {
-    let mut bytes = text.as_bytes().to_vec();
-    for _ in 0..rng.random_range(1..4) {
-        if bytes.is_empty() {
-            bytes.push(b'-');
-        }
-        let at = rng.random_range(0..bytes.len());
-        match rng.random_range(0..6) {
-            0 => bytes[at] ^= 1 << rng.random_range(0..7),
-            1 => bytes.insert(at, PUNCTUATION[rng.random_range(0..PUNCTUATION.len())]),
-            2 => {
-                bytes.remove(at);
-            }
-            3 => bytes.truncate(at),
-            4 => {
-                // Drop or double the line around `at`.
-                let start = bytes[..at]
-                    .iter()
-                    .rposition(|&b| b == b'\n')
-                    .map_or(0, |i| i + 1);
-                let end = bytes[at..]
-                    .iter()
-                    .position(|&b| b == b'\n')
-                    .map_or(bytes.len(), |i| at + i + 1);
-                let line: Vec<u8> = bytes[start..end].to_vec();
-                if rng.random_bool(0.5) {
-                    bytes.drain(start..end);
-                } else {
-                    bytes.splice(start..start, line);
-                }
-            }
-            _ => {
-                // Indent or dedent a line by one space.
-                let start = bytes[..at]
-                    .iter()
-                    .rposition(|&b| b == b'\n')
-                    .map_or(0, |i| i + 1);
-                if bytes.get(start) == Some(&b' ') {
-                    bytes.remove(start);
-                } else {
-                    bytes.insert(start, b' ');
-                }
-            }
-        }
-    }
-    String::from_utf8_lossy(&bytes).into_owned()
 }
 
 /// Diagnostics must render, and those that point into the mutated text must point at a line

@@ -9,7 +9,10 @@ use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Deserializer};
 use sous_skills::{Gains, JointVector};
 
+use sous_engine::yaml::diagnostics::did_you_mean;
+
 use crate::contact::ToolShape;
+use crate::dough::MaterialConfigError;
 use crate::food::ItemConfig;
 use crate::safety::SafetyLimits;
 use crate::sensors::FtSensorConfig;
@@ -532,7 +535,8 @@ ranged!(tool_mass, 0.0, 5.0, false, "tool mass (kg)");
 ranged!(offset, 0.0, 1.0, false, "tool offset below the flange (m)");
 ranged!(force_noise, 0.0, 10.0, false, "force_noise_std (N)");
 ranged!(torque_noise, 0.0, 1.0, false, "torque_noise_std (N·m)");
-ranged!(cutoff, 0.0, 500.0, false, "cutoff_hz (Hz)");
+// 0 Hz would pass nothing (the sensor reads 0 whatever the force): refused, not read as "unfiltered".
+ranged!(cutoff, 0.0, 500.0, true, "cutoff_hz (Hz)");
 ranged!(force_limit, 0.0, 500.0, true, "contact_force limit (N)");
 ranged!(speed_limit, 0.0, 3.0, true, "tcp_speed limit (m/s)");
 ranged!(extent, 0.0, 10.0, true, "extent (m)");
@@ -608,7 +612,12 @@ impl Scene {
                 // serde_yaml appends " at line L column C"; the error prefix says it already.
                 let full = e.to_string();
                 let suffix = format!(" at line {} column {}", loc.line(), loc.column());
-                let message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+                let mut message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
+                if let Some(hint) = unknown_field(&message).and_then(|(field, expected)| {
+                    did_you_mean(&field, expected.iter().map(String::as_str))
+                }) {
+                    message = format!("{message} ({hint})");
+                }
                 SceneError::Invalid {
                     file: file.to_string(),
                     line: loc.line(),
@@ -621,19 +630,16 @@ impl Scene {
                 message: e.to_string(),
             },
         })?;
-        scene.validate(file)?;
+        scene.validate(text, file)?;
+        scene.validate_dough(text, file)?;
         scene.validate_items(text, file)?;
         Ok(scene)
     }
 
-    /// The items against the catalogue and the board (which must exist and hold them
-    /// wherever the random placement puts it: items are placed in the board frame). An error
-    /// points at the offending field's line and column.
-    fn validate_items(&self, text: &str, file: &str) -> Result<(), SceneError> {
-        if self.items.is_empty() {
-            return Ok(());
-        }
-        let at = |path: &str, message: String| match crate::locate::locate(text, path) {
+    /// An error about the field at `path` (`items[0].food`, `dough.diameter`), at its line
+    /// and column in `text` (or the deepest part of the path that is there).
+    fn error_at(text: &str, file: &str, path: &str, message: String) -> SceneError {
+        match crate::locate::locate(text, path) {
             Some((line, column)) => SceneError::Invalid {
                 file: file.to_string(),
                 line,
@@ -644,7 +650,42 @@ impl Scene {
                 file: file.to_string(),
                 message,
             },
+        }
+    }
+
+    /// The `dough:` section, parsed and checked by the dough model's own types here, when
+    /// the scene loads, so its errors have a place too.
+    fn validate_dough(&self, text: &str, file: &str) -> Result<(), SceneError> {
+        let Some(section) = &self.dough else {
+            return Ok(());
         };
+        let Err(e) = crate::dough::DoughConfig::from_value(section) else {
+            return Ok(());
+        };
+        let mut message = e.to_string();
+        let path = match &e {
+            MaterialConfigError::Parse { message: m, .. } => match unknown_field(m) {
+                Some((field, expected)) => {
+                    if let Some(hint) = did_you_mean(&field, expected.iter().map(String::as_str)) {
+                        message = format!("dough: unknown field `{field}` ({hint})");
+                    }
+                    format!("dough.{field}")
+                }
+                None => "dough".to_string(),
+            },
+            other => other.field().unwrap_or_else(|| "dough".into()),
+        };
+        Err(Scene::error_at(text, file, &path, message))
+    }
+
+    /// The items against the catalogue and the board (which must exist and hold them
+    /// wherever the random placement puts it: items are placed in the board frame). An error
+    /// points at the offending field's line and column.
+    fn validate_items(&self, text: &str, file: &str) -> Result<(), SceneError> {
+        if self.items.is_empty() {
+            return Ok(());
+        }
+        let at = |path: &str, message: String| Scene::error_at(text, file, path, message);
         let Some(board) = &self.board else {
             return Err(at(
                 "items",
@@ -672,26 +713,32 @@ impl Scene {
     }
 
     /// Checks that relate several fields (ranges of single fields are checked while parsing).
-    fn validate(&self, file: &str) -> Result<(), SceneError> {
-        let other = |message: String| SceneError::Other {
-            file: file.to_string(),
-            message,
-        };
+    fn validate(&self, text: &str, file: &str) -> Result<(), SceneError> {
         let w = &self.limits.workspace;
         for i in 0..3 {
             if w.min[i] >= w.max[i] {
-                return Err(other(format!(
-                    "limits.workspace: min[{i}] = {} must be below max[{i}] = {}",
-                    w.min[i], w.max[i]
-                )));
+                return Err(Scene::error_at(
+                    text,
+                    file,
+                    &format!("limits.workspace.min[{i}]"),
+                    format!(
+                        "limits.workspace: min[{i}] = {} must be below max[{i}] = {}",
+                        w.min[i], w.max[i]
+                    ),
+                ));
             }
         }
         if let Some(c) = &self.camera {
             if c.width == 0 || c.height == 0 || c.width > 8192 || c.height > 8192 {
-                return Err(other(format!(
-                    "camera: width and height must be in [1, 8192] px, got {}×{}",
-                    c.width, c.height
-                )));
+                return Err(Scene::error_at(
+                    text,
+                    file,
+                    "camera.width",
+                    format!(
+                        "camera: width and height must be in [1, 8192] px, got {}×{}",
+                        c.width, c.height
+                    ),
+                ));
             }
         }
         Ok(())
@@ -701,6 +748,19 @@ impl Scene {
     pub fn posture(&self) -> JointVector {
         JointVector::from(self.arm.posture.unwrap_or(self.arm.initial_joints))
     }
+}
+
+/// The field and the expected ones of serde's "unknown field `x`, expected one of `a`, `b`".
+fn unknown_field(message: &str) -> Option<(String, Vec<String>)> {
+    let rest = message.split("unknown field `").nth(1)?;
+    let (field, rest) = rest.split_once('`')?;
+    let expected = rest
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .map(str::to_string)
+        .collect();
+    Some((field.to_string(), expected))
 }
 
 #[cfg(test)]
@@ -772,5 +832,35 @@ mod tests {
             e.contains("contact_force limit (N) must be in (0, 500], got -1"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_dough_section_is_checked_at_load_with_its_place_and_a_did_you_mean() {
+        let ball = include_str!("../../trees/scenes/pizza_ball.yaml");
+        let line_of = |text: &str, needle: &str| {
+            text.lines().position(|l| l.contains(needle)).expect(needle) + 1
+        };
+        let nan = ball.replace("  diameter: 0.13", "  diameter: .nan");
+        let e = error_of(&nan);
+        assert!(
+            e.starts_with(&format!(
+                "s.yaml:{}:13: dough.diameter = NaN is out of range",
+                line_of(&nan, "diameter: .nan")
+            )),
+            "{e}"
+        );
+        let typo = ball.replace("  volume: ", "  volme: ");
+        let e = error_of(&typo);
+        assert!(
+            e.starts_with(&format!("s.yaml:{}:", line_of(&typo, "volme"))),
+            "{e}"
+        );
+        assert!(
+            e.contains("unknown field `volme` (did you mean `volume`?)"),
+            "{e}"
+        );
+        // Elsewhere in the scene too.
+        let e = error_of(&DEFAULT.replace("seed: 7", "seed: 7\nsede: 3"));
+        assert!(e.contains("(did you mean `seed`?)"), "{e}");
     }
 }

@@ -1,5 +1,5 @@
-//! `sous check FILE...`: loads and builds each tree (or loads each tree test) and prints every
-//! diagnostic on stderr. Silent when all files are valid.
+//! `sous check FILE...`: loads and builds each tree (or loads each tree test, or each scene)
+//! and prints every diagnostic on stderr. Silent when all files are valid.
 
 use std::path::PathBuf;
 
@@ -11,7 +11,8 @@ use sous::registry::registry;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Tree files (`*.yaml`) or tree-test files (`*.test.yaml`).
+    /// Tree files (`*.yaml`), tree-test files (`*.test.yaml`) or scene files (a map with
+    /// `arm:` and `tool:` and no `tree:`).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
 }
@@ -20,6 +21,13 @@ pub fn run(args: &Args) -> CliResult {
     let registry = registry()?;
     let mut outcome = Outcome::Ok;
     for file in &args.files {
+        if is_scene_file(file) {
+            if let Err(e) = sous_sim::Scene::load(file) {
+                eprintln!("error: {e}\nerror: `{}` has 1 error\n", file.display());
+                outcome = Outcome::Failed;
+            }
+            continue;
+        }
         let result = if is_test_file(file) {
             load_test_file(file, &registry).map(|t| (t.sources, Vec::new()))
         } else {
@@ -60,6 +68,16 @@ pub fn report(file: &std::path::Path, failure: &LoadFailure) {
         file.display(),
         if n == 1 { "" } else { "s" }
     );
+}
+
+/// A scene, not a tree: top-level `arm:` and `tool:` and no `tree:` (read off the lines, so
+/// that a scene with a YAML syntax error is still read as a scene, and told so).
+fn is_scene_file(path: &std::path::Path) -> bool {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return false;
+    };
+    let top = |key: &str| text.lines().any(|l| l.starts_with(key));
+    !top("tree:") && top("arm:") && top("tool:")
 }
 
 pub fn is_test_file(path: &std::path::Path) -> bool {

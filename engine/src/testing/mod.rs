@@ -5,6 +5,7 @@
 
 pub mod harness;
 pub mod mock;
+pub mod mutate;
 pub mod ports;
 pub mod spec;
 
