@@ -21,11 +21,31 @@ pub fn registry() -> Result<Registry<World>, String> {
     Ok(registry)
 }
 
+/// Random faults a run is given on top of its scene's (`sous run --faults random`): this
+/// many, from this time (s) to the end of the window the run gives, drawn from its seed.
+pub const RANDOM_FAULTS: (usize, f64) = (5, 5.0);
+
 /// The cell `scene_file` describes, its seed replaced by `seed` when one is given.
 pub fn world(scene_file: &Path, seed: Option<u64>) -> Result<World, String> {
+    world_with_faults(scene_file, seed, None)
+}
+
+/// [`world`], with [`RANDOM_FAULTS`] up to `random_faults` s added to the scene's own.
+pub fn world_with_faults(
+    scene_file: &Path,
+    seed: Option<u64>,
+    random_faults: Option<f64>,
+) -> Result<World, String> {
     let mut scene = Scene::load(scene_file).map_err(|e| e.to_string())?;
     if let Some(seed) = seed {
         scene.seed = seed;
+    }
+    if let Some(to) = random_faults {
+        let (count, from) = RANDOM_FAULTS;
+        scene.faults.extend(sous_sim::faults::random_schedule(
+            scene.seed, count, from, to,
+        ));
+        scene.faults.sort_by(|a, b| a.at.total_cmp(&b.at));
     }
     Cell::builder(scene)
         .build()

@@ -1,13 +1,14 @@
-//! SIGINT and SIGTERM during `sous run`: the real binary, stopped by a signal while the arm
-//! moves, halts the tree at the next tick, writes its report as `interrupted` and exits 130 or
+//! SIGINT and SIGTERM during `sous run`: the real binary, stopped by a signal at three moments
+//! of a mission (the arm moving; moving while a parallel branch waits; only waiting), halts
+//! the running nodes at the next tick, writes its report as `interrupted` and exits 130 or
 //! 143, with the trace and telemetry complete up to the stop.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// A mission that runs far longer than the test: a slow approach (the arm moves while the
-/// signal arrives), then a long wait.
+/// A mission that runs far longer than the test: a slow approach, then a slow move back
+/// beside a long wait, then the wait alone.
 const TREE: &str = "\
 name: interrupt_me
 tree:
@@ -16,8 +17,40 @@ tree:
         name: slow_move
         to: { position: [0.45, 0.2, 0.4], orientation: [0.0, 1.0, 0.0, 0.0] }
         tau: 50.0
-    - wait: { name: long_wait, seconds: 600.0 }
+    - parallel:
+        name: both
+        success_count: 2
+        children:
+          - approach:
+              name: slow_back
+              to: { position: [0.45, 0.0, 0.4], orientation: [0.0, 1.0, 0.0, 0.0] }
+              tau: 20.0
+          - wait: { name: long_wait, seconds: 600.0 }
 ";
+
+/// When the signal is sent: once `node` shows `status` in the trace (and a few ticks later),
+/// and the nodes the stop must halt.
+struct Moment {
+    node: &'static str,
+    status: &'static str,
+    halted: &'static [&'static str],
+}
+
+const MOVING: Moment = Moment {
+    node: "slow_move",
+    status: "running",
+    halted: &["slow_move"],
+};
+const MOVING_BESIDE_A_WAIT: Moment = Moment {
+    node: "slow_back",
+    status: "running",
+    halted: &["slow_back", "long_wait", "both"],
+};
+const WAITING: Moment = Moment {
+    node: "slow_back",
+    status: "success",
+    halted: &["long_wait", "both"],
+};
 
 /// How long the binary may take to show that its run started, and then to stop.
 const START_TIMEOUT: Duration = Duration::from_secs(60);
@@ -59,7 +92,7 @@ struct Stopped {
     out: PathBuf,
 }
 
-fn run_and_signal(name: &str, signal: libc::c_int) -> Stopped {
+fn run_and_signal(name: &str, signal: libc::c_int, moment: &Moment) -> Stopped {
     let dir = scratch(name);
     let tree = dir.join("interrupt_me.yaml");
     std::fs::write(&tree, TREE).expect("write the tree");
@@ -80,13 +113,15 @@ fn run_and_signal(name: &str, signal: libc::c_int) -> Stopped {
         .spawn()
         .expect("the sous binary starts");
 
-    // The run has started when the trace, flushed every tick, shows the approach running.
+    // The moment has come when the trace, flushed every tick, shows its node's status.
     let trace = out.join("trace.jsonl");
+    let (node, to) = (
+        format!("\"node\":\"{}\"", moment.node),
+        format!("\"to\":\"{}\"", moment.status),
+    );
     let started = poll(START_TIMEOUT, || {
-        std::fs::read_to_string(&trace).is_ok_and(|t| {
-            t.lines()
-                .any(|l| l.contains("\"node\":\"slow_move\"") && l.contains("\"to\":\"running\""))
-        })
+        std::fs::read_to_string(&trace)
+            .is_ok_and(|t| t.lines().any(|l| l.contains(&node) && l.contains(&to)))
     });
     if !started {
         let _ = child.kill();
@@ -96,10 +131,11 @@ fn run_and_signal(name: &str, signal: libc::c_int) -> Stopped {
             String::from_utf8_lossy(&output.stderr)
         );
     }
-    // A few ticks of motion, so that the arm is moving when the signal comes.
+    // A few ticks more, so that the moment is under way when the signal comes.
     let telemetry = out.join("telemetry.csv");
+    let rows = std::fs::read_to_string(&telemetry).map_or(0, |t| t.lines().count());
     poll(Duration::from_secs(5), || {
-        std::fs::read_to_string(&telemetry).is_ok_and(|t| t.lines().count() > 50)
+        std::fs::read_to_string(&telemetry).is_ok_and(|t| t.lines().count() > rows + 50)
     });
 
     let pid = libc::pid_t::try_from(child.id()).expect("pid fits");
@@ -124,7 +160,7 @@ fn run_and_signal(name: &str, signal: libc::c_int) -> Stopped {
 }
 
 /// What every interrupted run must leave behind.
-fn assert_interrupted(run: &Stopped, signal: &str, code: i32) {
+fn assert_interrupted(run: &Stopped, signal: &str, code: i32, moment: &Moment) {
     let Stopped { out, stderr, .. } = run;
     assert_eq!(run.code, Some(code), "stderr:\n{stderr}");
 
@@ -164,10 +200,9 @@ fn assert_interrupted(run: &Stopped, signal: &str, code: i32) {
         .filter(|e| e["from"] == "running")
         .filter_map(|e| e["node"].as_str())
         .collect();
-    assert!(
-        halted.contains(&"slow_move"),
-        "the moving node is halted: {halted:?}"
-    );
+    for node in moment.halted {
+        assert!(halted.contains(node), "{node} is halted: {halted:?}");
+    }
     assert!(
         (report["sim_time_s"].as_f64().expect("sim time") - t_end).abs() < 1e-6,
         "{report}"
@@ -189,13 +224,17 @@ fn assert_interrupted(run: &Stopped, signal: &str, code: i32) {
 }
 
 #[test]
-fn sigint_stops_the_run_at_the_next_tick_and_exits_130() {
-    let run = run_and_signal("interrupt_sigint", libc::SIGINT);
-    assert_interrupted(&run, "SIGINT", 130);
+fn sigint_stops_the_run_at_the_next_tick_and_exits_130_at_three_moments() {
+    for (i, moment) in [MOVING, MOVING_BESIDE_A_WAIT, WAITING].iter().enumerate() {
+        let run = run_and_signal(&format!("interrupt_sigint_{i}"), libc::SIGINT, moment);
+        assert_interrupted(&run, "SIGINT", 130, moment);
+    }
 }
 
 #[test]
-fn sigterm_stops_the_run_at_the_next_tick_and_exits_143() {
-    let run = run_and_signal("interrupt_sigterm", libc::SIGTERM);
-    assert_interrupted(&run, "SIGTERM", 143);
+fn sigterm_stops_the_run_at_the_next_tick_and_exits_143_at_three_moments() {
+    for (i, moment) in [MOVING, MOVING_BESIDE_A_WAIT, WAITING].iter().enumerate() {
+        let run = run_and_signal(&format!("interrupt_sigterm_{i}"), libc::SIGTERM, moment);
+        assert_interrupted(&run, "SIGTERM", 143, moment);
+    }
 }

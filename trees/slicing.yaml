@@ -33,8 +33,7 @@ report:
 tree:
   sequence:
     - approach: { name: park_first, to: $park, tau: 3.0 }
-    - marker_pose: { name: find_board, id: $board_marker, level: true, pose: $board }
-    - locate_item: { name: find_item, id: $board_marker, item: $item }
+    - subtree: { tree: find_board_and_item, board_marker: $board_marker, board: $board, item: $item }
     - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at }
     - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, amplitude: $amplitude, height: $height }
     - repeat:
@@ -47,17 +46,18 @@ tree:
     - approach: { name: park_last, to: $park, tau: 3.0 }
 subtrees:
   # One cut: above it, down to the item, saw until the event monitor says through, lift. A
-  # knife that slips along the item's skin would not cut where planned: lift and try that cut
-  # again. A stop (the force limit) clears, lifts and fails the mission with its reason.
+  # knife that slips along the item's skin would not cut where planned, and a stop (the force
+  # limit, the arm's reflex) leaves the cut unfinished: clear the stop, lift and take that cut
+  # again; the third failed attempt fails the mission with its reason.
   cut_one:
     ports: { cut: in, board: inout, board_marker: in, park: in, amplitude: in, height: in, max_force: in }
     tree:
-      fallback:
-        - retry:
-            name: cut_attempts
-            attempts: 3
-            child:
-              sequence:
+      retry:
+        name: cut_attempts
+        attempts: 3
+        child:
+          fallback:
+            - sequence:
                 - subtree: { tree: see_board, board: $board, board_marker: $board_marker, park: $park }
                 - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
                 - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
@@ -97,7 +97,7 @@ subtrees:
                           # still under the other end is cut too (a cook's last draw).
                           - slice: { name: last_draw, amplitude: $amplitude, height: 0.003, max_force: $max_force }
                 - retract: { name: cut_done, height: 0.06, tau: 1.5 }
-        - sequence:
-            - recover: { name: recover_stop }
-            - retract: { name: lift_after_failure, height: 0.08 }
-            - always_failure
+            - sequence:
+                - recover: { name: recover_stop }
+                - retract: { name: lift_after_failure, height: 0.08 }
+                - always_failure

@@ -31,8 +31,7 @@ report:
 tree:
   sequence:
     - approach: { name: park_first, to: $park, tau: 3.0 }
-    - marker_pose: { name: find_board, id: $board_marker, level: true, pose: $board }
-    - locate_item: { name: find_item, id: $board_marker, item: $item }
+    - subtree: { tree: find_board_and_item, board_marker: $board_marker, board: $board, item: $item }
     - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at }
     - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, amplitude: $amplitude, height: $height, reference_hardness: $reference_hardness }
     - lookup_policy: { name: policy, hardness: $reference_hardness, theta: $theta, level: $firmness }
@@ -46,17 +45,18 @@ tree:
     - approach: { name: park_last, to: $park, tau: 3.0 }
 subtrees:
   # One cut: above it, down to the item, the policy presses until the knife is on the board,
-  # one draw along it, lift. A policy that does not reach the board (it rose, ran out of time)
-  # takes the cut again; a stop (the force limit) clears, lifts and fails the mission.
+  # one draw along it, lift. A press that does not reach the board (it rose, ran out of time)
+  # or a stop (the force limit, the arm's reflex): clear the stop, lift and take the cut
+  # again; the third failed attempt fails the mission with its reason.
   press_one:
     ports: { cut: in, board: inout, board_marker: in, park: in, theta: in, amplitude: in, max_force: in }
     tree:
-      fallback:
-        - retry:
-            name: cut_attempts
-            attempts: 3
-            child:
-              sequence:
+      retry:
+        name: cut_attempts
+        attempts: 3
+        child:
+          fallback:
+            - sequence:
                 - subtree: { tree: see_board, board: $board, board_marker: $board_marker, park: $park }
                 - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
                 - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
@@ -64,7 +64,7 @@ subtrees:
                 - force_cut: { name: press_through, theta: $theta, board_height: $board.position.z }
                 - slice: { name: last_draw, amplitude: $amplitude, height: 0.003, max_force: $max_force }
                 - retract: { name: cut_done, height: 0.06, tau: 1.5 }
-        - sequence:
-            - recover: { name: recover_stop }
-            - retract: { name: lift_after_failure, height: 0.08 }
-            - always_failure
+            - sequence:
+                - recover: { name: recover_stop }
+                - retract: { name: lift_after_failure, height: 0.08 }
+                - always_failure

@@ -119,5 +119,24 @@ pub fn check_frame(image: &Mat, intrinsics: &Intrinsics) -> Result<(), VisionErr
             intrinsics.height
         )));
     }
+    // A frame without a single lit pixel is the camera's fault (exposure, cable), not a
+    // table without markers: no scene the camera looks at is black.
+    let (mut lo, mut hi) = (0.0, 0.0);
+    opencv::core::min_max_loc(
+        image,
+        Some(&mut lo),
+        Some(&mut hi),
+        None,
+        None,
+        &opencv::core::no_array(),
+    )?;
+    if hi < BLANK_LEVEL {
+        return Err(VisionError::Camera(crate::camera::CameraError::Failed(
+            format!("blank_frame: no pixel brighter than {hi} of 255"),
+        )));
+    }
     Ok(())
 }
+
+/// The brightest pixel of a frame below which it is blank (of 255).
+const BLANK_LEVEL: f64 = 8.0;

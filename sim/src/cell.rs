@@ -189,12 +189,11 @@ impl CellBuilder {
             );
         }
         let board = scene.board.map(|b| b.placed(scene.seed));
-        let furniture = Furniture::insert(
-            &mut physics,
-            &scene.table,
-            board.as_ref(),
-            &scene.disturbances,
-        );
+        // A shaken board is a scripted push of the board, like the scene's disturbances.
+        let mut disturbances = scene.disturbances.clone();
+        disturbances.extend(scene.faults.iter().filter_map(|f| f.disturbance()));
+        let furniture =
+            Furniture::insert(&mut physics, &scene.table, board.as_ref(), &disturbances);
 
         // The scene's dough joins the contact models after any the builder was given.
         let mut models = self.models;
@@ -287,6 +286,8 @@ impl CellBuilder {
             setpoint: hold,
             status: MotionStatus::Succeeded,
             stopped: None,
+            faults: crate::faults::Faults::new(scene.faults.clone()),
+            peak_contact_force: 0.0,
             state,
             frames,
             jacobian: Kinematics::tcp_jacobian(&frames),
@@ -328,6 +329,10 @@ pub struct Cell {
     setpoint: Setpoint,
     status: MotionStatus,
     stopped: Option<String>,
+    /// Faults injected into the sensor, the camera and the arm (scene `faults:`).
+    faults: crate::faults::Faults,
+    /// The largest contact force on the tool so far, N: the world's, not the sensor's.
+    peak_contact_force: f64,
     state: RobotState,
     frames: ArmFrames,
     /// TCP Jacobian at `frames`.
@@ -465,7 +470,20 @@ impl Cell {
         }
         self.model_wrench = model_wrench;
         self.contact_wrench = model_wrench + self.rapier_tool_wrench(dt);
-        self.sensor.sample(&self.contact_wrench, dt);
+        self.peak_contact_force = self
+            .peak_contact_force
+            .max(self.contact_wrench.fixed_rows::<3>(0).norm());
+        if self.faults.is_empty() {
+            self.sensor.sample(&self.contact_wrench, dt);
+        } else {
+            // A faulty sensor reads more than the contact pushes; the world is unchanged.
+            let offset = self.faults.sensor_offset(time, dt);
+            let mut read = self.contact_wrench;
+            for i in 0..3 {
+                read[i] += offset[i];
+            }
+            self.sensor.sample(&read, dt);
+        }
         let now = self.sensor.filtered().fixed_rows::<3>(0).norm();
         let slot = (self.steps % RATE_WINDOW as u64) as usize;
         let before = std::mem::replace(&mut self.force_history[slot], now);
@@ -538,6 +556,18 @@ impl Cell {
         if self.stopped.is_some() {
             return;
         }
+        let t = self.state.time;
+        if self
+            .faults
+            .acting(crate::faults::FaultKind::ReflexStop, t, CONTROL_DT)
+            .next()
+            .is_some()
+        {
+            self.stop(format!(
+                "reflex_stop: the arm's reflex stopped it at t = {t:.2} s (injected fault)"
+            ));
+            return;
+        }
         let v = self.state.tcp_twist.fixed_rows::<3>(0).into_owned();
         let p = self.state.tcp.translation.vector;
         let mut violation = self
@@ -559,11 +589,27 @@ impl Cell {
                 });
         }
         if let Some(reason) = violation {
-            self.generator = None;
-            self.hold = Setpoint::hold(self.state.tcp, self.setpoint.gains);
-            self.status = MotionStatus::Failed(reason.clone());
-            self.stopped = Some(reason);
+            self.stop(reason);
         }
+    }
+
+    /// Stops the motion and holds where the arm is until `clear_stop`.
+    fn stop(&mut self, reason: String) {
+        self.generator = None;
+        self.hold = Setpoint::hold(self.state.tcp, self.setpoint.gains);
+        self.status = MotionStatus::Failed(reason.clone());
+        self.stopped = Some(reason);
+    }
+
+    /// The largest contact force the tool has felt since the cell was built, N (the
+    /// contact's truth at every control step, whatever the sensor read).
+    pub fn peak_contact_force(&self) -> f64 {
+        self.peak_contact_force
+    }
+
+    /// The cell's injected faults.
+    pub fn faults(&self) -> &crate::faults::Faults {
+        &self.faults
     }
 
     /// Contact wrench that Rapier's solver applied to the tool collider in the last step,

@@ -5,7 +5,11 @@
 use std::path::PathBuf;
 
 use nalgebra::{Isometry3, Vector3};
+use opencv::core::{Mat, Point, Scalar};
+use opencv::prelude::*;
 use sous_perception::{Camera, CameraError, Frame, Intrinsics, WorkspaceLayout};
+
+use crate::faults::{FaultKind, Faults};
 
 use crate::camera::{
     Board, CameraModel, CameraRenderer, ItemFootprint, Outline, RenderError, SensorEffects,
@@ -186,6 +190,65 @@ fn tool_footprint(shape: ToolShape, tcp: &Isometry3<f64>) -> ToolFootprint {
     }
 }
 
+/// What the injected faults do to a frame at `time`: none delivered, a black one, or one
+/// with a marker hidden behind a grey occluder half as wide again as the marker.
+fn apply_faults(
+    faults: &Faults,
+    time: f64,
+    scene: &TableScene,
+    model: &CameraModel,
+    image: &mut Mat,
+) -> Result<(), CameraError> {
+    // A frame is one instant: any fault over it counts.
+    let dt = crate::CONTROL_DT;
+    if faults
+        .acting(FaultKind::DropFrames, time, dt)
+        .next()
+        .is_some()
+    {
+        return Err(CameraError::Failed(format!(
+            "dropped_frame: no frame from the camera at t = {time:.2} s"
+        )));
+    }
+    let cv = |e: opencv::Error| CameraError::Failed(e.to_string());
+    if faults
+        .acting(FaultKind::BlankFrames, time, dt)
+        .next()
+        .is_some()
+    {
+        image
+            .set_to(&Scalar::all(0.0), &opencv::core::no_array())
+            .map_err(cv)?;
+    }
+    for fault in faults.acting(FaultKind::OccludeMarker, time, dt) {
+        let board = scene.board.as_ref().map(|b| b.marker(scene.layout.table_z));
+        let marker = match fault.marker {
+            None => board,
+            Some(id) => board
+                .filter(|m| m.id == id)
+                .or_else(|| scene.workspace_markers().into_iter().find(|m| m.id == id)),
+        };
+        let Some(marker) = marker else { continue };
+        let centre = marker.centre;
+        let edge = [centre[0] + 0.75 * marker.side, centre[1], centre[2]];
+        let (Some(c), Some(e)) = (model.project(centre), model.project(edge)) else {
+            continue;
+        };
+        let radius = ((e[0] - c[0]).hypot(e[1] - c[1])).ceil() as i32;
+        opencv::imgproc::circle(
+            image,
+            Point::new(c[0].round() as i32, c[1].round() as i32),
+            radius,
+            Scalar::new(90.0, 90.0, 90.0, 0.0),
+            -1,
+            opencv::imgproc::LINE_8,
+            0,
+        )
+        .map_err(cv)?;
+    }
+    Ok(())
+}
+
 impl Camera for Cell {
     fn capture(&mut self) -> Result<Frame, CameraError> {
         let scene = self.table_scene();
@@ -193,14 +256,16 @@ impl Camera for Cell {
         let camera = self
             .camera_mut()
             .ok_or_else(|| CameraError::Failed("the scene has no `camera:` section".into()))?;
-        let image = camera
+        let mut image = camera
             .renderer
             .render(&scene, camera.frames)
             .map_err(|e| CameraError::Failed(e.to_string()))?;
         camera.frames += 1;
+        let model = camera.renderer.model;
+        apply_faults(self.faults(), time, &scene, &model, &mut image)?;
         Ok(Frame {
             image,
-            intrinsics: camera.renderer.model.intrinsics,
+            intrinsics: model.intrinsics,
             time,
         })
     }

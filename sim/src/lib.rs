@@ -10,6 +10,7 @@ pub mod cell_camera;
 pub mod contact;
 pub mod demo;
 pub mod dough;
+pub mod faults;
 pub mod food;
 pub mod locate;
 pub mod safety;

@@ -58,6 +58,9 @@ pub struct Scene {
     /// when the scene loads.
     #[serde(default)]
     pub items: Vec<ItemConfig>,
+    /// Faults injected into what the tree perceives and into the arm (`faults.rs`).
+    #[serde(default)]
+    pub faults: Vec<crate::faults::Fault>,
 }
 
 /// A pose as position plus roll–pitch–yaw (rad, applied about fixed x, y, z in that order).
@@ -510,7 +513,7 @@ impl<'de, const N: usize> serde::de::Visitor<'de> for RangedList<'_, N> {
 
 macro_rules! ranged {
     ($name:ident, $lo:expr, $hi:expr, $open:expr, $what:expr) => {
-        fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        pub(crate) fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
             d.deserialize_f64(Ranged {
                 lo: $lo,
                 hi: $hi,
@@ -582,7 +585,7 @@ fn each<'de, D: Deserializer<'de>, const N: usize>(
 fn finite2<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
     each(d, f64::MIN, f64::MAX, false, "value")
 }
-fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+pub(crate) fn finite3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     each(d, f64::MIN, f64::MAX, false, "value")
 }
 fn finite7<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 7], D::Error> {

@@ -317,6 +317,8 @@ fn mission(args: &Options) -> CliResult {
         out: Some(out.clone()),
         max_seconds: 3600.0,
         quiet: true,
+        faults: None,
+        fault_window: 150.0,
     };
     let done = super::run::execute(&run_args);
     let _ = std::fs::remove_dir_all(&out);

@@ -14,6 +14,7 @@ mod measures;
 pub mod run;
 pub mod schema;
 pub mod show;
+mod soak;
 pub mod test;
 
 use clap::{Parser, Subcommand};
@@ -92,6 +93,8 @@ pub enum Command {
     Materials(materials::Args),
     /// Learn a skill's parameters by trial on the simulated arm (CMA-ES, seed 002).
     Learn(learn::Args),
+    /// Run a mission on many seeds (with random faults) and tabulate how each ended.
+    Soak(soak::Args),
 }
 
 impl Command {
@@ -109,6 +112,7 @@ impl Command {
             Command::Run(args) => run::run(args),
             Command::Materials(args) => materials::run(args),
             Command::Learn(args) => learn::run(args),
+            Command::Soak(args) => soak::run(args),
         }
     }
 }

@@ -26,7 +26,7 @@ use sous_sim::Cell;
 use super::dough_truth::{self, Outline};
 use super::measures::{self, RunRecord};
 use super::{check, food_truth, interrupt, CliResult, Outcome};
-use sous::registry::{registry, world, World};
+use sous::registry::{registry, world_with_faults, World};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -48,6 +48,16 @@ pub struct Args {
     /// Print no progress line.
     #[arg(long)]
     pub quiet: bool,
+    /// Inject faults: `random` adds five, drawn from the seed between 5 s and
+    /// --fault-window (dropped or blank frames, a hidden marker, F/T bias or spike, a reflex
+    /// stop, a shaken board), to the scene's own `faults:`; the schedule is written to
+    /// `faults.json`.
+    #[arg(long, value_parser = ["random"])]
+    pub faults: Option<String>,
+    /// The end of the span random faults are drawn in, s of simulated time: about the
+    /// mission's length (the slicing mission takes ≈ 200 s, the dough mission ≈ 900 s).
+    #[arg(long, default_value_t = 150.0, requires = "faults")]
+    pub fault_window: f64,
 }
 
 /// Simulation seconds between two progress lines.
@@ -170,7 +180,11 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         );
         return Ok(None);
     };
-    let mut cell = match world(&scene_file, args.seed) {
+    let mut cell = match world_with_faults(
+        &scene_file,
+        args.seed,
+        args.faults.as_ref().map(|_| args.fault_window),
+    ) {
         Ok(cell) => cell,
         Err(e) => {
             eprintln!("error: {e}");
@@ -183,6 +197,11 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&name));
     let mut outputs = RunOutputs::create(&out, ExistingRun::Overwrite)?;
+    if !cell.scene().faults.is_empty() {
+        let path = out.join("faults.json");
+        let text = serde_json::to_string_pretty(&cell.scene().faults)?;
+        std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
+    }
     cell.set_frame_dir(Some(out.join("frames")));
     let (observer, trace) = outputs.trace()?.shared();
     tree.add_observer(Box::new(observer));
@@ -425,8 +444,13 @@ fn world_details(
     report: &ReportDef,
     board: &sous_engine::Blackboard,
 ) -> Vec<(String, serde_json::Value)> {
+    // The safety layer's measure of a run: the contact's truth at 1 kHz, not the sensor's.
+    let peak = (
+        "peak_contact_force_n".to_string(),
+        serde_json::json!((cell.peak_contact_force() * 1e3).round() / 1e3),
+    );
     let Some(food) = cell.food() else {
-        return Vec::new();
+        return vec![peak];
     };
     let target = report
         .metrics
@@ -448,7 +472,10 @@ fn world_details(
             serde_json::Value::Object(m)
         })
         .collect();
-    vec![("slices".to_string(), serde_json::Value::Array(slices))]
+    vec![
+        peak,
+        ("slices".to_string(), serde_json::Value::Array(slices)),
+    ]
 }
 
 /// Metres to the micrometre: what a slice's thickness means, and stable text in the report.

@@ -70,7 +70,7 @@ cases:
       status: success
       ticked: { next_cut: 2, above_cut: 3, touch: 3, cut_done: 2 }
 
-  - name: a cut still not through after its strokes fails the mission
+  - name: a cut still not through after its strokes is taken again, and fails the mission after three attempts
     mocks:
       approach: success
       retract: success
@@ -90,9 +90,9 @@ cases:
       through: failure
     expect:
       status: failure
-      ticked: { not_through: 3, recover_stop: 1, park_last: 0 }
+      ticked: { not_through: 3, recover_stop: 3, lift_after_failure: 3, park_last: 0 }
 
-  - name: a force-limit stop clears the stop, lifts the knife and fails the mission
+  - name: a stop that comes back on every attempt (the force limit) fails the mission after three, the knife lifted each time
     mocks:
       approach: success
       retract: success
@@ -112,7 +112,29 @@ cases:
       through: failure
     expect:
       status: failure
-      ticked: { next_cut: 1, recover_stop: 1, lift_after_failure: 1, cut_done: 0, park_last: 0 }
+      ticked: { next_cut: 1, stroke: 3, recover_stop: 3, lift_after_failure: 3, cut_done: 0, park_last: 0 }
+
+  - name: a stop once (the arm's reflex) is cleared, the knife lifted and the same cut taken again
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      board_again: failure
+      monitor: running
+      touch: success
+      slipping: failure
+      last_draw: success
+      stroke: [failure, running]
+      on_board: success
+      through: [failure, success]
+    expect:
+      status: success
+      ticked: { next_cut: 2, recover_stop: 1, lift_after_failure: 1, above_cut: 3, cut_done: 2, park_last: 1 }
 
   - name: a material that cannot be sliced stops the mission before any cut
     mocks:

@@ -29,7 +29,7 @@ cases:
         cuts: []
       trace: ["press_through: success", "last_draw: success", "cut_done: success", "press_through: success", "park_last: success"]
 
-  - name: a press that does not reach the board (it rose, or ran out of time) takes the same cut again
+  - name: a press that does not reach the board (it rose, or ran out of time) lifts and takes the same cut again
     mocks:
       approach: success
       retract: success
@@ -45,7 +45,7 @@ cases:
       last_draw: success
     expect:
       status: success
-      ticked: { above_cut: 3, press_through: 3, last_draw: 2, cut_done: 2, lift_after_failure: 0 }
+      ticked: { above_cut: 3, press_through: 3, last_draw: 2, cut_done: 2, recover_stop: 1, lift_after_failure: 1 }
       blackboard: { firmness: 5 }
 
   - name: a press that keeps missing the board fails the mission after three attempts, the knife lifted
@@ -64,7 +64,7 @@ cases:
       last_draw: success
     expect:
       status: failure
-      ticked: { press_through: 3, last_draw: 0, recover_stop: 1, lift_after_failure: 1, park_last: 0 }
+      ticked: { press_through: 3, last_draw: 0, recover_stop: 3, lift_after_failure: 3, park_last: 0 }
 
   - name: a material whose reference hardness is unknown stops the mission before any cut
     mocks:

@@ -10,7 +10,7 @@ pub use dough::{DoughWithinTolerance, PlanStroke};
 pub use item::LocateItem;
 pub use marker::{BoardMoved, MarkerPose, MarkerVisible};
 
-use sous_engine::{Action, NodeSpec, Registry, RegistryError, TickContext};
+use sous_engine::{Action, NodeSpec, Registry, RegistryError, Status, TickContext};
 
 use crate::annotate::{annotate, save_frames, Annotation};
 use crate::camera::{Camera, Frame};
@@ -45,7 +45,76 @@ fn add<W: Camera + 'static>(
     spec: NodeSpec,
     make: fn() -> Result<Box<dyn Action<W>>, VisionError>,
 ) -> Result<(), RegistryError> {
-    registry.register_action(spec, move |_| make().map_err(|e| e.to_string()))
+    registry.register_action(spec, move |_| {
+        make()
+            .map(|inner| Box::new(Patient::new(inner)) as Box<dyn Action<W>>)
+            .map_err(|e| e.to_string())
+    })
+}
+
+/// How long a vision node waits for the camera when it delivers no frame or a blank one, s
+/// of simulation time: a real camera drops frames for a moment (a USB hiccup, an exposure
+/// change); longer than this is a fault the node reports.
+pub const CAMERA_PATIENCE: f64 = 3.0;
+
+/// A vision node that does not take a camera fault (`camera: …`) for an answer: it keeps
+/// running and asks again every tick, for [`CAMERA_PATIENCE`] s, before it fails with the
+/// camera's reason. What it sees (markers not found, no dough) it reports at once.
+struct Patient<W> {
+    inner: Box<dyn Action<W>>,
+    /// When the camera first failed in this activation.
+    since: Option<f64>,
+    inner_running: bool,
+}
+
+impl<W> Patient<W> {
+    fn new(inner: Box<dyn Action<W>>) -> Self {
+        Patient {
+            inner,
+            since: None,
+            inner_running: false,
+        }
+    }
+
+    fn settle(&mut self, ctx: &mut TickContext<'_, W>, status: Status) -> Status {
+        self.inner_running = status == Status::Running;
+        if status != Status::Failure {
+            return status;
+        }
+        let Some(reason) = ctx.take_failure_reason() else {
+            return Status::Failure;
+        };
+        let since = *self.since.get_or_insert(ctx.time());
+        if reason.starts_with("camera:") && ctx.time() - since < CAMERA_PATIENCE {
+            Status::Running
+        } else {
+            ctx.fail(reason)
+        }
+    }
+}
+
+impl<W> Action<W> for Patient<W> {
+    fn on_start(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
+        self.since = None;
+        let status = self.inner.on_start(ctx);
+        self.settle(ctx, status)
+    }
+
+    fn on_running(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
+        let status = if self.inner_running {
+            self.inner.on_running(ctx)
+        } else {
+            self.inner.on_start(ctx)
+        };
+        self.settle(ctx, status)
+    }
+
+    fn on_halted(&mut self, ctx: &mut TickContext<'_, W>) {
+        if self.inner_running {
+            self.inner.on_halted(ctx);
+        }
+        self.inner_running = false;
+    }
 }
 
 /// Takes a frame from the world's camera, checked against its intrinsics.
@@ -165,6 +234,90 @@ mod tests {
             register(&mut registry).is_err(),
             "registering twice is refused"
         );
+    }
+
+    /// A camera that drops its first `drops` frames.
+    struct Flaky {
+        replay: Replay,
+        drops: usize,
+    }
+
+    impl Camera for Flaky {
+        fn capture(&mut self) -> Result<crate::camera::Frame, crate::camera::CameraError> {
+            if self.drops > 0 {
+                self.drops -= 1;
+                return Err(crate::camera::CameraError::Failed(
+                    "dropped_frame: no frame".into(),
+                ));
+            }
+            self.replay.capture()
+        }
+
+        fn frame_dir(&self) -> Option<std::path::PathBuf> {
+            None
+        }
+    }
+
+    /// Ticks `node` from t = 0 s every 10 ms until it ends or `seconds` pass: its status, the
+    /// time it ended at and its failure reason.
+    fn run_for(
+        node: &mut Patient<Flaky>,
+        world: &mut Flaky,
+        ports: &mut MapPorts,
+        seconds: f64,
+    ) -> (Status, f64, Option<String>) {
+        let mut t = 0.0;
+        let mut ctx = TickContext::new(&mut *world, t, "probe", &mut *ports);
+        let mut status = node.on_start(&mut ctx);
+        let mut reason = ctx.take_failure_reason();
+        while status == Status::Running && t < seconds {
+            t += 0.01;
+            let mut ctx = TickContext::new(&mut *world, t, "probe", &mut *ports);
+            status = node.on_running(&mut ctx);
+            reason = ctx.take_failure_reason();
+        }
+        (status, t, reason)
+    }
+
+    #[test]
+    fn a_vision_node_waits_out_dropped_frames_and_reports_what_it_then_sees() {
+        let mut ports = MapPorts::default();
+        ports.0.insert("id".into(), Value::Int(7));
+        // Five frames lost: the node runs on and then answers from the first frame that comes.
+        let mut world = Flaky {
+            replay: blank_camera(None),
+            drops: 5,
+        };
+        let mut node =
+            Patient::new(Box::new(MarkerVisible::new().unwrap()) as Box<dyn Action<Flaky>>);
+        let (status, t, reason) = run_for(&mut node, &mut world, &mut ports, 10.0);
+        assert_eq!(status, Status::Failure);
+        assert!((t - 0.05).abs() < 1e-9, "answered at {t} s");
+        assert_eq!(
+            reason.as_deref(),
+            Some("markers_not_found: marker 7 is not visible"),
+            "what it sees is reported at once"
+        );
+        // A camera that never delivers: the camera's reason, after the patience.
+        let mut world = Flaky {
+            replay: blank_camera(None),
+            drops: usize::MAX,
+        };
+        let (status, t, reason) = run_for(&mut node, &mut world, &mut ports, 10.0);
+        assert_eq!(status, Status::Failure);
+        assert!((t - CAMERA_PATIENCE).abs() < 0.011, "gave up at {t} s");
+        assert!(reason.is_some_and(|r| r.starts_with("camera: camera failed: dropped_frame")));
+    }
+
+    #[test]
+    fn a_black_frame_is_a_camera_fault() {
+        let mut world = blank_camera(None);
+        world.image = Mat::new_rows_cols_with_default(480, 640, CV_8UC3, Scalar::all(0.0)).unwrap();
+        let mut ports = MapPorts::default();
+        ports.0.insert("id".into(), Value::Int(7));
+        let (status, reason) = tick(&mut MarkerVisible::new().unwrap(), &mut world, &mut ports);
+        assert_eq!(status, Status::Failure);
+        assert!(reason.is_some_and(|r| r.starts_with("camera: camera failed: blank_frame")));
     }
 
     #[test]
