@@ -753,9 +753,13 @@ impl Scene {
     }
 }
 
-/// The field and the expected ones of serde's "unknown field `x`, expected one of `a`, `b`".
+/// The field (or variant) and the expected ones of serde's "unknown field `x`, expected one
+/// of `a`, `b`" (or "unknown variant `x`, …").
 fn unknown_field(message: &str) -> Option<(String, Vec<String>)> {
-    let rest = message.split("unknown field `").nth(1)?;
+    let rest = message
+        .split("unknown field `")
+        .nth(1)
+        .or_else(|| message.split("unknown variant `").nth(1))?;
     let (field, rest) = rest.split_once('`')?;
     let expected = rest
         .split('`')
