@@ -128,3 +128,39 @@ fn two_generations_of_the_saw_cut_through_with_less_work_than_table_6_1s_row() {
         first.energy_j
     );
 }
+
+/// A stop requested mid-run (a signal, for `sous learn`) keeps the episodes that finished
+/// and marks the result interrupted, instead of losing them.
+#[test]
+fn an_interrupted_search_keeps_the_episodes_that_finished() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let setup = setup();
+    let options = LearnOptions {
+        episodes: 16,
+        seed: 5,
+        initial: vec![0.0, 0.0, 0.0, 0.1],
+        sigma: 0.05,
+        population: Some(4),
+    };
+    let finished = AtomicUsize::new(0);
+    let learning = learn(
+        cut(&setup),
+        &options,
+        1,
+        || finished.load(Ordering::SeqCst) >= 6,
+        |_| {
+            finished.fetch_add(1, Ordering::SeqCst);
+        },
+    )
+    .expect("learns")
+    .expect("episodes finished before the stop");
+    assert!(learning.interrupted);
+    // Stopped in the second generation: its first two episodes ran, the others did not.
+    assert_eq!(learning.episodes.len(), 6, "{:?}", learning.episodes.len());
+    assert_eq!(learning.generations, 2);
+    assert_eq!(learning.learned.len(), 4);
+    assert!(learning
+        .episodes
+        .iter()
+        .all(|e| e.episode.reward.is_finite()));
+}

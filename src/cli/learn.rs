@@ -330,13 +330,23 @@ fn learn_and_write(
         match result {
             Some(l) => Some(l),
             None => {
-                eprintln!("interrupted: nothing written");
+                eprintln!("interrupted before an episode finished: nothing written");
                 return Ok(None);
             }
         }
     };
-    let learned_theta = learning.as_ref().map_or(initial, |l| l.learned.clone());
-    let last = learner.episode(&setup, &learned_theta)?;
+    // Interrupted: no more episodes; the best one stands for what was learned.
+    let last = match &learning {
+        Some(l) if l.interrupted => {
+            eprintln!(
+                "interrupted after {} episodes: writing what was learned so far",
+                l.episodes.len()
+            );
+            l.best.episode.clone()
+        }
+        Some(l) => learner.episode(&setup, &l.learned)?,
+        None => learner.episode(&setup, &initial)?,
+    };
     let wall = started.elapsed().as_secs_f64();
     let done = Outcomes {
         first,
@@ -354,7 +364,7 @@ fn learn_and_write(
     if let Some(l) = &done.learning {
         println!(
             "learned {} after {} episodes ({} generations): reward {:.3}{}",
-            learner.describe(&l.learned),
+            learner.describe(&done.last.theta),
             l.episodes.len(),
             l.generations,
             done.last.reward,
@@ -578,6 +588,12 @@ fn summary(common: &CommonArgs, learner: &Learner, done: &Outcomes, wall: f64) -
                 .as_ref()
                 .map_or(String::new(), |r| format!(" CMA-ES stopped early: {r}."))
         );
+        if l.interrupted {
+            let _ = writeln!(
+                s,
+                "Interrupted: the learned row is the best episode, not the search's mean."
+            );
+        }
         let cuts = l.episodes.iter().filter(|e| e.episode.through).count();
         let _ = writeln!(s, "{cuts} of {} episodes cut through.", l.episodes.len());
         let _ = writeln!(s, "\n![learning curve](learning_curve.png)");

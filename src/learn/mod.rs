@@ -48,6 +48,10 @@ pub struct Learning {
     pub generations: usize,
     /// Why CMA-ES stopped before the budget, if it did.
     pub stopped_early: Option<String>,
+    /// Stopped by the caller (a signal): `episodes` are those that finished, `learned` the
+    /// search's mean before the generation it stopped in.
+    #[serde(default)]
+    pub interrupted: bool,
 }
 
 impl Learning {
@@ -82,7 +86,8 @@ impl Learning {
 /// Runs CMA-ES on the episodes `run` runs (θ → episode) with `jobs` worker threads, calling
 /// `done` after each episode. Episodes of a generation are ordered by their parameters (their
 /// evaluation order depends on the threads), so the learning curve and the result depend on
-/// the seed alone.
+/// the seed alone. When `stop` turns true the episodes that finished are kept and the result
+/// is marked interrupted; `None` only when none had finished.
 pub fn learn(
     run: impl Fn(&[f64]) -> Result<Episode, String> + Sync,
     options: &LearnOptions,
@@ -143,13 +148,12 @@ pub fn learn(
     let mut episodes: Vec<LoggedEpisode> = Vec::new();
     let mut stopped_early = None;
     let mut generation = 0;
+    let mut interrupted = None;
     while episodes.len() < options.episodes {
+        let mean_before = cmaes.mean().as_slice().to_vec();
         let ended = pool.install(|| cmaes.next_parallel());
         if let Some(err) = failure.lock().ok().and_then(|mut f| f.take()) {
             return Err(err);
-        }
-        if stop() {
-            return Ok(None);
         }
         let mut this: Vec<Episode> = generation_log
             .lock()
@@ -167,12 +171,23 @@ pub fn learn(
             });
         }
         generation += 1;
+        if stop() {
+            // The generation's update saw −∞ for the episodes it did not run: keep the mean
+            // from before it.
+            interrupted = Some(mean_before);
+            break;
+        }
         if let Some(data) = ended {
             stopped_early = Some(format!("{:?}", data.reasons));
             break;
         }
     }
-    let learned = cmaes.mean().as_slice().to_vec();
+    if episodes.is_empty() {
+        return Ok(None);
+    }
+    let learned = interrupted
+        .clone()
+        .unwrap_or_else(|| cmaes.mean().as_slice().to_vec());
     let best = episodes
         .iter()
         .max_by(|a, b| {
@@ -189,5 +204,6 @@ pub fn learn(
         best,
         generations: generation,
         stopped_early,
+        interrupted: interrupted.is_some(),
     }))
 }
