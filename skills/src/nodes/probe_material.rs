@@ -16,9 +16,9 @@ use crate::robot::Robot;
 
 pub fn spec() -> NodeSpec {
     NodeSpec::new("probe_material", Category::Action, "Moves down to contact, presses `depth` further and writes the stiffness (N/m) and hardness (force at depth, N).")
-        .port(PortDecl::input("depth", ValueType::Float, "indentation after contact, m (seed 000: 5 mm)").default(0.005))
-        .port(PortDecl::input("speed", ValueType::Float, "m/s").default(0.005))
-        .port(PortDecl::input("threshold", ValueType::Float, "contact force, N").default(0.5))
+        .port(PortDecl::input("depth", ValueType::Float, "indentation after contact, m (seed 000: 5 mm)").default(0.005).above(0.0))
+        .port(PortDecl::input("speed", ValueType::Float, "m/s").default(0.005).above(0.0))
+        .port(PortDecl::input("threshold", ValueType::Float, "contact force, N").default(0.5).above(0.0))
         .port(PortDecl::input("max_distance", ValueType::Float, "m").default(0.2))
         .port(PortDecl::output("stiffness", ValueType::Float, "force/indentation slope, N/m"))
         .port(PortDecl::output("hardness", ValueType::Float, "force at `depth`, N"))

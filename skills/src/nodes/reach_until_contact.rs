@@ -12,8 +12,8 @@ use crate::robot::Robot;
 pub fn spec() -> NodeSpec {
     NodeSpec::new("reach_until_contact", Category::Action, "Moves along `direction` at `speed` until the resisting force exceeds `threshold`; fails with `no_contact` after `max_distance`.")
         .port(PortDecl::input("direction", ValueType::Vector3, "direction of motion, world frame (normalised)").default([0.0, 0.0, -1.0]))
-        .port(PortDecl::input("speed", ValueType::Float, "m/s").default(0.01))
-        .port(PortDecl::input("threshold", ValueType::Float, "contact force, N").default(1.0))
+        .port(PortDecl::input("speed", ValueType::Float, "m/s").default(0.01).above(0.0))
+        .port(PortDecl::input("threshold", ValueType::Float, "contact force, N").default(1.0).above(0.0))
         .port(PortDecl::input("max_distance", ValueType::Float, "m").default(0.2))
         .port(PortDecl::output("contact", ValueType::Vector3, "TCP position at contact, m, world frame"))
         .needs(Capability::Robot)

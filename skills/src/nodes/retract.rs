@@ -13,7 +13,7 @@ use crate::robot::Robot;
 
 pub fn spec() -> NodeSpec {
     NodeSpec::new("retract", Category::Action, "Lifts the tool `height` metres along world z with the learned retract motion, keeping its orientation.")
-        .port(PortDecl::input("height", ValueType::Float, "lift along world z, m").default(0.1))
+        .port(PortDecl::input("height", ValueType::Float, "lift along world z, m").default(0.1).at_least(0.0))
         .port(tau_port())
         .needs(Capability::Robot)
 }

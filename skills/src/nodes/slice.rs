@@ -33,10 +33,10 @@ pub fn slicing_parameters(material: &str) -> Result<(f64, f64), String> {
 pub fn spec() -> NodeSpec {
     NodeSpec::new("slice", Category::Action, "One slicing action (seed 001): the learned sawing stroke with `amplitude` along x and `height` down, or the values of `material` from seed 001's Table 6.1.")
         .port(PortDecl::input("amplitude", ValueType::Float, "sawing stroke length along x, m (default: the demonstration's)").optional())
-        .port(PortDecl::input("height", ValueType::Float, "downward displacement of one action, m").default(0.015))
+        .port(PortDecl::input("height", ValueType::Float, "downward displacement of one action, m").default(0.015).at_least(0.0))
         .port(PortDecl::input("material", ValueType::String, "take amplitude and height from the slicing table (seed 001 Table 6.1: `apple`, `cucumber`, …)").optional())
         .port(PortDecl::input("materials", ValueType::String, "slicing-table YAML file to read `material` from (default: the skills' table, built in from trees/materials/slicing.yaml)").optional())
-        .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0))
+        .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0).above(0.0))
         .port(PortDecl::input("descent_speed", ValueType::Float, "fastest descent of the stroke, m/s: a deeper stroke than the demonstration's is slowed (τ grows) to stay under it").default(0.015))
         .port(PortDecl::input("stiffness", ValueType::Float, "translational stiffness of the arm's impedance during the stroke, N/m (the knife follows the stroke less stiffly where the food resists)").default(1500.0).above(0.0))
         .port(tau_port())

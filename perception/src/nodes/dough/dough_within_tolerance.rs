@@ -30,11 +30,14 @@ impl DoughWithinTolerance {
              measuring axis is within `tolerance` of `target_diameter`. Fails with \
              markers_not_found, occluded or no_dough when it cannot see, never guessing.",
         )
-        .port(PortDecl::input(
-            "target_diameter",
-            ValueType::Float,
-            "diameter of the desired circle, m",
-        ))
+        .port(
+            PortDecl::input(
+                "target_diameter",
+                ValueType::Float,
+                "diameter of the desired circle, m",
+            )
+            .above(0.0),
+        )
         .port(
             PortDecl::input(
                 "tolerance",
