@@ -75,7 +75,7 @@ pub struct Cli {
 
 #[derive(Subcommand)]
 pub enum Command {
-    /// Check tree files (and `*.test.yaml` files) without running them.
+    /// Check tree files, `*.test.yaml` files and scenes without running them.
     Check(check::Args),
     /// Run tree unit tests (`*.test.yaml`, found recursively).
     Test(test::Args),
