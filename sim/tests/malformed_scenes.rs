@@ -1,23 +1,13 @@
 //! The malformed-scene corpus: each `malformed_scenes/*.yaml` holds one class of error, and
 //! its sibling `*.expected` the exact `line:column: message` loading it must give.
 
-use std::path::{Path, PathBuf};
-
 use sous_sim::{Scene, SceneError};
 
-fn corpus() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(Path::new("tests/malformed_scenes"))
-        .expect("the corpus directory")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
-        .collect();
-    files.sort();
-    files
-}
+mod common;
 
 #[test]
 fn every_malformed_scene_gives_its_exact_diagnostic_with_line_and_column() {
-    let files = corpus();
+    let files = common::yaml_files("tests/malformed_scenes");
     assert!(files.len() >= 10, "the corpus has {} files", files.len());
     let mut wrong = Vec::new();
     for file in &files {

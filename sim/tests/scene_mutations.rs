@@ -2,12 +2,12 @@
 //! seeded mutations of every shipped scene must load, or fail with a message whose line and
 //! column lie inside the mutated text; nothing may panic.
 
-use std::path::PathBuf;
-
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use sous_engine::testing::mutate::mutate;
 use sous_sim::{Scene, SceneError};
+
+mod common;
 
 /// Mutants per scene; `SOUS_FUZZ_MUTANTS=N` runs a longer campaign.
 fn mutants() -> usize {
@@ -17,21 +17,11 @@ fn mutants() -> usize {
         .unwrap_or(200)
 }
 
-fn scenes() -> Vec<PathBuf> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir("../trees/scenes")
-        .expect("the scenes directory")
-        .map(|e| e.expect("entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
-        .collect();
-    files.sort();
-    files
-}
-
 #[test]
 fn mutated_scenes_load_or_fail_with_a_place_inside_the_text_and_never_panic() {
     let mut rng = ChaCha8Rng::seed_from_u64(0x5ce7e);
     let (mut refused, mut placed) = (0usize, 0usize);
-    let files = scenes();
+    let files = common::yaml_files("../trees/scenes");
     assert!(files.len() >= 10, "{} scenes", files.len());
     for file in &files {
         let text = std::fs::read_to_string(file).expect("scene readable");
