@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite: every crate's tests, then the YAML tree tests under trees/.
-# Both use the dev profile, so the second step reuses the first one's build.
+# The second step runs the binary the first one built: `cargo run` would resolve the sous
+# package's features alone and rebuild Rapier and OpenCV a second time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/deps.sh
 cargo test --workspace
-cargo run --quiet -- test trees/
+"${CARGO_TARGET_DIR:-target}/debug/sous" test trees/
