@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Installs the system packages sous builds against (OpenCV 4.6 headers and clang for the
 # opencv crate's bindings), with apt-get, only when they are missing. Needs Rust >= 1.88.
+# `--tests` adds Chromium, which the viewer's tests drive headless.
 set -euo pipefail
 
+packages=(libopencv-dev clang libclang-dev)
+if [[ "${1:-}" == "--tests" ]]; then packages+=(chromium); fi
 missing=()
-for pkg in libopencv-dev clang libclang-dev; do
+for pkg in "${packages[@]}"; do
   dpkg -s "$pkg" >/dev/null 2>&1 || missing+=("$pkg")
 done
 if ((${#missing[@]})); then

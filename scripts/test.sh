@@ -4,6 +4,6 @@
 # package's features alone and rebuild Rapier and OpenCV a second time.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/deps.sh
+scripts/deps.sh --tests
 cargo test --workspace
 "${CARGO_TARGET_DIR:-target}/debug/sous" test trees/

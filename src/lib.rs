@@ -7,3 +7,4 @@ pub mod knife_skills;
 pub mod learn;
 pub mod registry;
 pub mod report;
+pub mod view;

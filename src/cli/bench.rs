@@ -319,6 +319,11 @@ fn mission(args: &Options) -> CliResult {
         quiet: true,
         faults: None,
         fault_window: 150.0,
+        view: false,
+        serve: super::view::Serve {
+            port: 0,
+            bind: std::net::Ipv4Addr::LOCALHOST.into(),
+        },
     };
     let done = super::run::execute(&run_args);
     let _ = std::fs::remove_dir_all(&out);

@@ -16,6 +16,7 @@ pub mod schema;
 pub mod show;
 mod soak;
 pub mod test;
+pub mod view;
 
 use clap::{Parser, Subcommand};
 
@@ -66,7 +67,8 @@ pub type CliResult = Result<Outcome, Box<dyn std::error::Error>>;
     about = "Behaviour-tree missions for contact-rich kitchen manipulation",
     after_help = "Exit codes: 0 all is well; 1 invalid input or failed outcome (diagnostics, \
                   failing tests, failed mission); 2 sous could not run (usage, I/O); 130 or 143 \
-                  a mission stopped by SIGINT or SIGTERM (its report says `interrupted`)."
+                  a mission stopped by SIGINT or SIGTERM (its report says `interrupted`), or `sous view` \
+                  stopped."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -95,6 +97,8 @@ pub enum Command {
     Learn(learn::Args),
     /// Run a mission on many seeds (with random faults) and tabulate how each ended.
     Soak(soak::Args),
+    /// Replay a run in the browser: its tree, statuses, blackboard, plots and frames at any time.
+    View(view::Args),
 }
 
 impl Command {
@@ -113,6 +117,7 @@ impl Command {
             Command::Materials(args) => materials::run(args),
             Command::Learn(args) => learn::run(args),
             Command::Soak(args) => soak::run(args),
+            Command::View(args) => view::run(args),
         }
     }
 }

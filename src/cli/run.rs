@@ -14,10 +14,12 @@ use std::time::Instant;
 
 use sous::report::figures::{force_position_plot, outline_plot, slice_thickness_plot};
 use sous::report::plots::{EventMarker, TargetCircle};
+use sous::report::tree_map::tree_map;
 use sous::report::{
     ExistingRun, Metric, Progress, ProgressThrottle, RunOutputs, RunResult, RunStatus,
     TelemetrySample,
 };
+use sous::view::ViewServer;
 use sous_engine::yaml::report::{MetricDef, ReportDef};
 use sous_engine::yaml::{Diagnostic, LoadFailure};
 use sous_engine::{yaml, Runner, Status, Stop, Tree, Value};
@@ -58,6 +60,13 @@ pub struct Args {
     /// mission's length (the slicing mission takes ≈ 200 s, the dough mission ≈ 900 s).
     #[arg(long, default_value_t = 150.0, requires = "faults")]
     pub fault_window: f64,
+    /// Serve the viewer while the mission runs (the page of `sous view`, updated live); the
+    /// run's results are the same with it or without.
+    #[arg(long)]
+    pub view: bool,
+    /// With --view: where the viewer listens.
+    #[command(flatten)]
+    pub serve: super::view::Serve,
 }
 
 /// Simulation seconds between two progress lines.
@@ -202,6 +211,20 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         let text = serde_json::to_string_pretty(&cell.scene().faults)?;
         std::fs::write(&path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))?;
     }
+    outputs.write_tree_map(&tree_map(
+        &name,
+        args.file.display().to_string(),
+        &tree,
+        &loaded.tree,
+        &loaded.sources,
+    ))?;
+    let viewer = if args.view {
+        let server = ViewServer::start(&out, args.serve.bind, args.serve.port)?;
+        eprintln!("viewer at {}", server.url());
+        Some(server)
+    } else {
+        None
+    };
     cell.set_frame_dir(Some(out.join("frames")));
     let (observer, trace) = outputs.trace()?.shared();
     tree.add_observer(Box::new(observer));
@@ -307,6 +330,10 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         metrics,
         details,
     })?;
+    if let Some(viewer) = viewer {
+        // The open pages read the end of the run and the report, then the server stops.
+        viewer.finish(std::time::Duration::from_secs(3));
+    }
 
     Ok(Some(Finished {
         name,

@@ -47,9 +47,12 @@ pub mod progress;
 pub mod summary;
 pub mod telemetry;
 pub mod trace;
+pub mod tree_map;
 
 pub use metrics::{Criterion, Metric, MetricValue, Unit};
-pub use outputs::{ExistingRun, OutputError, RunOutputs};
+pub use outputs::{
+    ExistingRun, OutputError, RunOutputs, FRAMES, REPORT, TELEMETRY, TRACE, TREE_MAP,
+};
 pub use progress::{Progress, ProgressThrottle};
 pub use summary::{RunReport, RunResult, RunStatus};
 pub use telemetry::{TelemetryError, TelemetryRecord, TelemetrySample, TelemetryWriter};

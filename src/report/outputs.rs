@@ -14,16 +14,18 @@ use super::plots::{annotate, save_png, FrameAnnotation, PlotError, Rendered};
 use super::summary::{RunReport, RunResult};
 use super::telemetry::{TelemetryError, TelemetryWriter};
 use super::trace::{TraceError, TraceWriter};
+use super::tree_map::TreeMap;
 
 pub const REPORT: &str = "report.json";
 pub const SUMMARY: &str = "summary.md";
 pub const TRACE: &str = "trace.jsonl";
 pub const TELEMETRY: &str = "telemetry.csv";
+pub const TREE_MAP: &str = "tree.json";
 pub const PLOTS: &str = "plots";
 pub const FRAMES: &str = "frames";
 
 /// The files a run writes at the top of its directory.
-const RUN_FILES: [&str; 4] = [REPORT, SUMMARY, TRACE, TELEMETRY];
+const RUN_FILES: [&str; 5] = [REPORT, SUMMARY, TRACE, TELEMETRY, TREE_MAP];
 /// The directories a run writes PNGs into.
 const RUN_DIRS: [&str; 2] = [PLOTS, FRAMES];
 
@@ -133,6 +135,17 @@ impl RunOutputs {
         let w = TraceWriter::create(&self.dir.join(TRACE))?;
         self.files.insert(TRACE.to_string());
         Ok(w)
+    }
+
+    /// Writes `tree.json`, the map of the built tree that `sous view` draws (before the run,
+    /// so that a live viewer has it from the first event).
+    pub fn write_tree_map(&mut self, map: &TreeMap<'_>) -> Result<(), OutputError> {
+        self.not_open(TREE_MAP)?;
+        let mut text = serde_json::to_vec(map)?;
+        text.push(b'\n');
+        write_atomically(&self.dir.join(TREE_MAP), &text)?;
+        self.files.insert(TREE_MAP.to_string());
+        Ok(())
     }
 
     /// A second writer would truncate what the first wrote.

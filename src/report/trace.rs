@@ -28,12 +28,13 @@ pub enum TraceError {
 /// Writes trace events as JSON lines:
 ///
 /// ```text
-/// {"t":1.25,"event":"status","node":"roll_forward","kind":"roll","from":"running","to":"failure","reason":"force_limit: 31.2 N > 30 N"}
+/// {"t":1.25,"event":"status","i":14,"node":"roll_forward","kind":"roll","from":"running","to":"failure","reason":"force_limit: 31.2 N > 30 N"}
 /// {"t":1.25,"event":"write","scope":"","key":"deviation","value":0.031}
 /// ```
 ///
-/// `t` is simulation time (s, to the microsecond); `reason` appears only when the engine gave
-/// one; `scope` is `""` for the root scope, else the id of the subtree node that opened it.
+/// `t` is simulation time (s, to the microsecond); `i` the node's index in the built tree's
+/// pre-order (`tree.json`'s `nodes`: a named node of a subtree used twice has one id and two
+/// indices); `reason` appears only when the engine gave one; `scope` is `""` for the root scope, else the id of the subtree node that opened it.
 /// Buffered; flushed by [`TraceWriter::finish`], by [`TraceHandle::flush`] (`sous run` calls it
 /// after every tick, so the trace on disk never lags the telemetry) and on drop (a failed run
 /// keeps its trace up to the failure). As an [`Observer`] it cannot return errors: the first
@@ -204,6 +205,7 @@ impl Serialize for StatusLine<'_, '_> {
         let mut m = s.serialize_map(None)?;
         m.serialize_entry("t", &JsonFloat(quantize_time(t.time)))?;
         m.serialize_entry("event", "status")?;
+        m.serialize_entry("i", &t.index)?;
         m.serialize_entry("node", t.node)?;
         m.serialize_entry("kind", t.kind)?;
         m.serialize_entry("from", t.previous.as_str())?;
@@ -233,7 +235,7 @@ impl Serialize for WriteLine<'_, '_> {
 /// A blackboard value as JSON: vectors as arrays, poses as `{position, orientation}` with the
 /// quaternion `[w, x, y, z]`, maps with their keys sorted (they are `BTreeMap`s), non-finite
 /// floats as the strings `"NaN"`, `"inf"`, `"-inf"`.
-pub(crate) struct JsonValue<'a>(pub &'a Value);
+pub struct JsonValue<'a>(pub &'a Value);
 
 fn float_seq<S: Serializer>(s: S, xs: &[f64]) -> Result<S::Ok, S::Error> {
     let mut seq = s.serialize_seq(Some(xs.len()))?;
@@ -328,9 +330,9 @@ mod tests {
         assert_eq!(w.finish().expect("flush"), 2);
         assert_eq!(
             String::from_utf8(buf).expect("utf8"),
-            "{\"t\":0.3,\"event\":\"status\",\"node\":\"roll_forward\",\"kind\":\"roll\",\
+            "{\"t\":0.3,\"event\":\"status\",\"i\":0,\"node\":\"roll_forward\",\"kind\":\"roll\",\
              \"from\":\"running\",\"to\":\"failure\",\"reason\":\"force_limit: 31.2 N > 30 N\"}\n\
-             {\"t\":0.0,\"event\":\"status\",\"node\":\"tree/sequence[0]\",\"kind\":\"roll\",\
+             {\"t\":0.0,\"event\":\"status\",\"i\":0,\"node\":\"tree/sequence[0]\",\"kind\":\"roll\",\
              \"from\":\"running\",\"to\":\"idle\"}\n"
         );
     }

@@ -58,7 +58,8 @@ fn label(node: &NodeDef) -> String {
     s
 }
 
-fn param_text(v: &ParamValue) -> String {
+/// A parameter as written: its literal, or `$key.field…` for a reference.
+pub fn param_text(v: &ParamValue) -> String {
     match v {
         ParamValue::Literal(value) => value.to_string(),
         ParamValue::Ref { key, fields } => {
