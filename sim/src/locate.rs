@@ -9,6 +9,17 @@ use sous_engine::Span;
 /// Line and column (1-based) of the value at `path` in `text`, or of the deepest part of the
 /// path that exists; `None` when not even the first key is there.
 pub fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
+    walk(text, path).map(|(place, _)| place)
+}
+
+/// Line and column of the value at `path` only when the whole path is in `text` (which file
+/// of a scene and its bases wrote a field).
+pub fn locate_exact(text: &str, path: &str) -> Option<(usize, usize)> {
+    walk(text, path).and_then(|(place, whole)| whole.then_some(place))
+}
+
+/// The place of the deepest part of `path` found, and whether that was all of it.
+fn walk(text: &str, path: &str) -> Option<((usize, usize), bool)> {
     let file: Arc<str> = Arc::from("");
     let doc = parse(text, &file).document?;
     let mut node = &doc;
@@ -17,10 +28,10 @@ pub fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
         let (key, indices) = split_indices(part);
         if !key.is_empty() {
             let YamlData::Map(entries) = &node.data else {
-                break;
+                return found.map(|f| (f, false));
             };
             let Some((k, v)) = entries.iter().find(|(k, _)| k.text == key) else {
-                break;
+                return found.map(|f| (f, false));
             };
             node = v;
             found = Some(place(match node.data {
@@ -34,11 +45,11 @@ pub fn locate(text: &str, path: &str) -> Option<(usize, usize)> {
                     node = &items[i];
                     found = Some(place(&node.span));
                 }
-                _ => return found,
+                _ => return found.map(|f| (f, false)),
             }
         }
     }
-    found
+    found.map(|f| (f, true))
 }
 
 fn place(span: &Span) -> (usize, usize) {
@@ -58,7 +69,7 @@ fn split_indices(part: &str) -> (&str, Vec<usize>) {
 
 #[cfg(test)]
 mod tests {
-    use super::locate;
+    use super::{locate, locate_exact};
 
     const TEXT: &str = "board:\n  size: [0.3, 0.2, 0.02]\nitems:\n  - food: cucumber\n    position: [0.0, 0.5]\n  - { food: tofu, position: [0.1, 0.0] }\n";
 
@@ -70,5 +81,8 @@ mod tests {
         // A missing field points at the deepest part that exists.
         assert_eq!(locate(TEXT, "items[1].size.length"), Some((6, 5)));
         assert_eq!(locate(TEXT, "nothing"), None);
+        assert_eq!(locate_exact(TEXT, "items[1].food"), Some((6, 13)));
+        assert_eq!(locate_exact(TEXT, "items[1].size.length"), None);
+        assert_eq!(locate_exact(TEXT, "items[2]"), None);
     }
 }

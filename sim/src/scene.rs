@@ -1,7 +1,10 @@
 //! Scene files (`trees/scenes/*.yaml`): the arm's base, start joints and gains, the tool, the
 //! F/T sensor, safety limits, table and board, scripted disturbances, the camera, and the
 //! dough/food sections. Parsed strictly: unknown fields, NaN/inf and out-of-range numbers are
-//! errors with file:line:column and the field's allowed range.
+//! errors with file:line:column and the field's allowed range. A scene may `extends:` another
+//! and say only what differs ([`extends`]).
+
+mod extends;
 
 use std::path::Path;
 
@@ -608,24 +611,27 @@ fn stiffness_rotational<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::
 }
 
 impl Scene {
-    /// Parses `text`; `file` names it in errors.
+    /// Parses `text`; `file` names it in errors. A scene that `extends:` another needs its
+    /// folder: read it with [`Scene::load`].
     pub fn from_yaml(text: &str, file: &str) -> Result<Scene, SceneError> {
+        if extends::base_of(text).is_some() {
+            return Err(SceneError::Other {
+                file: file.to_string(),
+                message: "extends: a scene that extends another is read from its file, \
+                          relative to which the base is found"
+                    .into(),
+            });
+        }
         let scene: Scene = serde_yaml::from_str(text).map_err(|e| match e.location() {
             Some(loc) => {
                 // serde_yaml appends " at line L column C"; the error prefix says it already.
                 let full = e.to_string();
                 let suffix = format!(" at line {} column {}", loc.line(), loc.column());
-                let mut message = full.strip_suffix(&suffix).unwrap_or(&full).to_string();
-                if let Some(hint) = unknown_field(&message).and_then(|(field, expected)| {
-                    did_you_mean(&field, expected.iter().map(String::as_str))
-                }) {
-                    message = format!("{message} ({hint})");
-                }
                 SceneError::Invalid {
                     file: file.to_string(),
                     line: loc.line(),
                     column: loc.column(),
-                    message,
+                    message: with_hint(full.strip_suffix(&suffix).unwrap_or(&full)),
                 }
             }
             None => SceneError::Other {
@@ -633,32 +639,33 @@ impl Scene {
                 message: e.to_string(),
             },
         })?;
-        scene.validate(text, file)?;
-        scene.validate_dough(text, file)?;
-        scene.validate_items(text, file)?;
-        Ok(scene)
+        scene.checked(&extends::Chain {
+            files: vec![(file.to_string(), text.to_string())],
+        })
     }
 
-    /// An error about the field at `path` (`items[0].food`, `dough.diameter`), at its line
-    /// and column in `text` (or the deepest part of the path that is there).
-    fn error_at(text: &str, file: &str, path: &str, message: String) -> SceneError {
-        match crate::locate::locate(text, path) {
-            Some((line, column)) => SceneError::Invalid {
-                file: file.to_string(),
-                line,
-                column,
-                message,
-            },
-            None => SceneError::Other {
-                file: file.to_string(),
-                message,
-            },
-        }
+    /// Reads the scene `path` and the scenes it extends, merged ([`extends`]); errors name the
+    /// file that wrote the field.
+    fn from_chain(path: &Path) -> Result<Scene, SceneError> {
+        let (merged, chain) = extends::read(path)?;
+        let scene: Scene = serde_path_to_error::deserialize(merged).map_err(|e| {
+            let at = e.path().to_string();
+            chain.error_at(&at, with_hint(&e.into_inner().to_string()))
+        })?;
+        scene.checked(&chain)
+    }
+
+    /// The checks that parsing alone does not make.
+    fn checked(self, chain: &extends::Chain) -> Result<Scene, SceneError> {
+        self.validate(chain)?;
+        self.validate_dough(chain)?;
+        self.validate_items(chain)?;
+        Ok(self)
     }
 
     /// The `dough:` section, parsed and checked by the dough model's own types here, when
     /// the scene loads, so its errors have a place too.
-    fn validate_dough(&self, text: &str, file: &str) -> Result<(), SceneError> {
+    fn validate_dough(&self, chain: &extends::Chain) -> Result<(), SceneError> {
         let Some(section) = &self.dough else {
             return Ok(());
         };
@@ -678,17 +685,17 @@ impl Scene {
             },
             other => other.field().unwrap_or_else(|| "dough".into()),
         };
-        Err(Scene::error_at(text, file, &path, message))
+        Err(chain.error_at(&path, message))
     }
 
     /// The items against the catalogue and the board (which must exist and hold them
     /// wherever the random placement puts it: items are placed in the board frame). An error
     /// points at the offending field's line and column.
-    fn validate_items(&self, text: &str, file: &str) -> Result<(), SceneError> {
+    fn validate_items(&self, chain: &extends::Chain) -> Result<(), SceneError> {
         if self.items.is_empty() {
             return Ok(());
         }
-        let at = |path: &str, message: String| Scene::error_at(text, file, path, message);
+        let at = |path: &str, message: String| chain.error_at(path, message);
         let Some(board) = &self.board else {
             return Err(at(
                 "items",
@@ -712,17 +719,18 @@ impl Scene {
             file: file.clone(),
             message: e.to_string(),
         })?;
+        if extends::base_of(&text).is_some() {
+            return Scene::from_chain(path);
+        }
         Scene::from_yaml(&text, &file)
     }
 
     /// Checks that relate several fields (ranges of single fields are checked while parsing).
-    fn validate(&self, text: &str, file: &str) -> Result<(), SceneError> {
+    fn validate(&self, chain: &extends::Chain) -> Result<(), SceneError> {
         let w = &self.limits.workspace;
         for i in 0..3 {
             if w.min[i] >= w.max[i] {
-                return Err(Scene::error_at(
-                    text,
-                    file,
+                return Err(chain.error_at(
                     &format!("limits.workspace.min[{i}]"),
                     format!(
                         "limits.workspace: min[{i}] = {} must be below max[{i}] = {}",
@@ -733,9 +741,7 @@ impl Scene {
         }
         if let Some(c) = &self.camera {
             if c.width == 0 || c.height == 0 || c.width > 8192 || c.height > 8192 {
-                return Err(Scene::error_at(
-                    text,
-                    file,
+                return Err(chain.error_at(
                     "camera.width",
                     format!(
                         "camera: width and height must be in [1, 8192] px, got {}×{}",
@@ -750,6 +756,16 @@ impl Scene {
     /// The posture of the nullspace task.
     pub fn posture(&self) -> JointVector {
         JointVector::from(self.arm.posture.unwrap_or(self.arm.initial_joints))
+    }
+}
+
+/// serde's message, with a did-you-mean for an unknown field or variant.
+fn with_hint(message: &str) -> String {
+    match unknown_field(message)
+        .and_then(|(field, expected)| did_you_mean(&field, expected.iter().map(String::as_str)))
+    {
+        Some(hint) => format!("{message} ({hint})"),
+        None => message.to_string(),
     }
 }
 

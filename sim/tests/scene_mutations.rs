@@ -23,24 +23,40 @@ fn mutated_scenes_load_or_fail_with_a_place_inside_the_text_and_never_panic() {
     let (mut refused, mut placed) = (0usize, 0usize);
     let files = common::yaml_files("../trees/scenes");
     assert!(files.len() >= 10, "{} scenes", files.len());
+    // The scenes are mutated in a copy of their folder, one file at a time, so that a scene
+    // that `extends:` another reads its base as shipped, and a mutated base its own text.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("scene_mutants");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch dir");
+    for file in &files {
+        std::fs::copy(file, dir.join(file.file_name().expect("name"))).expect("copy");
+    }
     for file in &files {
         let text = std::fs::read_to_string(file).expect("scene readable");
+        let path = dir.join(file.file_name().expect("name"));
         for _ in 0..mutants() {
             let mutant = mutate(&mut rng, &text);
-            match Scene::from_yaml(&mutant, "mutant.yaml") {
+            std::fs::write(&path, &mutant).expect("write mutant");
+            match Scene::load(&path) {
                 Ok(_) => {}
                 Err(SceneError::Invalid {
+                    file: named,
                     line,
                     column,
                     message,
-                    ..
                 }) => {
                     refused += 1;
                     placed += 1;
-                    let lines = mutant.split('\n').count();
+                    let named_text = std::fs::read_to_string(&named).unwrap_or_default();
+                    let lines = named_text.split('\n').count();
+                    assert!(
+                        std::path::Path::new(&named).starts_with(&dir),
+                        "{}: the error names {named}, not a scene of the folder",
+                        file.display()
+                    );
                     assert!(
                         line >= 1 && line <= lines + 1 && column >= 1,
-                        "{}: {line}:{column} outside the text ({lines} lines): {message}\n{mutant}",
+                        "{}: {line}:{column} outside {named} ({lines} lines): {message}\n{mutant}",
                         file.display()
                     );
                     assert!(!message.is_empty());
@@ -51,7 +67,9 @@ fn mutated_scenes_load_or_fail_with_a_place_inside_the_text_and_never_panic() {
                 }
             }
         }
+        std::fs::write(&path, &text).expect("restore the scene");
     }
+    let _ = std::fs::remove_dir_all(&dir);
     eprintln!(
         "{refused} of {} mutants refused, {placed} with a line and column",
         files.len() * mutants()

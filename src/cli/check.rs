@@ -12,7 +12,7 @@ use sous::registry::registry;
 #[derive(clap::Args)]
 pub struct Args {
     /// Tree files (`*.yaml`), tree-test files (`*.test.yaml`) or scene files (a map with
-    /// `arm:` and `tool:` and no `tree:`).
+    /// `arm:` and `tool:`, or `extends:`, and no `tree:`).
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
 }
@@ -70,14 +70,14 @@ pub fn report(file: &std::path::Path, failure: &LoadFailure) {
     );
 }
 
-/// A scene, not a tree: top-level `arm:` and `tool:` and no `tree:` (read off the lines, so
+/// A scene, not a tree: top-level `arm:` and `tool:`, or `extends:`, and no `tree:` (read off the lines, so
 /// that a scene with a YAML syntax error is still read as a scene, and told so).
 fn is_scene_file(path: &std::path::Path) -> bool {
     let Ok(text) = std::fs::read_to_string(path) else {
         return false;
     };
     let top = |key: &str| text.lines().any(|l| l.starts_with(key));
-    !top("tree:") && top("arm:") && top("tool:")
+    !top("tree:") && (top("extends:") || (top("arm:") && top("tool:")))
 }
 
 pub fn is_test_file(path: &std::path::Path) -> bool {
