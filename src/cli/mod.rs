@@ -11,6 +11,7 @@ pub mod knife_skills;
 pub mod learn;
 pub mod materials;
 mod measures;
+pub mod nodes;
 pub mod run;
 pub mod schema;
 pub mod show;
@@ -85,6 +86,8 @@ pub enum Command {
     Show(show::Args),
     /// Print the JSON Schema of the tree format, with every registered node.
     Schema(schema::Args),
+    /// The node reference: every kind, or one, with its ports, types, ranges and an example.
+    Nodes(nodes::Args),
     /// Measure speed: the engine's tick, the control loop, DMPs, vision.
     Bench(bench::Args),
     /// Fit DMPs to demonstrations and roll them out.
@@ -108,6 +111,7 @@ impl Command {
             Command::Test(args) => test::run(args),
             Command::Show(args) => show::run(args),
             Command::Schema(args) => schema::run(args),
+            Command::Nodes(args) => nodes::run(args),
             Command::Bench(args) => bench::run(args),
             Command::Dmp(args) => {
                 println!("{}", dmp::run_dmp(args)?);
