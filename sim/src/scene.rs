@@ -2,7 +2,7 @@
 //! F/T sensor, safety limits, table and board, scripted disturbances, the camera, and the
 //! dough/food sections. Parsed strictly: unknown fields, NaN/inf and out-of-range numbers are
 //! errors with file:line:column and the field's allowed range. A scene may `extends:` another
-//! and say only what differs ([`extends`]).
+//! and say only what differs (`scene/extends.rs`).
 
 mod extends;
 
@@ -644,8 +644,8 @@ impl Scene {
         })
     }
 
-    /// Reads the scene `path` and the scenes it extends, merged ([`extends`]); errors name the
-    /// file that wrote the field.
+    /// Reads the scene `path` and the scenes it extends, merged; errors name the file that
+    /// wrote the field.
     fn from_chain(path: &Path) -> Result<Scene, SceneError> {
         let (merged, chain) = extends::read(path)?;
         let scene: Scene = serde_path_to_error::deserialize(merged).map_err(|e| {

@@ -333,6 +333,12 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     if let Some(viewer) = viewer {
         // The open pages read the end of the run and the report, then the server stops.
         viewer.finish(std::time::Duration::from_secs(3));
+        if !args.quiet {
+            eprintln!(
+                "the viewer stopped with the run; `sous view {}` replays it",
+                out.display()
+            );
+        }
     }
 
     Ok(Some(Finished {
