@@ -1,6 +1,7 @@
 //! `sous schema` against a JSON-Schema validator: every tree in trees/ validates; misspelt
 //! kinds and ports, wrongly typed parameters, decorators without `child` and node maps with
-//! two kinds (tests/schema_negative/) do not.
+//! two kinds (tests/schema_negative/) do not, and a misspelt kind or port is named in the
+//! validator's error.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -76,5 +77,30 @@ fn negative_samples_do_not_validate() {
             "{} validates but must not",
             file.display()
         );
+    }
+}
+
+#[test]
+fn a_misspelt_kind_or_port_is_named_by_the_validator() {
+    let validator = jsonschema::draft202012::new(&schema()).expect("a valid draft 2020-12 schema");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/schema_negative");
+    let errors = |file: &str| -> Vec<String> {
+        validator
+            .iter_errors(&as_json(&dir.join(file)))
+            .map(|e| e.to_string())
+            .collect()
+    };
+    for (file, word) in [
+        ("misspelt_kind.yaml", "sequnce"),
+        ("misspelt_port.yaml", "atempts"),
+        ("misspelt_bare_kind.yaml", "alway_success"),
+    ] {
+        let found = errors(file);
+        assert!(
+            found.iter().any(|e| e.contains(word)),
+            "{file}: no error names `{word}`: {found:#?}"
+        );
+        // One mistake, not a screenful of every kind that did not match.
+        assert!(found.len() <= 3, "{file}: {found:#?}");
     }
 }

@@ -17,13 +17,14 @@ const LITERAL_STRING: &str = "^(?:$|[^$]|\\$\\$)";
 /// The schema of a tree file for the kinds of `catalog`.
 pub fn tree_schema(catalog: &dyn Catalog) -> Json {
     let mut defs = Map::new();
-    let mut alternatives = Vec::new();
+    let mut kinds = Vec::new();
+    let mut by_kind = Map::new();
     let mut bare = Vec::new();
     for kind in catalog.kinds() {
         let Some(spec) = catalog.spec(kind) else {
             continue;
         };
-        let value = if kind == SUBTREE_KIND {
+        let mut value = if kind == SUBTREE_KIND {
             subtree_value()
         } else {
             node_value(spec)
@@ -34,29 +35,33 @@ pub fn tree_schema(catalog: &dyn Catalog) -> Json {
         {
             bare.push(json!(kind));
         }
-        let mut properties = Map::new();
-        properties.insert(kind.to_string(), value);
-        defs.insert(
-            format!("kind.{kind}"),
-            json!({
-                "description": spec.doc,
-                "type": "object",
-                "properties": properties,
-                "required": [kind],
-                "additionalProperties": false,
-            }),
+        if let Json::Object(map) = &mut value {
+            map.insert("description".into(), json!(spec.doc));
+        }
+        defs.insert(format!("kind.{kind}"), value);
+        by_kind.insert(
+            kind.to_string(),
+            json!({ "$ref": format!("#/$defs/kind.{kind}") }),
         );
-        alternatives.push(json!({ "$ref": format!("#/$defs/kind.{kind}") }));
+        kinds.push(json!(kind));
     }
-    alternatives.insert(
-        0,
-        json!({ "description": "a leaf kind without parameters", "enum": bare }),
-    );
+    // Shaped so that a validator names the mistake: a misspelt kind fails `propertyNames`
+    // (or the bare kinds' enum) with the kind, a misspelt port fails its kind's
+    // `additionalProperties` with the port; a union of every kind would only say that
+    // nothing matched.
     defs.insert(
         "node".into(),
         json!({
             "description": "A node: a bare kind, or a map with exactly one key, its kind.",
-            "anyOf": alternatives,
+            "type": ["string", "object"],
+            "if": { "type": "string" },
+            "then": { "description": "a leaf kind without parameters", "enum": bare },
+            "else": {
+                "minProperties": 1,
+                "maxProperties": 1,
+                "propertyNames": { "enum": kinds },
+                "properties": by_kind,
+            },
         }),
     );
     defs.insert(

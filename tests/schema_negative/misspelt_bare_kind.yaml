@@ -1,0 +1,3 @@
+tree:
+  sequence:
+    - alway_success
