@@ -160,6 +160,11 @@ impl Blackboard {
         (self.scopes[entry.scope].name.as_str(), entry.key.as_str())
     }
 
+    /// Removes an entry's value (`unset_blackboard`); its type stays fixed.
+    pub(crate) fn unset(&mut self, slot: Slot) {
+        self.entries[slot].value = None;
+    }
+
     /// Stores `value`, widened to the entry's type; the first write fixes the type.
     pub(crate) fn write(&mut self, slot: Slot, value: Value) -> Result<&Value, TypeMismatch> {
         let entry = &mut self.entries[slot];

@@ -48,12 +48,95 @@ pub struct NodeDef {
     pub params: BTreeMap<String, Param>,
     pub children: Vec<NodeDef>,
     pub span: Span,
+    /// Pre- and post-conditions (`_skip_if`, `_on_success`, …), in the order of
+    /// [`ConditionKind::ALL`]; empty for most nodes.
+    pub conditions: Vec<Condition>,
 }
 
 impl NodeDef {
     /// The name that addresses this node in traces and tests: its `name`, else its path.
     pub fn id(&self) -> &str {
         self.name.as_deref().unwrap_or(&self.path)
+    }
+}
+
+/// A pre- or post-condition attribute of a node, as BT.CPP v4's `_skipIf` family: an
+/// expression checked before the node runs, or a script run after it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Condition {
+    pub kind: ConditionKind,
+    /// The expression (pre-conditions) or script (post-conditions), evalexpr syntax.
+    pub code: String,
+    pub span: Span,
+}
+
+/// Which condition attribute, in the order BT.CPP checks them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum ConditionKind {
+    FailureIf,
+    SuccessIf,
+    SkipIf,
+    While,
+    OnSuccess,
+    OnFailure,
+    OnHalted,
+    Post,
+}
+
+impl ConditionKind {
+    pub const ALL: [ConditionKind; 8] = [
+        ConditionKind::FailureIf,
+        ConditionKind::SuccessIf,
+        ConditionKind::SkipIf,
+        ConditionKind::While,
+        ConditionKind::OnSuccess,
+        ConditionKind::OnFailure,
+        ConditionKind::OnHalted,
+        ConditionKind::Post,
+    ];
+
+    /// The key in a node's YAML map.
+    pub fn key(self) -> &'static str {
+        match self {
+            ConditionKind::FailureIf => "_failure_if",
+            ConditionKind::SuccessIf => "_success_if",
+            ConditionKind::SkipIf => "_skip_if",
+            ConditionKind::While => "_while",
+            ConditionKind::OnSuccess => "_on_success",
+            ConditionKind::OnFailure => "_on_failure",
+            ConditionKind::OnHalted => "_on_halted",
+            ConditionKind::Post => "_post",
+        }
+    }
+
+    /// The attribute in BehaviorTree.CPP's XML.
+    pub fn btcpp(self) -> &'static str {
+        match self {
+            ConditionKind::FailureIf => "_failureIf",
+            ConditionKind::SuccessIf => "_successIf",
+            ConditionKind::SkipIf => "_skipIf",
+            ConditionKind::While => "_while",
+            ConditionKind::OnSuccess => "_onSuccess",
+            ConditionKind::OnFailure => "_onFailure",
+            ConditionKind::OnHalted => "_onHalted",
+            ConditionKind::Post => "_post",
+        }
+    }
+
+    pub fn from_key(key: &str) -> Option<ConditionKind> {
+        ConditionKind::ALL.into_iter().find(|k| k.key() == key)
+    }
+
+    pub fn from_btcpp(attribute: &str) -> Option<ConditionKind> {
+        ConditionKind::ALL
+            .into_iter()
+            .find(|k| k.btcpp() == attribute)
+    }
+
+    /// A pre-condition is an expression checked before the node runs; the others are
+    /// scripts run after it.
+    pub fn is_pre(self) -> bool {
+        self <= ConditionKind::While
     }
 }
 

@@ -25,7 +25,7 @@ pub mod yaml;
 pub use blackboard::{Blackboard, TypeMismatch};
 pub use clock::Clock;
 pub use context::{PortError, PortIo, TickContext};
-pub use def::{NodeDef, Param, ParamValue, Span, SubtreeDef, TreeDef};
+pub use def::{Condition, ConditionKind, NodeDef, Param, ParamValue, Span, SubtreeDef, TreeDef};
 pub use node::{Action, Capability, Category, NodeSpec};
 pub use observer::{BlackboardWrite, Observer, Transition};
 pub use ports::{Bounds, Choices, LiteralKind, PortDecl, PortDirection};

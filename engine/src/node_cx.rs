@@ -7,6 +7,7 @@ use crate::bindings::{Board, Place, Run};
 use crate::blackboard::{Blackboard, Slot as EntrySlot, TypeMismatch};
 use crate::def::Span;
 use crate::node::{Action, Category};
+use crate::nodes::conditions::Conditions;
 use crate::ports::{typed, PortError};
 use crate::status::Status;
 use crate::value::{FromValue, Value};
@@ -58,6 +59,14 @@ pub(crate) enum Kind<W> {
         /// Conditions must answer at once; Running from one is a failure.
         condition: bool,
     },
+    /// A node with pre- or post-conditions: they are asked around the node's own behaviour,
+    /// which the core swaps into the slot for the tick (`tick::tick_guarded`).
+    Guarded(Box<Guarded<W>>),
+}
+
+pub(crate) struct Guarded<W> {
+    pub(crate) conditions: Conditions,
+    pub(crate) inner: Kind<W>,
 }
 
 impl<W> Kind<W> {
@@ -140,14 +149,6 @@ impl<W> NodeCx<'_, '_, W> {
     pub(crate) fn fail(&mut self, reason: impl Into<String>) -> Status {
         self.reason = Some(reason.into());
         Status::Failure
-    }
-
-    pub(crate) fn entry(&self, slot: EntrySlot) -> Option<&Value> {
-        self.env.board.blackboard.value(slot)
-    }
-
-    pub(crate) fn entry_name(&self, slot: EntrySlot) -> &str {
-        self.env.board.blackboard.describe(slot).1
     }
 
     pub(crate) fn write_entry(

@@ -96,6 +96,9 @@ pub enum LiteralKind {
     Expression,
     /// The name of the blackboard entry the node writes (`set_blackboard`'s `key`).
     EntryWritten,
+    /// A script (`script`'s `code`): parsed at load, the entries it reads and assigns
+    /// recorded.
+    Script,
 }
 
 /// The range of a numeric port: `min` (inclusive or not), and one sentinel allowed outside it

@@ -6,7 +6,8 @@
 use crate::bindings::{NodePorts, Place};
 use crate::context::{Leftovers, TickContext};
 use crate::node::Action;
-use crate::node_cx::{Env, Kind, NodeCx, Slot};
+use crate::node_cx::{Env, Guarded, Kind, NodeCx, Slot};
+use crate::nodes;
 use crate::observer::Transition;
 use crate::status::Status;
 
@@ -32,13 +33,15 @@ pub(crate) fn tick_at<W>(
         restart(&mut nodes[start..], env);
     }
     // Only a composite needs its descendants split off; a leaf's tick indexes its own slot.
-    if let Kind::Builtin(_) = nodes[start].behavior {
-        return tick_builtin(&mut nodes[start..], env, forget);
+    match nodes[start].behavior {
+        Kind::Builtin(_) => return tick_builtin(&mut nodes[start..], env, forget),
+        Kind::Guarded(_) => return tick_guarded(nodes, start, env, forget),
+        Kind::Action { .. } => {}
     }
     let me = &mut nodes[start];
     me.ticks += 1;
     let Kind::Action { action, condition } = &mut me.behavior else {
-        unreachable!("built-ins are ticked above")
+        unreachable!("built-ins and guarded nodes are ticked above")
     };
     // An action is a leaf (the builder gives it no children): nothing to reset.
     let call = if me.status == Status::Idle {
@@ -210,6 +213,14 @@ pub(crate) fn halt_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
 /// Halts or resets the node at `nodes[0]` and its descendants (all but the common cases of
 /// [`halt_at`]).
 fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    if let Some(Slot {
+        status: Status::Running,
+        behavior: Kind::Guarded(_),
+        ..
+    }) = nodes.first()
+    {
+        return halt_guarded(nodes, env);
+    }
     let Some((me, rest)) = nodes.split_first_mut() else {
         return;
     };
@@ -227,10 +238,103 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
             }),
             // A halted action goes Idle whatever its call reports.
             Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
+            Kind::Guarded(_) => unreachable!("guarded nodes are halted above"),
         }
         me.meta.halts += 1;
     }
     set_status(me, Status::Idle, None, env);
+}
+
+/// Ticks a node with pre- or post-conditions (BT.CPP v4 semantics): while Idle,
+/// `_failure_if`, `_success_if` and `_skip_if` may answer for the node and a false `_while`
+/// skips it; while Running, a false `_while` halts it and it answers Skipped. A node that
+/// completes, by its tick or by a pre-condition, runs `_on_success` or `_on_failure`, then
+/// `_post`. A condition that cannot be evaluated fails the node with the reason. A
+/// pre-condition's answer is not a tick of the node: `ticks` counts only its own.
+#[cold]
+#[inline(never)]
+fn tick_guarded<W>(
+    nodes: &mut [Slot<W>],
+    start: usize,
+    env: &mut Env<'_, W>,
+    forget: Status,
+) -> Status {
+    let Some(mut guarded) = unwrap_guard(&mut nodes[start]) else {
+        return Status::Failure;
+    };
+    let conditions = &mut guarded.conditions;
+    let prev = nodes[start].status;
+    let decided = conditions.before(prev, &env.board.blackboard);
+    let (status, reason) = match decided {
+        Ok(None) => {
+            let status = tick_at(nodes, start, env, forget);
+            match conditions.after(status, env.board) {
+                Ok(()) => (status, None),
+                Err(reason) => (Status::Failure, Some(reason)),
+            }
+        }
+        Ok(Some(status)) => {
+            if prev == Status::Running {
+                halt_at(&mut nodes[start..], env);
+                // A halted node goes Idle: a reason its script gives is not kept.
+                let _ = conditions.halted(env.board);
+            }
+            match conditions.after(status, env.board) {
+                Ok(()) if status == Status::Failure => {
+                    (status, Some("`_failure_if` held".to_string()))
+                }
+                Ok(()) => (status, None),
+                Err(reason) => (Status::Failure, Some(reason)),
+            }
+        }
+        Err(reason) => {
+            if prev == Status::Running {
+                halt_at(&mut nodes[start..], env);
+            }
+            (Status::Failure, Some(reason))
+        }
+    };
+    let me = &mut nodes[start];
+    if reason.is_some() || me.status != settled(status, forget) {
+        set_status(me, status, reason, env);
+        me.status = settled(status, forget);
+    }
+    rewrap_guard(me, guarded);
+    status
+}
+
+/// Halts a running node with conditions: the node as usual, then its `_on_halted`.
+#[cold]
+#[inline(never)]
+fn halt_guarded<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    let Some(mut guarded) = nodes.first_mut().and_then(unwrap_guard) else {
+        return;
+    };
+    halt_active(nodes, env);
+    let _ = guarded.conditions.halted(env.board);
+    if let Some(me) = nodes.first_mut() {
+        rewrap_guard(me, guarded);
+    }
+}
+
+/// Puts a guarded node's own behaviour in its slot and gives back the guard.
+fn unwrap_guard<W>(me: &mut Slot<W>) -> Option<Box<Guarded<W>>> {
+    match std::mem::replace(&mut me.behavior, Kind::Builtin(nodes::invalid())) {
+        Kind::Guarded(mut guarded) => {
+            std::mem::swap(&mut me.behavior, &mut guarded.inner);
+            Some(guarded)
+        }
+        other => {
+            me.behavior = other;
+            None
+        }
+    }
+}
+
+/// Undoes [`unwrap_guard`].
+fn rewrap_guard<W>(me: &mut Slot<W>, mut guarded: Box<Guarded<W>>) {
+    std::mem::swap(&mut me.behavior, &mut guarded.inner);
+    me.behavior = Kind::Guarded(guarded);
 }
 
 fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {

@@ -1,4 +1,5 @@
-//! Boolean expressions over blackboard entries (`check`, `precondition`), via evalexpr.
+//! Boolean expressions over blackboard entries (`check`, `precondition`, the `_skip_if`
+//! family of pre-conditions), via evalexpr.
 //! Compiled once when the tree is built; identifiers (`force`, `stroke.start.x`) are resolved
 //! to blackboard slots then, so a tick only converts the values the expression names. The
 //! expressions are pure, so the result is kept and evalexpr (which allocates while
@@ -9,8 +10,8 @@ use evalexpr::{
     Value as EvalValue,
 };
 
-use crate::blackboard::Slot;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::blackboard::{Blackboard, Slot};
+use crate::node_cx::BuildCx;
 use crate::value::Value;
 
 struct Variable {
@@ -39,11 +40,13 @@ fn parse(source: &str) -> Result<Node<DefaultNumericTypes>, String> {
     if tree.children().is_empty() {
         return Err(format!("expression `{source}` is empty"));
     }
-    check_operands(&tree).map_err(|e| format!("expression `{source}`: {e}"))?;
+    check_operands(&tree, false).map_err(|e| format!("expression `{source}`: {e}"))?;
     Ok(tree)
 }
 
-fn check_operands(node: &Node<DefaultNumericTypes>) -> Result<(), String> {
+/// Checks that every operator of `node` has its operands; an assignment is refused unless
+/// `assign` (scripts), and then must assign a whole entry (`x = 1`, not `x.y = 1`).
+pub(crate) fn check_operands(node: &Node<DefaultNumericTypes>, assign: bool) -> Result<(), String> {
     use evalexpr::Operator::*;
     let operator = node.operator();
     let shown = operator.to_string();
@@ -51,6 +54,23 @@ fn check_operands(node: &Node<DefaultNumericTypes>) -> Result<(), String> {
     let wanted = match node.operator() {
         Add | Sub | Mul | Div | Mod | Exp | Eq | Neq | Gt | Lt | Geq | Leq | And | Or => Some(2),
         Not | Neg | FunctionIdentifier { .. } => Some(1),
+        Assign | AddAssign | SubAssign | MulAssign | DivAssign | ModAssign | ExpAssign
+        | AndAssign | OrAssign
+            if assign =>
+        {
+            match node.children().first().map(Node::operator) {
+                Some(VariableIdentifierWrite { identifier }) if !identifier.contains('.') => {
+                    Some(2)
+                }
+                Some(VariableIdentifierWrite { identifier }) => {
+                    return Err(format!(
+                        "`{identifier}` assigns to a field; a script writes whole entries"
+                    ))
+                }
+                _ => return Err(format!("`{operator}` needs an entry name on its left")),
+            }
+        }
+        VariableIdentifierWrite { .. } if assign => None,
         Assign
         | AddAssign
         | SubAssign
@@ -77,7 +97,9 @@ fn check_operands(node: &Node<DefaultNumericTypes>) -> Result<(), String> {
             ));
         }
     }
-    node.children().iter().try_for_each(check_operands)
+    node.children()
+        .iter()
+        .try_for_each(|child| check_operands(child, assign))
 }
 
 /// The blackboard entries `source` reads (the part of each identifier before its first
@@ -121,13 +143,13 @@ impl Expression {
     }
 
     /// Evaluates the expression against the current blackboard.
-    pub(crate) fn eval<W>(&mut self, cx: &NodeCx<'_, '_, W>) -> Result<bool, String> {
+    pub(crate) fn eval(&mut self, blackboard: &Blackboard) -> Result<bool, String> {
         for variable in &mut self.variables {
-            let Some(entry) = cx.entry(variable.slot) else {
+            let Some(entry) = blackboard.value(variable.slot) else {
                 return Err(format!(
                     "expression `{}`: blackboard entry `{}` was never written",
                     self.source,
-                    cx.entry_name(variable.slot)
+                    blackboard.describe(variable.slot).1
                 ));
             };
             let converted = if variable.fields.is_empty() {
@@ -168,7 +190,7 @@ impl Expression {
 }
 
 /// Scalars map one to one; vectors, poses and lists become tuples of their components.
-fn to_eval(value: &Value) -> EvalValue {
+pub(crate) fn to_eval(value: &Value) -> EvalValue {
     match value {
         Value::Bool(b) => EvalValue::Boolean(*b),
         Value::Int(i) => EvalValue::Int(*i),

@@ -13,10 +13,12 @@
 //! Beyond BT.CPP, the core (not each node) guarantees that a completed node's descendants are
 //! back to Idle and that halting reaches every running descendant once, children first.
 
+pub(crate) mod conditions;
 pub(crate) mod control;
 pub(crate) mod decorator;
 pub(crate) mod expr;
 pub(crate) mod leaf;
+pub(crate) mod script;
 pub(crate) mod subtree;
 
 use crate::def::NodeDef;
@@ -67,6 +69,9 @@ pub(crate) fn builtins<W: 'static>() -> Vec<(NodeSpec, BuiltinBuilder<W>)> {
         (wait::spec(), wait::build::<W>),
         (set_blackboard::spec(), set_blackboard::build::<W>),
         (check::spec(), check::build::<W>),
+        (script::spec(), script::build::<W>),
+        (script_condition::spec(), script_condition::build::<W>),
+        (unset_blackboard::spec(), unset_blackboard::build::<W>),
     ]
 }
 

@@ -111,6 +111,7 @@ impl NodeBuilder {
                 .collect(),
             path,
             span,
+            conditions: Vec::new(),
         }
     }
 }

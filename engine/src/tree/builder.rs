@@ -6,8 +6,9 @@ use crate::bindings::{Binding, Board, Place, PortBinding, Run};
 use crate::blackboard::{types_compatible, Blackboard};
 use crate::def::{NodeDef, ParamValue, Span, TreeDef};
 use crate::node::{Action, Category, NodeSpec};
-use crate::node_cx::{input_port_message, BuildCx, Kind, NodeMeta, Slot};
+use crate::node_cx::{input_port_message, BuildCx, Guarded, Kind, NodeMeta, Slot};
 use crate::nodes;
+use crate::nodes::conditions::Conditions;
 use crate::ports::PortDirection;
 use crate::registry::{Maker, Registry};
 use crate::status::Status;
@@ -181,6 +182,21 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                     None => (Kind::Builtin(nodes::invalid()), false),
                 },
             },
+        };
+        let mut cx = BuildCx {
+            blackboard: &mut self.blackboard,
+            scope,
+        };
+        let behavior = match Conditions::compile(def, &mut cx) {
+            Ok(None) => behavior,
+            Ok(Some(conditions)) => Kind::Guarded(Box::new(Guarded {
+                conditions,
+                inner: behavior,
+            })),
+            Err(message) => {
+                self.error(&def.span, format!("`{}`: {message}", def.kind));
+                behavior
+            }
         };
         self.nodes.push(Slot {
             status: Status::Idle,

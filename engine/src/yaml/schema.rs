@@ -146,6 +146,17 @@ pub fn tree_schema(catalog: &dyn Catalog) -> Json {
 fn node_value(spec: &NodeSpec) -> Json {
     let mut properties = Map::new();
     properties.insert("name".into(), json!({ "type": "string", "minLength": 1 }));
+    for kind in crate::def::ConditionKind::ALL {
+        let what = if kind.is_pre() {
+            "Pre-condition: a boolean expression over blackboard entries."
+        } else {
+            "Post-condition: a script run when the node completes or is halted."
+        };
+        properties.insert(
+            kind.key().into(),
+            json!({ "type": "string", "description": what }),
+        );
+    }
     let mut required: Vec<Json> = Vec::new();
     for port in &spec.ports {
         properties.insert(port.name.into(), port_schema(port));

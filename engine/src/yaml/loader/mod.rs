@@ -6,6 +6,7 @@
 //! (subtree headers, `subtree` nodes and recursion) and `words` (the shared phrasing of
 //! literals, references and hints).
 
+mod conditions;
 mod node;
 mod subtrees;
 mod words;

@@ -10,6 +10,7 @@ use super::{Loader, TreeCx, SUBTREE_KIND};
 use crate::def::{NodeDef, Param, ParamValue, Span};
 use crate::node::{Category, NodeSpec};
 use crate::nodes::expr::entries_read;
+use crate::nodes::script::entries_used;
 use crate::ports::{LiteralKind, PortDecl, PortDirection};
 use crate::value::{Value, ValueType};
 use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
@@ -78,6 +79,7 @@ impl Loader<'_> {
             params: BTreeMap::new(),
             children: Vec::new(),
             span: key.span.clone(),
+            conditions: Vec::new(),
         };
         let mut child: Option<&Yaml> = None;
         let mut children: Option<(&Span, &Yaml)> = None;
@@ -94,6 +96,7 @@ impl Loader<'_> {
                         "name" => def.name = self.node_name(pv, cx),
                         "child" => child = Some(pv),
                         "children" => children = Some((&k.span, pv)),
+                        text if text.starts_with('_') => self.condition(&mut def, k, pv, cx),
                         _ => {
                             given.push(&k.text);
                             self.param(&mut def, &spec, k, pv, cx)
@@ -511,6 +514,20 @@ impl Loader<'_> {
             LiteralKind::EntryWritten => {
                 cx.writes.insert(text.to_string());
             }
+            LiteralKind::Script => match entries_used(text) {
+                Ok((reads, writes)) => {
+                    cx.reads
+                        .extend(reads.into_iter().map(|k| (k, v.span.clone())));
+                    cx.writes.extend(writes);
+                }
+                Err(e) => {
+                    self.error(Diagnostic::error(&v.span, e).with_hint(
+                        "a script assigns entries named without `$`, joined by `;`: \
+                             `count = count + 1; label = \"done\"`",
+                    ));
+                    return false;
+                }
+            },
             LiteralKind::Expression => match entries_read(text) {
                 Ok(keys) => cx
                     .reads

@@ -158,6 +158,7 @@ impl Loader<'_> {
             params: BTreeMap::new(),
             children: Vec::new(),
             span: key.span.clone(),
+            conditions: Vec::new(),
         };
         let target = entries
             .iter()
@@ -224,6 +225,7 @@ impl Loader<'_> {
                         k.text
                     ),
                 )),
+                text if text.starts_with('_') => self.condition(&mut def, k, v, cx),
                 port => {
                     let Some(ports) = &ports else { continue };
                     let Some(direction) = ports.get(port).copied() else {

@@ -1,0 +1,49 @@
+//! `unset_blackboard`: removes the value of the entry `key` and succeeds (BT.CPP v4
+//! `UnsetBlackboard`). The entry keeps its type; a node reading it before it is written again
+//! fails with the reason that it was never written, as for an entry nobody wrote.
+
+use crate::blackboard::Slot;
+use crate::def::{NodeDef, ParamValue};
+use crate::node::{Category, NodeSpec};
+use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::nodes::expect_children;
+use crate::ports::PortDecl;
+use crate::status::Status;
+use crate::value::{Value, ValueType};
+
+pub(crate) fn spec() -> NodeSpec {
+    NodeSpec::new(
+        "unset_blackboard",
+        Category::Action,
+        "Removes the value of the blackboard entry `key` and succeeds, whether or not it had one.",
+    )
+    .port(PortDecl::input(
+        "key",
+        ValueType::String,
+        "Name of the entry to clear, without `$`.",
+    ))
+}
+
+pub(crate) fn build<W>(
+    def: &NodeDef,
+    cx: &mut BuildCx<'_>,
+) -> Result<Box<dyn Behavior<W>>, String> {
+    expect_children(def, 0, 0)?;
+    match def.params.get("key").map(|p| &p.value) {
+        Some(ParamValue::Literal(Value::String(key))) => Ok(Box::new(Unset {
+            slot: cx.slot_for_write(key)?,
+        })),
+        _ => Err("`key` must be the entry's name written in the tree, without `$`".into()),
+    }
+}
+
+struct Unset {
+    slot: Slot,
+}
+
+impl<W> Behavior<W> for Unset {
+    fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
+        cx.env.board.blackboard.unset(self.slot);
+        Status::Success
+    }
+}
