@@ -4,6 +4,7 @@
 pub mod bench;
 mod bindings;
 pub mod blackboard;
+pub mod btcpp;
 pub mod clock;
 pub mod context;
 pub mod def;

@@ -5,7 +5,9 @@ pub mod bench;
 pub mod check;
 pub mod dmp;
 mod dough_truth;
+mod export;
 mod food_truth;
+mod import;
 pub mod interrupt;
 pub mod knife_skills;
 pub mod learn;
@@ -95,6 +97,10 @@ pub enum Command {
     Learn(learn::Args),
     /// Run a mission on many seeds (with random faults) and tabulate how each ended.
     Soak(soak::Args),
+    /// Convert BehaviorTree.CPP v4 XML to a tree file.
+    Import(import::Args),
+    /// Write a tree file in another format (`--format btcpp`: BehaviorTree.CPP v4 XML).
+    Export(export::Args),
 }
 
 impl Command {
@@ -113,6 +119,8 @@ impl Command {
             Command::Materials(args) => materials::run(args),
             Command::Learn(args) => learn::run(args),
             Command::Soak(args) => soak::run(args),
+            Command::Import(args) => import::run(args),
+            Command::Export(args) => export::run(args),
         }
     }
 }

@@ -2,6 +2,7 @@
 //! the node registry, `include` resolution, diagnostics, renderers and the JSON Schema.
 
 pub mod diagnostics;
+pub mod emit;
 pub mod include;
 pub mod json;
 pub mod loader;

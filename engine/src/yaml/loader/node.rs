@@ -69,6 +69,16 @@ impl Loader<'_> {
         }
         let Some(spec) = self.catalog.spec(&kind) else {
             self.unknown_kind(&key);
+            // It may write what its `$key` parameters name: one error for the unknown kind,
+            // not one more for every later read of its outputs (`sous import` keeps nodes it
+            // cannot map this way).
+            if let Some(entries) = value.and_then(Yaml::as_map) {
+                for (_, v) in entries {
+                    if let Some((key, _)) = v.as_str().and_then(parse_ref) {
+                        cx.writes.insert(key);
+                    }
+                }
+            }
             return None;
         };
         let spec = spec.clone();
