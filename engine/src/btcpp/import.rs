@@ -41,6 +41,7 @@ pub fn import(
         models: BTreeMap::new(),
         main: None,
         blackboard: BTreeMap::new(),
+        globals: BTreeMap::new(),
         reading: Vec::new(),
         read: BTreeSet::new(),
     };
@@ -99,6 +100,8 @@ struct XmlTree {
 #[derive(Default)]
 struct Model {
     ports: BTreeMap<String, PortDirection>,
+    /// `default` of a port: a literal, or `{key}` for a default remapping (subtrees).
+    defaults: BTreeMap<String, String>,
     subtree: bool,
 }
 
@@ -112,6 +115,8 @@ struct Importer<'a> {
     main: Option<(String, Span)>,
     /// Initial entries, from the `<SousBlackboard>` that `sous export` writes.
     blackboard: BTreeMap<String, Value>,
+    /// Each subtree's root-blackboard entries (see [`Scope::globals`]).
+    globals: BTreeMap<String, BTreeSet<String>>,
     /// Files being read (for cycles) and files read (each once).
     reading: Vec<PathBuf>,
     read: BTreeSet<PathBuf>,
@@ -130,22 +135,100 @@ struct Scope {
     names: BTreeSet<String>,
     reads: BTreeSet<String>,
     writes: BTreeSet<String>,
+    /// Entries named with BT.CPP's root-blackboard prefix (`{@key}`, `@key` in scripts): a
+    /// subtree gets each as a port, bound to the caller's entry of the same name.
+    globals: BTreeSet<String>,
 }
 
-fn span_at(file: &Arc<str>, doc: &roxmltree::Document<'_>, pos: usize) -> Span {
-    let p = doc.text_pos_at(pos);
-    Span {
-        file: Arc::clone(file),
-        line: p.row,
-        column: p.col,
+/// The text roxmltree parses and how its offsets map back to the file's. TinyXML2, BT.CPP's
+/// parser, accepts a bare `&` in attributes (`code="a && b"`), which XML does not: each is read
+/// as `&amp;`, and places are given in the file as written.
+struct Text {
+    fixed: String,
+    /// Offsets in `fixed` where `amp;` was inserted.
+    inserted: Vec<usize>,
+    /// Where each line of the original text starts.
+    lines: Vec<usize>,
+    original: String,
+}
+
+impl Text {
+    fn new(original: &str) -> Text {
+        let mut fixed = String::with_capacity(original.len());
+        let mut inserted = Vec::new();
+        for (i, c) in original.char_indices() {
+            fixed.push(c);
+            if c == '&' && !is_entity(&original[i + 1..]) {
+                inserted.push(fixed.len());
+                fixed.push_str("amp;");
+            }
+        }
+        let lines = std::iter::once(0)
+            .chain(original.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        Text {
+            fixed,
+            inserted,
+            lines,
+            original: original.to_string(),
+        }
+    }
+
+    /// Line and column (1-based, in characters) in the original text of offset `pos` of
+    /// the fixed one.
+    fn position(&self, pos: usize) -> (u32, u32) {
+        let shift = 4 * self.inserted.partition_point(|&p| p < pos);
+        let pos = pos.saturating_sub(shift).min(self.original.len());
+        let line = self.lines.partition_point(|&start| start <= pos).max(1);
+        let start = self.lines[line - 1];
+        let column = self
+            .original
+            .get(start..pos)
+            .map_or(1, |s| s.chars().count() + 1);
+        (line as u32, column as u32)
+    }
+
+    /// The offset in the fixed text of a roxmltree line and column.
+    fn offset(&self, row: u32, col: u32) -> usize {
+        let mut start = 0;
+        for _ in 1..row {
+            match self.fixed[start..].find('\n') {
+                Some(i) => start += i + 1,
+                None => break,
+            }
+        }
+        self.fixed[start..]
+            .char_indices()
+            .nth(col.saturating_sub(1) as usize)
+            .map_or(self.fixed.len(), |(i, _)| start + i)
     }
 }
 
-fn element(
-    file: &Arc<str>,
-    doc: &roxmltree::Document<'_>,
-    node: roxmltree::Node<'_, '_>,
-) -> Element {
+/// Whether `rest` (after a `&`) starts an entity or character reference.
+fn is_entity(rest: &str) -> bool {
+    let Some(end) = rest.find(';') else {
+        return false;
+    };
+    let name = &rest[..end];
+    match name.strip_prefix('#') {
+        Some(n) => match n.strip_prefix('x') {
+            Some(hex) => !hex.is_empty() && hex.chars().all(|c| c.is_ascii_hexdigit()),
+            None => !n.is_empty() && n.chars().all(|c| c.is_ascii_digit()),
+        },
+        None => !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric()),
+    }
+}
+
+fn span_at(file: &Arc<str>, text: &Text, pos: usize) -> Span {
+    let (line, column) = text.position(pos);
+    Span {
+        file: Arc::clone(file),
+        line,
+        column,
+    }
+}
+
+fn element(file: &Arc<str>, doc: &Text, node: roxmltree::Node<'_, '_>) -> Element {
     Element {
         tag: node.tag_name().name().to_string(),
         attrs: node
@@ -235,21 +318,40 @@ impl Importer<'_> {
                 }
             },
         };
-        let doc = match roxmltree::Document::parse(text) {
+        let source = Text::new(text);
+        if !source.inserted.is_empty() {
+            let (line, column) = source.position(source.inserted[0]);
+            let span = Span {
+                file: Arc::clone(&file),
+                line,
+                column: column - 1,
+            };
+            self.warn(
+                &span,
+                "a bare `&` is read as `&amp;` (BT.CPP's parser accepts it, XML does not)",
+            );
+        }
+        let doc = match roxmltree::Document::parse(&source.fixed) {
             Ok(doc) => doc,
             Err(e) => {
                 let p = e.pos();
+                let (line, column) = source.position(source.offset(p.row, p.col));
                 let span = Span {
                     file: Arc::clone(&file),
-                    line: p.row,
-                    column: p.col,
+                    line,
+                    column,
                 };
-                self.error(&span, format!("malformed XML: {e}"));
+                let message = e.to_string();
+                let message = message
+                    .rsplit_once(" at ")
+                    .map_or(message.as_str(), |(m, _)| m);
+                self.error(&span, format!("malformed XML: {message}"));
                 return;
             }
         };
+        let doc_text = &source;
         let root = doc.root_element();
-        let root_span = span_at(&file, &doc, root.range().start);
+        let root_span = span_at(&file, doc_text, root.range().start);
         if root.tag_name().name() != "root" {
             self.error(
                 &root_span,
@@ -260,7 +362,7 @@ impl Importer<'_> {
             );
             return;
         }
-        let root = element(&file, &doc, root);
+        let root = element(&file, doc_text, root);
         for attr in &root.attrs {
             match attr.name.as_str() {
                 "BTCPP_format" => {
@@ -408,6 +510,11 @@ impl Importer<'_> {
                 };
                 if let Some(name) = port.attr("name") {
                     model.ports.insert(name.value.clone(), direction);
+                    if let Some(default) = port.attr("default") {
+                        model
+                            .defaults
+                            .insert(name.value.clone(), default.value.clone());
+                    }
                 }
             }
             self.models.insert(id.value.clone(), model);
@@ -480,11 +587,14 @@ impl Importer<'_> {
         for (i, t) in trees.iter().enumerate() {
             let Some(root) = &t.root else { continue };
             let mut scope = Scope::default();
+            let globals = std::mem::take(&mut self.globals);
             let cx = Cx {
                 names: &names,
                 ports: &ports,
+                globals: &globals,
             };
             let def = self.node(root, "", &cx, &mut scope);
+            self.globals = globals;
             if i == main_index {
                 main_root = def;
             } else if let (Some(def), Some(name)) = (def, names.get(&t.id)) {
@@ -526,6 +636,8 @@ impl Importer<'_> {
             self.usage(root, trees, &mut usage, &mut vec![t.id.clone()]);
         }
         let mut wanted: BTreeSet<String> = uses.map(|u| u.remapped.clone()).unwrap_or_default();
+        wanted.extend(usage.globals.iter().cloned());
+        self.globals.insert(t.id.clone(), usage.globals.clone());
         if uses.is_some_and(|u| u.autoremap) {
             wanted.extend(usage.reads.iter().cloned());
             wanted.extend(usage.writes.iter().cloned());
@@ -548,7 +660,38 @@ impl Importer<'_> {
     /// through nested subtrees' remappings too.
     fn usage(&self, e: &Element, trees: &[XmlTree], out: &mut Scope, stack: &mut Vec<String>) {
         let builtin = by_xml(&e.tag);
+        if e.tag == "SubTree" {
+            let target = e.attr("ID").map(|a| a.value.as_str()).unwrap_or("");
+            let inner = trees.iter().find(|t| t.id == target);
+            if let Some(root) = inner.and_then(|t| t.root.as_ref()) {
+                if !stack.iter().any(|s| s == target) {
+                    stack.push(target.to_string());
+                    let mut nested = Scope::default();
+                    self.usage(root, trees, &mut nested, stack);
+                    stack.pop();
+                    for key in &nested.globals {
+                        if nested.reads.contains(key) {
+                            out.reads.insert(key.clone());
+                        }
+                        if nested.writes.contains(key) {
+                            out.writes.insert(key.clone());
+                        }
+                    }
+                    out.globals.extend(nested.globals);
+                }
+            }
+        }
         for attr in &e.attrs {
+            if ConditionKind::from_btcpp(&attr.name).is_some()
+                || matches!(
+                    builtin
+                        .and_then(|b| b.ports.iter().find(|p| p.xml == attr.name))
+                        .map(|p| p.conv),
+                    Some(Conv::Script | Conv::Expression)
+                )
+            {
+                out.globals.extend(super::script_globals(&attr.value));
+            }
             if let Some(cond) = ConditionKind::from_btcpp(&attr.name) {
                 if let Ok((r, w)) = entries_used(&script_from_btcpp(&attr.value)) {
                     if cond.is_pre() {
@@ -694,6 +837,7 @@ fn entry_name(value: &str) -> &str {
 struct Cx<'a> {
     names: &'a BTreeMap<String, String>,
     ports: &'a BTreeMap<String, BTreeMap<String, PortDirection>>,
+    globals: &'a BTreeMap<String, BTreeSet<String>>,
 }
 
 impl Importer<'_> {
@@ -846,7 +990,7 @@ impl Importer<'_> {
     fn reference(&mut self, key: &str, attr: &Attr) -> Option<ParamValue> {
         let key = match key.strip_prefix('@') {
             Some(k) => {
-                self.warn(&attr.span, format!("`{{@{k}}}` reads the root blackboard in BT.CPP; here it is the entry `{k}` of the tree's own scope"));
+                self.warn(&attr.span, format!("`{{@{k}}}` is an entry of BT.CPP's root blackboard: here the entry `{k}`, passed to subtrees as a port"));
                 k
             }
             None => key,
@@ -1074,11 +1218,32 @@ impl Importer<'_> {
                 }
             }
         }
+        let globals = cx.globals.get(&id.value);
+        let defaults = self
+            .models
+            .get(&id.value)
+            .map(|m| m.defaults.clone())
+            .unwrap_or_default();
         for (port, direction) in &ports {
             if def.params.contains_key(port) {
                 continue;
             }
-            if autoremap {
+            if let Some(default) = defaults.get(port) {
+                let value = match braced(default) {
+                    Some(key) if is_identifier(key) => ParamValue::Ref {
+                        key: key.to_string(),
+                        fields: Vec::new(),
+                    },
+                    _ => ParamValue::Literal(parse_literal(default, ValueType::Any)),
+                };
+                def.params.insert(
+                    port.clone(),
+                    Param {
+                        value,
+                        span: e.span.clone(),
+                    },
+                );
+            } else if autoremap || globals.is_some_and(|g| g.contains(port)) {
                 def.params.insert(
                     port.clone(),
                     Param {

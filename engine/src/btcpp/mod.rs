@@ -207,8 +207,9 @@ pub fn camel_case(kind: &str) -> String {
 }
 
 /// BT.CPP script text → evalexpr: `:=` becomes `=` (sous creates an entry on its first
-/// write), single-quoted strings become double-quoted. The rest of BT.CPP's operators are
-/// evalexpr's too; what is not (`?:`, enums) is left for the loader to refuse.
+/// write), single-quoted strings become double-quoted, the root-blackboard prefix `@` is
+/// dropped (see [`script_globals`]). The rest of BT.CPP's operators are evalexpr's too; what
+/// is not (`?:`, enums) is left for the loader to refuse.
 pub fn script_from_btcpp(code: &str) -> String {
     let mut out = String::with_capacity(code.len());
     let mut chars = code.chars().peekable();
@@ -241,7 +242,33 @@ pub fn script_from_btcpp(code: &str) -> String {
                 chars.next();
                 out.push('=');
             }
+            '@' if chars
+                .peek()
+                .is_some_and(|n| n.is_ascii_alphabetic() || *n == '_') => {}
             _ => out.push(c),
+        }
+    }
+    out
+}
+
+/// The entries a BT.CPP script names with `@` (the root blackboard, seen from any subtree).
+pub(crate) fn script_globals(code: &str) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    let mut in_string = false;
+    let mut chars = code.char_indices().peekable();
+    while let Some((i, c)) = chars.next() {
+        match c {
+            '\'' => in_string = !in_string,
+            '@' if !in_string => {
+                let rest = &code[i + 1..];
+                let end = rest
+                    .find(|ch: char| !(ch.is_ascii_alphanumeric() || ch == '_'))
+                    .unwrap_or(rest.len());
+                if end > 0 && !out.iter().any(|k| k == &rest[..end]) {
+                    out.push(rest[..end].to_string());
+                }
+            }
+            _ => {}
         }
     }
     out
