@@ -255,8 +255,7 @@ pub fn script_from_btcpp(code: &str) -> String {
 pub(crate) fn script_globals(code: &str) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
     let mut in_string = false;
-    let mut chars = code.char_indices().peekable();
-    while let Some((i, c)) = chars.next() {
+    for (i, c) in code.char_indices() {
         match c {
             '\'' => in_string = !in_string,
             '@' if !in_string => {
