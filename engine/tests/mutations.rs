@@ -123,3 +123,79 @@ fn mutated_tree_tests_read_or_give_placed_diagnostics_and_never_panic() {
         }
     }
 }
+
+/// The BT.CPP XML seeds: the importer's fixtures and every engine-only tree exported.
+fn xml_seeds(registry: &Registry<Clock>) -> Vec<(PathBuf, String)> {
+    let mut seeds = Vec::new();
+    for entry in std::fs::read_dir("tests/btcpp").expect("fixtures") {
+        let path = entry.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "xml") {
+            let text = std::fs::read_to_string(&path).expect("seed readable");
+            seeds.push((path, text));
+        }
+    }
+    for path in seeds_of_trees() {
+        if let Ok(loaded) = yaml::load_file(&path, registry) {
+            if let Ok(exported) = sous_engine::btcpp::export::export(&loaded.tree, registry) {
+                seeds.push((path.with_extension("xml"), exported.xml));
+            }
+        }
+    }
+    seeds.sort_by(|a, b| a.0.cmp(&b.0));
+    seeds
+}
+
+fn seeds_of_trees() -> Vec<PathBuf> {
+    seeds()
+        .into_iter()
+        .filter(|p| !p.to_string_lossy().ends_with(".test.yaml"))
+        .collect()
+}
+
+#[test]
+fn mutated_bt_cpp_xml_imports_or_gives_placed_errors_and_never_panics() {
+    let registry = Registry::<Clock>::new();
+    let mut rng = ChaCha8Rng::seed_from_u64(0xb7c9);
+    let seeds = xml_seeds(&registry);
+    assert!(seeds.len() > 10, "{} XML seeds", seeds.len());
+    let (mut refused, mut imported) = (0usize, 0usize);
+    for (file, text) in &seeds {
+        for _ in 0..mutants() {
+            let mutant = mutate(&mut rng, text);
+            match sous_engine::btcpp::import::import(file, Some(&mutant), &registry, &DiskReader) {
+                Ok(done) => {
+                    imported += 1;
+                    // What imports must load (or give diagnostics) as a tree file would.
+                    // The YAML writer must always write YAML, whatever names and texts it got.
+                    if let Err(failure) = yaml::load_str(&done.yaml, file, &registry) {
+                        let rendered = failure.to_string();
+                        assert!(
+                            !rendered.contains("YAML syntax"),
+                            "{}: the importer wrote malformed YAML:\n{rendered}\n{}",
+                            file.display(),
+                            done.yaml
+                        );
+                    }
+                }
+                Err(notes) => {
+                    refused += 1;
+                    let lines = mutant.split('\n').count() as u32;
+                    let name = file.display().to_string();
+                    for n in notes
+                        .iter()
+                        .filter(|n| *n.span.file == *name && n.span.line > 0)
+                    {
+                        assert!(
+                            n.span.line <= lines + 1 && n.span.column >= 1,
+                            "{name}: note outside the text ({lines} lines): {n}\n{mutant}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        refused > seeds.len() * mutants() / 4,
+        "{refused} refused, {imported} imported"
+    );
+}

@@ -9,6 +9,7 @@ use std::sync::Arc;
 
 use super::{by_xml, script_from_btcpp, snake_case, Conv, Note, MAX_SWITCH_CASES};
 use crate::def::{Condition, ConditionKind, NodeDef, Param, ParamValue, Span, SubtreeDef, TreeDef};
+use crate::node::Category;
 use crate::nodes::script::entries_used;
 use crate::ports::PortDirection;
 use crate::value::{Value, ValueType};
@@ -42,11 +43,18 @@ pub fn import(
         main: None,
         blackboard: BTreeMap::new(),
         globals: BTreeMap::new(),
+        families: super::LACKING
+            .iter()
+            .map(|(xml, category)| (snake_case(xml), *category))
+            .collect(),
         reading: Vec::new(),
         read: BTreeSet::new(),
     };
     importer.read_file(path, text, None);
     let tree = importer.translate(path);
+    importer.notes.sort_by(|a, b| {
+        (&a.span.file, a.span.line, a.span.column).cmp(&(&b.span.file, b.span.line, b.span.column))
+    });
     let failed = importer.notes.iter().any(|n| n.error);
     match tree {
         Some(tree) if !failed => {
@@ -57,7 +65,13 @@ pub fn import(
                 ),
                 "Check it with `sous check`; nodes sous does not know are listed there.".into(),
             ];
-            let yaml = crate::yaml::emit::tree_file(&tree, catalog, &header);
+            let families = |kind: &str| {
+                catalog
+                    .spec(kind)
+                    .map(|s| s.category)
+                    .or_else(|| importer.families.get(kind).copied())
+            };
+            let yaml = crate::yaml::emit::tree_file(&tree, &families, &header);
             Ok(Imported {
                 tree,
                 yaml,
@@ -115,6 +129,9 @@ struct Importer<'a> {
     main: Option<(String, Span)>,
     /// Initial entries, from the `<SousBlackboard>` that `sous export` writes.
     blackboard: BTreeMap<String, Value>,
+    /// The family of kinds sous lacks (BT.CPP's other built-ins, the model's nodes), so that
+    /// a control of one child is still written with `children`.
+    families: BTreeMap<String, Category>,
     /// Each subtree's root-blackboard entries (see [`Scope::globals`]).
     globals: BTreeMap<String, BTreeSet<String>>,
     /// Files being read (for cycles) and files read (each once).
@@ -501,6 +518,16 @@ impl Importer<'_> {
                 subtree: node.tag == "SubTree",
                 ..Model::default()
             };
+            let family = match node.tag.as_str() {
+                "Action" => Some(Category::Action),
+                "Condition" => Some(Category::Condition),
+                "Control" => Some(Category::Control),
+                "Decorator" => Some(Category::Decorator),
+                _ => None,
+            };
+            if let Some(family) = family {
+                self.families.insert(snake_case(&id.value), family);
+            }
             for port in &node.children {
                 let direction = match port.tag.as_str() {
                     "input_port" => PortDirection::In,
@@ -910,6 +937,8 @@ impl Importer<'_> {
             self.switch(e, n, &mut def, &attrs);
         } else if let Some(b) = by_xml(&tag) {
             def.kind = b.kind.to_string();
+            // Ports written, valid or not: a bad value is not also a missing attribute.
+            let mut given: Vec<&str> = Vec::new();
             for attr in attrs {
                 let Some(map) = b.ports.iter().find(|p| p.xml == attr.name) else {
                     let known: Vec<&str> = b.ports.iter().map(|p| p.xml).collect();
@@ -927,6 +956,7 @@ impl Importer<'_> {
                     );
                     continue;
                 };
+                given.push(map.port);
                 if let Some(value) = self.builtin_value(b.kind, map.port, map.conv, attr) {
                     def.params.insert(
                         map.port.to_string(),
@@ -940,8 +970,8 @@ impl Importer<'_> {
             if b.xml.starts_with("Async") || b.xml == "SequenceStar" {
                 self.warn(&e.span, format!("`<{tag}>` is read as `{}`", b.kind));
             }
+            self.required_ports(&tag, &def, &given, &e.span);
             self.pure_script_condition(&mut def);
-            self.required_ports(&tag, &def, &e.span);
         } else {
             def.kind = snake_case(&tag);
             let known = self.catalog.spec(&def.kind).is_some();
@@ -1077,13 +1107,13 @@ impl Importer<'_> {
         }
     }
 
-    fn required_ports(&mut self, tag: &str, def: &NodeDef, span: &Span) {
+    fn required_ports(&mut self, tag: &str, def: &NodeDef, given: &[&str], span: &Span) {
         let Some(spec) = self.catalog.spec(&def.kind) else {
             return;
         };
         let b = by_xml(tag);
         for port in &spec.ports {
-            if port.required && port.default.is_none() && !def.params.contains_key(port.name) {
+            if port.required && port.default.is_none() && !given.contains(&port.name) {
                 let xml = b
                     .and_then(|b| b.ports.iter().find(|p| p.port == port.name))
                     .map_or(port.name, |p| p.xml);

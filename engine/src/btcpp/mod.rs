@@ -7,6 +7,7 @@ pub mod export;
 pub mod import;
 
 use crate::def::Span;
+use crate::node::Category;
 
 /// How an XML attribute's text becomes a port's value and back.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -123,6 +124,20 @@ pub(crate) const BUILTINS: &[Builtin] = &[
 const fn b(xml: &'static str, kind: &'static str, ports: &'static [PortMap]) -> Builtin {
     Builtin { xml, kind, ports }
 }
+
+/// BT.CPP 4.10's built-ins that sous has no kind for, with their family: the importer keeps
+/// them by name, as it does custom nodes.
+pub(crate) const LACKING: &[(&str, Category)] = &[
+    ("ParallelAll", Category::Control),
+    ("TryCatch", Category::Control),
+    ("LoopInt", Category::Decorator),
+    ("LoopBool", Category::Decorator),
+    ("LoopDouble", Category::Decorator),
+    ("LoopString", Category::Decorator),
+    ("SkipUnlessUpdated", Category::Decorator),
+    ("WaitValueUpdate", Category::Decorator),
+    ("WasEntryUpdated", Category::Condition),
+];
 
 /// BT.CPP's `SwitchN` nodes go up to six cases.
 pub(crate) const MAX_SWITCH_CASES: usize = 6;

@@ -8,11 +8,14 @@ use std::fmt::Write;
 use crate::def::{NodeDef, ParamValue, TreeDef};
 use crate::node::Category;
 use crate::value::Value;
-use crate::yaml::loader::{is_identifier, Catalog, SUBTREE_KIND};
+use crate::yaml::loader::{is_identifier, SUBTREE_KIND};
 
-/// The tree file for `tree`, after `header` (comment lines, without `#`). Kinds the catalog
-/// does not know are written by their number of children: one is a decorator's `child`.
-pub fn tree_file(tree: &TreeDef, catalog: &dyn Catalog, header: &[String]) -> String {
+/// The family of a node kind, when known: decides between `child` and `children`.
+pub type Families<'a> = dyn Fn(&str) -> Option<Category> + 'a;
+
+/// The tree file for `tree`, after `header` (comment lines, without `#`). Kinds of unknown
+/// family are written by their number of children: one is a decorator's `child`.
+pub fn tree_file(tree: &TreeDef, families: &Families<'_>, header: &[String]) -> String {
     let mut out = String::new();
     for line in header {
         let _ = writeln!(out, "# {line}");
@@ -27,7 +30,7 @@ pub fn tree_file(tree: &TreeDef, catalog: &dyn Catalog, header: &[String]) -> St
         }
     }
     out.push_str("tree:\n");
-    indented(&mut out, &node_lines(&tree.root, catalog), "  ");
+    indented(&mut out, &node_lines(&tree.root, families), "  ");
     if !tree.subtrees.is_empty() {
         out.push_str("subtrees:\n");
         for (name, sub) in &tree.subtrees {
@@ -41,7 +44,7 @@ pub fn tree_file(tree: &TreeDef, catalog: &dyn Catalog, header: &[String]) -> St
                 let _ = writeln!(out, "    ports: {{ {} }}", ports.join(", "));
             }
             out.push_str("    tree:\n");
-            indented(&mut out, &node_lines(&sub.root, catalog), "      ");
+            indented(&mut out, &node_lines(&sub.root, families), "      ");
         }
     }
     out
@@ -54,7 +57,7 @@ fn indented(out: &mut String, lines: &[String], pad: &str) {
 }
 
 /// The node as lines, to be placed where a node value goes (after `- `, under `child:`).
-fn node_lines(def: &NodeDef, catalog: &dyn Catalog) -> Vec<String> {
+fn node_lines(def: &NodeDef, families: &Families<'_>) -> Vec<String> {
     let mut entries: Vec<(String, String)> = Vec::new();
     if let Some(name) = &def.name {
         entries.push(("name".into(), string(name)));
@@ -77,7 +80,7 @@ fn node_lines(def: &NodeDef, catalog: &dyn Catalog) -> Vec<String> {
         let inner: Vec<String> = entries.iter().map(|(k, v)| format!("{k}: {v}")).collect();
         return vec![format!("{kind}: {{ {} }}", inner.join(", "))];
     }
-    let category = catalog.spec(&def.kind).map(|s| s.category);
+    let category = families(&def.kind);
     let decorator = match category {
         Some(c) => c == Category::Decorator,
         None => def.children.len() == 1,
@@ -85,7 +88,7 @@ fn node_lines(def: &NodeDef, catalog: &dyn Catalog) -> Vec<String> {
     let mut lines = vec![format!("{kind}:")];
     if decorator {
         lines.extend(entries.iter().map(|(k, v)| format!("  {k}: {v}")));
-        let child = node_lines(&def.children[0], catalog);
+        let child = node_lines(&def.children[0], families);
         // Only a bare kind fits on the `child:` line; `child: wait: {…}` is not YAML.
         if child.len() == 1 && !child[0].contains(':') {
             lines.push(format!("  child: {}", child[0]));
@@ -103,7 +106,7 @@ fn node_lines(def: &NodeDef, catalog: &dyn Catalog) -> Vec<String> {
         "  "
     };
     for child in &def.children {
-        for (i, line) in node_lines(child, catalog).iter().enumerate() {
+        for (i, line) in node_lines(child, families).iter().enumerate() {
             let lead = if i == 0 { "- " } else { "  " };
             lines.push(format!("{item_pad}  {lead}{line}"));
         }
