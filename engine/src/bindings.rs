@@ -95,6 +95,23 @@ impl Board {
         )
     }
 
+    /// Writes port `port` of the node whose bindings are `ports`.
+    pub(crate) fn write_port(
+        &mut self,
+        ports: Run,
+        port: &str,
+        value: Value,
+    ) -> Result<(), PortError> {
+        write_port(
+            ports.of(&self.ports),
+            &mut self.blackboard,
+            &mut self.observers,
+            self.time,
+            port,
+            value,
+        )
+    }
+
     /// Reads port `port` of the node whose bindings are `ports`.
     pub(crate) fn read_port(&self, ports: Run, port: &str) -> Result<Option<Value>, PortError> {
         read_port(ports.of(&self.ports), &self.blackboard, port)

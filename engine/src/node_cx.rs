@@ -144,6 +144,11 @@ impl<W> NodeCx<'_, '_, W> {
         typed(port, self.env.board.read_port(self.ports, port)?)
     }
 
+    /// Writes an output port of this node.
+    pub(crate) fn output(&mut self, port: &str, value: Value) -> Result<(), PortError> {
+        self.env.board.write_port(self.ports, port, value)
+    }
+
     /// Records why this node fails and returns Failure, so that the reason reaches the trace
     /// and the report: `return cx.fail("timed out")`.
     pub(crate) fn fail(&mut self, reason: impl Into<String>) -> Status {

@@ -228,7 +228,12 @@ impl Exporter<'_> {
                 };
                 attrs.push((map.xml.to_string(), text));
             }
-            return (b.xml.to_string(), attrs);
+            let tag = if def.kind == "loop" {
+                loop_tag(def)
+            } else {
+                b.xml
+            };
+            return (tag.to_string(), attrs);
         }
         let tag = camel_case(&def.kind);
         for (k, p) in &def.params {
@@ -336,6 +341,24 @@ impl Exporter<'_> {
             ParamValue::Literal(Value::String(code)) => script_to_btcpp(code),
             other => self.value(other, span),
         }
+    }
+}
+
+/// BT.CPP's loops are typed: the one for the queue's elements (strings when not literal).
+fn loop_tag(def: &NodeDef) -> &'static str {
+    let Some(ParamValue::Literal(Value::List(items))) = def.params.get("queue").map(|p| &p.value)
+    else {
+        return "LoopString";
+    };
+    let all = |f: fn(&Value) -> bool| !items.is_empty() && items.iter().all(f);
+    if all(|v| matches!(v, Value::Int(_))) {
+        "LoopInt"
+    } else if all(|v| matches!(v, Value::Int(_) | Value::Float(_))) {
+        "LoopDouble"
+    } else if all(|v| matches!(v, Value::Bool(_))) {
+        "LoopBool"
+    } else {
+        "LoopString"
     }
 }
 

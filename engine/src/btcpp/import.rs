@@ -1328,6 +1328,8 @@ fn parse_literal(text: &str, ty: ValueType) -> Value {
         ValueType::Vector3 | ValueType::List | ValueType::Pose if text.contains(';') => {
             Value::List(text.split(';').map(scalar).collect())
         }
+        ValueType::List if text.trim().is_empty() => Value::List(Vec::new()),
+        ValueType::List => Value::List(vec![scalar(text)]),
         ValueType::Int | ValueType::Float | ValueType::Bool => {
             let v = scalar(text);
             v.coerce(ty).unwrap_or(v)

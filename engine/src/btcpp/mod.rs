@@ -108,6 +108,7 @@ pub(crate) const BUILTINS: &[Builtin] = &[
         "unset_blackboard",
         &[port("key", "key", Conv::EntryName)],
     ),
+    b("LoopString", "loop", LOOP_PORTS),
     b("Script", "script", &[port("code", "code", Conv::Script)]),
     b(
         "ScriptCondition",
@@ -119,6 +120,16 @@ pub(crate) const BUILTINS: &[Builtin] = &[
     b("SequenceStar", "sequence_with_memory", &[]),
     b("AsyncSequence", "sequence", &[]),
     b("AsyncFallback", "fallback", &[]),
+    // `export` picks one of these by the type of the queue's elements.
+    b("LoopInt", "loop", LOOP_PORTS),
+    b("LoopDouble", "loop", LOOP_PORTS),
+    b("LoopBool", "loop", LOOP_PORTS),
+];
+
+const LOOP_PORTS: &[PortMap] = &[
+    same("queue"),
+    same("value"),
+    port("if_empty", "if_empty", Conv::Status),
 ];
 
 const fn b(xml: &'static str, kind: &'static str, ports: &'static [PortMap]) -> Builtin {
@@ -130,10 +141,6 @@ const fn b(xml: &'static str, kind: &'static str, ports: &'static [PortMap]) -> 
 pub(crate) const LACKING: &[(&str, Category)] = &[
     ("ParallelAll", Category::Control),
     ("TryCatch", Category::Control),
-    ("LoopInt", Category::Decorator),
-    ("LoopBool", Category::Decorator),
-    ("LoopDouble", Category::Decorator),
-    ("LoopString", Category::Decorator),
     ("SkipUnlessUpdated", Category::Decorator),
     ("WaitValueUpdate", Category::Decorator),
     ("WasEntryUpdated", Category::Condition),

@@ -64,6 +64,7 @@ pub(crate) fn builtins<W: 'static>() -> Vec<(NodeSpec, BuiltinBuilder<W>)> {
         (force_success::spec(), force_success::build::<W>),
         (force_failure::spec(), force_failure::build::<W>),
         (precondition::spec(), precondition::build::<W>),
+        (loop_queue::spec(), loop_queue::build::<W>),
         (always::success_spec(), always::build_success::<W>),
         (always::failure_spec(), always::build_failure::<W>),
         (wait::spec(), wait::build::<W>),
