@@ -33,16 +33,16 @@ pub(crate) fn tick_at<W>(
         restart(&mut nodes[start..], env);
     }
     // Only a composite needs its descendants split off; a leaf's tick indexes its own slot.
-    match nodes[start].behavior {
-        Kind::Builtin(_) => return tick_builtin(&mut nodes[start..], env, forget),
-        Kind::Guarded(_) => return tick_guarded(nodes, start, env, forget),
-        Kind::Action { .. } => {}
+    // A node with conditions goes the built-ins' way (one comparison covers both), so that
+    // the action path, the hottest, keeps the registers it had.
+    if let Kind::Builtin(_) | Kind::Guarded(_) = nodes[start].behavior {
+        return tick_builtin(&mut nodes[start..], env, forget);
     }
     let me = &mut nodes[start];
-    me.ticks += 1;
     let Kind::Action { action, condition } = &mut me.behavior else {
         unreachable!("built-ins and guarded nodes are ticked above")
     };
+    me.ticks += 1;
     // An action is a leaf (the builder gives it no children): nothing to reset.
     let call = if me.status == Status::Idle {
         ActionCall::Start
@@ -65,7 +65,7 @@ fn tick_builtin<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Status) 
         return Status::Failure;
     };
     let Kind::Builtin(behavior) = &mut me.behavior else {
-        unreachable!("actions are ticked by tick_at")
+        return tick_guarded(nodes, 0, env, forget);
     };
     me.ticks += 1;
     let mut cx = NodeCx {
@@ -213,14 +213,6 @@ pub(crate) fn halt_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
 /// Halts or resets the node at `nodes[0]` and its descendants (all but the common cases of
 /// [`halt_at`]).
 fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    if let Some(Slot {
-        status: Status::Running,
-        behavior: Kind::Guarded(_),
-        ..
-    }) = nodes.first()
-    {
-        return halt_guarded(nodes, env);
-    }
     let Some((me, rest)) = nodes.split_first_mut() else {
         return;
     };
@@ -238,7 +230,7 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
             }),
             // A halted action goes Idle whatever its call reports.
             Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
-            Kind::Guarded(_) => unreachable!("guarded nodes are halted above"),
+            Kind::Guarded(_) => halt_guarded(me, rest, env),
         }
         me.meta.halts += 1;
     }
@@ -303,18 +295,28 @@ fn tick_guarded<W>(
     status
 }
 
-/// Halts a running node with conditions: the node as usual, then its `_on_halted`.
+/// Halts a running node with conditions whose children are already halted: its own
+/// behaviour as for any node, then its `_on_halted`.
 #[cold]
 #[inline(never)]
-fn halt_guarded<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
-    let Some(mut guarded) = nodes.first_mut().and_then(unwrap_guard) else {
+fn halt_guarded<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    let Some(mut guarded) = unwrap_guard(me) else {
         return;
     };
-    halt_active(nodes, env);
-    let _ = guarded.conditions.halted(env.board);
-    if let Some(me) = nodes.first_mut() {
-        rewrap_guard(me, guarded);
+    match &mut me.behavior {
+        Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
+            prev: Status::Running,
+            ports: me.place.ports,
+            offsets: me.offsets.of(env.offsets),
+            children: rest,
+            env,
+            reason: None,
+        }),
+        Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
+        Kind::Guarded(_) => {}
     }
+    let _ = guarded.conditions.halted(env.board);
+    rewrap_guard(me, guarded);
 }
 
 /// Puts a guarded node's own behaviour in its slot and gives back the guard.
