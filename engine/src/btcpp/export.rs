@@ -320,7 +320,7 @@ impl Exporter<'_> {
         match value {
             ParamValue::Ref { key, fields } if fields.is_empty() => format!("{{{key}}}"),
             ParamValue::Ref { key, fields } => {
-                self.warn(span, format!("BT.CPP has no field access: `${key}.{}` is written as the whole entry's field path", fields.join(".")));
+                self.warn(span, format!("BT.CPP has no field access: `${key}.{}` is written `{{{key}.{}}}`, which only `sous import` reads", fields.join("."), fields.join(".")));
                 format!("{{{key}.{}}}", fields.join("."))
             }
             ParamValue::Literal(v) => {

@@ -1025,13 +1025,17 @@ impl Importer<'_> {
             }
             None => key,
         };
-        if !is_identifier(key) {
+        // `{key.field}` is sous's own (what `sous export` writes for `$key.field`).
+        let mut parts = key.split('.');
+        let entry = parts.next().unwrap_or(key);
+        let fields: Vec<String> = parts.map(str::to_string).collect();
+        if !is_identifier(entry) || !fields.iter().all(|f| is_identifier(f)) {
             self.error(&attr.span, format!("`{{{key}}}`: a sous entry name is letters, digits and `_`, not starting with a digit"));
             return None;
         }
         Some(ParamValue::Ref {
-            key: key.to_string(),
-            fields: Vec::new(),
+            key: entry.to_string(),
+            fields,
         })
     }
 
@@ -1326,6 +1330,13 @@ fn parse_literal(text: &str, ty: ValueType) -> Value {
     match ty {
         ValueType::String => Value::String(text.to_string()),
         ValueType::Vector3 | ValueType::List | ValueType::Pose if text.contains(';') => {
+            Value::List(text.split(';').map(scalar).collect())
+        }
+        // Untyped (a subtree's port, an unknown node's): `a;b;c` of numbers is a list, as
+        // `sous export` writes vectors; other text with `;` stays text.
+        ValueType::Any
+            if text.contains(';') && text.split(';').all(|p| p.trim().parse::<f64>().is_ok()) =>
+        {
             Value::List(text.split(';').map(scalar).collect())
         }
         ValueType::List if text.trim().is_empty() => Value::List(Vec::new()),
