@@ -66,7 +66,6 @@ fn nodes_sous_lacks_are_kept_by_name_and_reported_where_they_are() {
             "6:7: unknown node kind `open_gripper`",
             "10:13: unknown node kind `approach_object`",
             "11:13: unknown node kind `is_object_grasped`",
-            "14:7: unknown node kind `parallel_all`",
             "23:11: unknown node kind `move_cloth`",
         ]
     );

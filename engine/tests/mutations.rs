@@ -46,7 +46,9 @@ fn seeds() -> Vec<PathBuf> {
 fn check_places(text: &str, failure: &yaml::LoadFailure, file: &Path) -> usize {
     let rendered = failure.to_string();
     assert!(rendered.contains("error"), "{}: {rendered}", file.display());
-    let lines = text.split('\n').count() as u32;
+    // YAML breaks lines at a lone `\r` too (a mutant may hold one), as the parser counts.
+    let lone_cr = text.matches('\r').count() - text.matches("\r\n").count();
+    let lines = (text.split('\n').count() + lone_cr) as u32;
     let name = file.to_string_lossy();
     let mut checked = 0;
     for d in &failure.diagnostics {

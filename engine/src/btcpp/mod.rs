@@ -60,6 +60,7 @@ pub(crate) const BUILTINS: &[Builtin] = &[
         "parallel",
         &[same("success_count"), same("failure_count")],
     ),
+    b("ParallelAll", "parallel_all", &[same("max_failures")]),
     b("IfThenElse", "if_then_else", &[]),
     b("WhileDoElse", "while_do_else", &[]),
     b("Inverter", "inverter", &[]),
@@ -139,7 +140,6 @@ const fn b(xml: &'static str, kind: &'static str, ports: &'static [PortMap]) -> 
 /// BT.CPP 4.10's built-ins that sous has no kind for, with their family: the importer keeps
 /// them by name, as it does custom nodes.
 pub(crate) const LACKING: &[(&str, Category)] = &[
-    ("ParallelAll", Category::Control),
     ("TryCatch", Category::Control),
     ("SkipUnlessUpdated", Category::Decorator),
     ("WaitValueUpdate", Category::Decorator),

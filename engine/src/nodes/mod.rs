@@ -44,6 +44,7 @@ pub(crate) fn builtins<W: 'static>() -> Vec<(NodeSpec, BuiltinBuilder<W>)> {
         (fallback::spec(), fallback::build::<W>),
         (reactive_fallback::spec(), reactive_fallback::build::<W>),
         (parallel::spec(), parallel::build::<W>),
+        (parallel_all::spec(), parallel_all::build::<W>),
         (if_then_else::spec(), if_then_else::build::<W>),
         (while_do_else::spec(), while_do_else::build::<W>),
         (switch::spec(), switch::build::<W>),

@@ -4,6 +4,7 @@ pub(crate) mod fallback;
 pub(crate) mod if_then_else;
 mod ordered;
 pub(crate) mod parallel;
+pub(crate) mod parallel_all;
 pub(crate) mod reactive_fallback;
 pub(crate) mod reactive_sequence;
 pub(crate) mod sequence;

@@ -63,7 +63,7 @@ struct Parallel {
 }
 
 /// A threshold as written (negative counts back from the number of children, BT.CPP style).
-fn threshold(count: i64, children: usize) -> Option<usize> {
+pub(super) fn threshold(count: i64, children: usize) -> Option<usize> {
     let resolved = if count < 0 {
         children as i64 + count + 1
     } else {
