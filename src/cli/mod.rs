@@ -5,7 +5,9 @@ pub mod bench;
 pub mod check;
 pub mod dmp;
 mod dough_truth;
+mod export;
 mod food_truth;
+mod import;
 pub mod interrupt;
 pub mod knife_skills;
 pub mod learn;
@@ -102,6 +104,10 @@ pub enum Command {
     Soak(soak::Args),
     /// Replay a run in the browser: its tree, statuses, blackboard, plots and frames at any time.
     View(view::Args),
+    /// Convert BehaviorTree.CPP v4 XML to a tree file.
+    Import(import::Args),
+    /// Write a tree file in another format (`--format btcpp`: BehaviorTree.CPP v4 XML).
+    Export(export::Args),
 }
 
 impl Command {
@@ -122,6 +128,8 @@ impl Command {
             Command::Learn(args) => learn::run(args),
             Command::Soak(args) => soak::run(args),
             Command::View(args) => view::run(args),
+            Command::Import(args) => import::run(args),
+            Command::Export(args) => export::run(args),
         }
     }
 }

@@ -13,10 +13,12 @@
 //! Beyond BT.CPP, the core (not each node) guarantees that a completed node's descendants are
 //! back to Idle and that halting reaches every running descendant once, children first.
 
+pub(crate) mod conditions;
 pub(crate) mod control;
 pub(crate) mod decorator;
 pub(crate) mod expr;
 pub(crate) mod leaf;
+pub(crate) mod script;
 pub(crate) mod subtree;
 
 use crate::def::NodeDef;
@@ -42,6 +44,7 @@ pub(crate) fn builtins<W: 'static>() -> Vec<(NodeSpec, BuiltinBuilder<W>)> {
         (fallback::spec(), fallback::build::<W>),
         (reactive_fallback::spec(), reactive_fallback::build::<W>),
         (parallel::spec(), parallel::build::<W>),
+        (parallel_all::spec(), parallel_all::build::<W>),
         (if_then_else::spec(), if_then_else::build::<W>),
         (while_do_else::spec(), while_do_else::build::<W>),
         (switch::spec(), switch::build::<W>),
@@ -62,11 +65,15 @@ pub(crate) fn builtins<W: 'static>() -> Vec<(NodeSpec, BuiltinBuilder<W>)> {
         (force_success::spec(), force_success::build::<W>),
         (force_failure::spec(), force_failure::build::<W>),
         (precondition::spec(), precondition::build::<W>),
+        (loop_queue::spec(), loop_queue::build::<W>),
         (always::success_spec(), always::build_success::<W>),
         (always::failure_spec(), always::build_failure::<W>),
         (wait::spec(), wait::build::<W>),
         (set_blackboard::spec(), set_blackboard::build::<W>),
         (check::spec(), check::build::<W>),
+        (script::spec(), script::build::<W>),
+        (script_condition::spec(), script_condition::build::<W>),
+        (unset_blackboard::spec(), unset_blackboard::build::<W>),
     ]
 }
 

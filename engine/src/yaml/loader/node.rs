@@ -10,6 +10,7 @@ use super::{Loader, TreeCx, SUBTREE_KIND};
 use crate::def::{NodeDef, Param, ParamValue, Span};
 use crate::node::{Category, NodeSpec};
 use crate::nodes::expr::entries_read;
+use crate::nodes::script::entries_used;
 use crate::ports::{LiteralKind, PortDecl, PortDirection};
 use crate::value::{Value, ValueType};
 use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
@@ -68,6 +69,16 @@ impl Loader<'_> {
         }
         let Some(spec) = self.catalog.spec(&kind) else {
             self.unknown_kind(&key);
+            // It may write what its `$key` parameters name: one error for the unknown kind,
+            // not one more for every later read of its outputs (`sous import` keeps nodes it
+            // cannot map this way).
+            if let Some(entries) = value.and_then(Yaml::as_map) {
+                for (_, v) in entries {
+                    if let Some((key, _)) = v.as_str().and_then(parse_ref) {
+                        cx.writes.insert(key);
+                    }
+                }
+            }
             return None;
         };
         let spec = spec.clone();
@@ -78,6 +89,7 @@ impl Loader<'_> {
             params: BTreeMap::new(),
             children: Vec::new(),
             span: key.span.clone(),
+            conditions: Vec::new(),
         };
         let mut child: Option<&Yaml> = None;
         let mut children: Option<(&Span, &Yaml)> = None;
@@ -94,6 +106,7 @@ impl Loader<'_> {
                         "name" => def.name = self.node_name(pv, cx),
                         "child" => child = Some(pv),
                         "children" => children = Some((&k.span, pv)),
+                        text if text.starts_with('_') => self.condition(&mut def, k, pv, cx),
                         _ => {
                             given.push(&k.text);
                             self.param(&mut def, &spec, k, pv, cx)
@@ -511,6 +524,20 @@ impl Loader<'_> {
             LiteralKind::EntryWritten => {
                 cx.writes.insert(text.to_string());
             }
+            LiteralKind::Script => match entries_used(text) {
+                Ok((reads, writes)) => {
+                    cx.reads
+                        .extend(reads.into_iter().map(|k| (k, v.span.clone())));
+                    cx.writes.extend(writes);
+                }
+                Err(e) => {
+                    self.error(Diagnostic::error(&v.span, e).with_hint(
+                        "a script assigns entries named without `$`, joined by `;`: \
+                             `count = count + 1; label = \"done\"`",
+                    ));
+                    return false;
+                }
+            },
             LiteralKind::Expression => match entries_read(text) {
                 Ok(keys) => cx
                     .reads
