@@ -230,7 +230,7 @@ pub fn camel_case(kind: &str) -> String {
 
 /// BT.CPP script text → evalexpr: `:=` becomes `=` (sous creates an entry on its first
 /// write), single-quoted strings become double-quoted, the root-blackboard prefix `@` is
-/// dropped (see [`script_globals`]). The rest of BT.CPP's operators are evalexpr's too; what
+/// dropped (see `script_globals`). The rest of BT.CPP's operators are evalexpr's too; what
 /// is not (`?:`, enums) is left for the loader to refuse.
 pub fn script_from_btcpp(code: &str) -> String {
     let mut out = String::with_capacity(code.len());
