@@ -61,6 +61,7 @@ pub(crate) const BUILTINS: &[Builtin] = &[
         &[same("success_count"), same("failure_count")],
     ),
     b("ParallelAll", "parallel_all", &[same("max_failures")]),
+    b("TryCatch", "try_catch", &[]),
     b("IfThenElse", "if_then_else", &[]),
     b("WhileDoElse", "while_do_else", &[]),
     b("Inverter", "inverter", &[]),

@@ -45,6 +45,7 @@ pub(crate) fn builtins<W: 'static>() -> Vec<(NodeSpec, BuiltinBuilder<W>)> {
         (reactive_fallback::spec(), reactive_fallback::build::<W>),
         (parallel::spec(), parallel::build::<W>),
         (parallel_all::spec(), parallel_all::build::<W>),
+        (try_catch::spec(), try_catch::build::<W>),
         (if_then_else::spec(), if_then_else::build::<W>),
         (while_do_else::spec(), while_do_else::build::<W>),
         (switch::spec(), switch::build::<W>),

@@ -10,4 +10,5 @@ pub(crate) mod reactive_sequence;
 pub(crate) mod sequence;
 pub(crate) mod sequence_with_memory;
 pub(crate) mod switch;
+pub(crate) mod try_catch;
 pub(crate) mod while_do_else;
