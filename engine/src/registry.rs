@@ -169,7 +169,7 @@ mod tests {
         sorted.sort_unstable();
         assert_eq!(kinds, sorted);
         // The built-ins, `subtree` and `pop_front`.
-        assert_eq!(kinds.len(), 32);
+        assert_eq!(kinds.len(), 33);
         assert!(reg.is_builtin("subtree"));
     }
 
@@ -189,6 +189,6 @@ mod tests {
             Err(RegistryError::NotALeaf { .. })
         ));
         assert!(!reg.is_builtin("nop"));
-        assert_eq!(reg.specs().count(), 33);
+        assert_eq!(reg.specs().count(), 34);
     }
 }
