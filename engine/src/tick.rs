@@ -218,23 +218,32 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
     };
     reset_children(me, rest, env);
     if me.status == Status::Running {
-        match &mut me.behavior {
-            // A halted node goes Idle: a reason it gives is not kept.
-            Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
-                prev: Status::Running,
-                ports: me.place.ports,
-                offsets: me.offsets.of(env.offsets),
-                children: rest,
-                env,
-                reason: None,
-            }),
-            // A halted action goes Idle whatever its call reports.
-            Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
-            Kind::Guarded(_) => halt_guarded(me, rest, env),
+        if matches!(me.behavior, Kind::Guarded(_)) {
+            halt_guarded(me, rest, env);
+        } else {
+            halt_own(me, rest, env);
         }
         me.meta.halts += 1;
     }
     set_status(me, Status::Idle, None, env);
+}
+
+/// Halts a running node's own behaviour, its children already halted. A halted node goes
+/// Idle whatever its call reports: a reason it gives is not kept.
+fn halt_own<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+    match &mut me.behavior {
+        Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
+            prev: Status::Running,
+            ports: me.place.ports,
+            offsets: me.offsets.of(env.offsets),
+            children: rest,
+            env,
+            reason: None,
+        }),
+        Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
+        // Unwrapped by `halt_guarded` before it calls this.
+        Kind::Guarded(_) => {}
+    }
 }
 
 /// Ticks a node with pre- or post-conditions (BT.CPP v4 semantics): while Idle,
@@ -303,18 +312,7 @@ fn halt_guarded<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>)
     let Some(mut guarded) = unwrap_guard(me) else {
         return;
     };
-    match &mut me.behavior {
-        Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
-            prev: Status::Running,
-            ports: me.place.ports,
-            offsets: me.offsets.of(env.offsets),
-            children: rest,
-            env,
-            reason: None,
-        }),
-        Kind::Action { action, .. } => halt_action(&mut **action, &me.place, env),
-        Kind::Guarded(_) => {}
-    }
+    halt_own(me, rest, env);
     let _ = guarded.conditions.halted(env.board);
     rewrap_guard(me, guarded);
 }

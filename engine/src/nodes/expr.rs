@@ -14,12 +14,60 @@ use crate::blackboard::{Blackboard, Slot};
 use crate::node_cx::BuildCx;
 use crate::value::Value;
 
-struct Variable {
-    /// The identifier as written in the expression.
-    identifier: String,
-    slot: Slot,
+/// An identifier of an expression or a script (`force`, `stroke.start.x`), resolved to its
+/// blackboard slot when the tree is built.
+pub(crate) struct Binding {
+    /// The identifier as written.
+    pub(crate) identifier: String,
+    pub(crate) slot: Slot,
     /// Dotted fields after the entry name.
     fields: Vec<String>,
+}
+
+impl Binding {
+    /// One binding per distinct identifier `tree` reads or writes.
+    pub(crate) fn all(tree: &Node<DefaultNumericTypes>, cx: &mut BuildCx<'_>) -> Vec<Binding> {
+        let mut bindings: Vec<Binding> = Vec::new();
+        for identifier in tree.iter_variable_identifiers() {
+            if bindings.iter().any(|b| b.identifier == identifier) {
+                continue;
+            }
+            let mut parts = identifier.split('.');
+            let key = parts.next().unwrap_or(identifier);
+            bindings.push(Binding {
+                identifier: identifier.to_string(),
+                slot: cx.slot(key),
+                fields: parts.map(str::to_string).collect(),
+            });
+        }
+        bindings
+    }
+
+    /// The identifier's current value, `None` when its entry was never written; `what`
+    /// (`` expression `x > 1` ``) names the code in an error.
+    pub(crate) fn read(
+        &self,
+        blackboard: &Blackboard,
+        what: impl Fn() -> String,
+    ) -> Result<Option<EvalValue>, String> {
+        let Some(entry) = blackboard.value(self.slot) else {
+            return Ok(None);
+        };
+        if self.fields.is_empty() {
+            return Ok(Some(to_eval(entry)));
+        }
+        let mut value = entry.clone();
+        for field in &self.fields {
+            value = value.field(field).ok_or_else(|| {
+                format!("{}: `{}` has no field `{field}`", what(), self.identifier)
+            })?;
+        }
+        Ok(Some(to_eval(&value)))
+    }
+}
+
+struct Variable {
+    binding: Binding,
     value: EvalValue,
 }
 
@@ -120,20 +168,13 @@ impl Expression {
     /// Parses `source`; a syntax error is returned as a message naming the expression.
     pub(crate) fn compile(source: &str, cx: &mut BuildCx<'_>) -> Result<Expression, String> {
         let tree = parse(source)?;
-        let mut variables: Vec<Variable> = Vec::new();
-        for identifier in tree.iter_variable_identifiers() {
-            if variables.iter().any(|v| v.identifier == identifier) {
-                continue;
-            }
-            let mut parts = identifier.split('.');
-            let key = parts.next().unwrap_or(identifier);
-            variables.push(Variable {
-                identifier: identifier.to_string(),
-                slot: cx.slot(key),
-                fields: parts.map(str::to_string).collect(),
+        let variables = Binding::all(&tree, cx)
+            .into_iter()
+            .map(|binding| Variable {
+                binding,
                 value: EvalValue::Empty,
-            });
-        }
+            })
+            .collect();
         Ok(Expression {
             source: source.to_string(),
             tree,
@@ -145,26 +186,13 @@ impl Expression {
     /// Evaluates the expression against the current blackboard.
     pub(crate) fn eval(&mut self, blackboard: &Blackboard) -> Result<bool, String> {
         for variable in &mut self.variables {
-            let Some(entry) = blackboard.value(variable.slot) else {
+            let what = || format!("expression `{}`", self.source);
+            let Some(converted) = variable.binding.read(blackboard, what)? else {
                 return Err(format!(
                     "expression `{}`: blackboard entry `{}` was never written",
                     self.source,
-                    blackboard.describe(variable.slot).1
+                    blackboard.describe(variable.binding.slot).1
                 ));
-            };
-            let converted = if variable.fields.is_empty() {
-                to_eval(entry)
-            } else {
-                let mut value = entry.clone();
-                for field in &variable.fields {
-                    value = value.field(field).ok_or_else(|| {
-                        format!(
-                            "expression `{}`: `{}` has no field `{field}`",
-                            self.source, variable.identifier
-                        )
-                    })?;
-                }
-                to_eval(&value)
             };
             if variable.value != converted {
                 variable.value = converted;
@@ -218,7 +246,7 @@ impl Context for Variables<'_> {
     fn get_value(&self, identifier: &str) -> Option<&EvalValue> {
         self.0
             .iter()
-            .find(|v| v.identifier == identifier)
+            .find(|v| v.binding.identifier == identifier)
             .map(|v| &v.value)
     }
 

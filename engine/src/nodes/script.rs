@@ -10,9 +10,8 @@ use evalexpr::{
 };
 
 use crate::bindings::Board;
-use crate::blackboard::Slot;
 use crate::node_cx::BuildCx;
-use crate::nodes::expr::{check_operands, to_eval};
+use crate::nodes::expr::{check_operands, Binding};
 use crate::value::Value;
 
 /// Parses `source` as a script: assignments to whole entries and `;` sequences allowed, every
@@ -76,10 +75,7 @@ fn is_assignment(op: &Operator<DefaultNumericTypes>) -> bool {
 }
 
 struct Variable {
-    /// The identifier as written in the script (`stroke.start.x` when a field is read).
-    identifier: String,
-    slot: Slot,
-    fields: Vec<String>,
+    binding: Binding,
     /// The value during a run: loaded from the blackboard, then changed by assignments.
     value: Option<EvalValue>,
     assigned: bool,
@@ -96,21 +92,14 @@ impl Script {
     /// must be writable there (not a subtree's input port).
     pub(crate) fn compile(source: &str, cx: &mut BuildCx<'_>) -> Result<Script, String> {
         let tree = parse(source)?;
-        let mut variables: Vec<Variable> = Vec::new();
-        for identifier in tree.iter_variable_identifiers() {
-            if variables.iter().any(|v| v.identifier == identifier) {
-                continue;
-            }
-            let mut parts = identifier.split('.');
-            let key = parts.next().unwrap_or(identifier);
-            variables.push(Variable {
-                identifier: identifier.to_string(),
-                slot: cx.slot(key),
-                fields: parts.map(str::to_string).collect(),
+        let variables = Binding::all(&tree, cx)
+            .into_iter()
+            .map(|binding| Variable {
+                binding,
                 value: None,
                 assigned: false,
-            });
-        }
+            })
+            .collect();
         for identifier in tree.iter_write_variable_identifiers() {
             cx.slot_for_write(identifier)?;
         }
@@ -131,22 +120,8 @@ impl Script {
     pub(crate) fn run(&mut self, board: &mut Board) -> Result<EvalValue, String> {
         for variable in &mut self.variables {
             variable.assigned = false;
-            variable.value = match board.blackboard.value(variable.slot) {
-                None => None,
-                Some(entry) if variable.fields.is_empty() => Some(to_eval(entry)),
-                Some(entry) => {
-                    let mut value = entry.clone();
-                    for field in &variable.fields {
-                        value = value.field(field).ok_or_else(|| {
-                            format!(
-                                "script `{}`: `{}` has no field `{field}`",
-                                self.source, variable.identifier
-                            )
-                        })?;
-                    }
-                    Some(to_eval(&value))
-                }
-            };
+            let what = || format!("script `{}`", self.source);
+            variable.value = variable.binding.read(&board.blackboard, what)?;
         }
         let mut scope = Variables(&mut self.variables);
         let result = self
@@ -167,11 +142,11 @@ impl Script {
             let Some(value) = variable.value.as_ref().and_then(from_eval) else {
                 return Err(format!(
                     "script `{}`: `{}` was given no value",
-                    self.source, variable.identifier
+                    self.source, variable.binding.identifier
                 ));
             };
             board
-                .write_entry(variable.slot, value)
+                .write_entry(variable.binding.slot, value)
                 .map_err(|e| format!("script `{}`: {e}", self.source))?;
         }
         Ok(result)
@@ -199,7 +174,7 @@ impl Context for Variables<'_> {
     fn get_value(&self, identifier: &str) -> Option<&EvalValue> {
         self.0
             .iter()
-            .find(|v| v.identifier == identifier)
+            .find(|v| v.binding.identifier == identifier)
             .and_then(|v| v.value.as_ref())
     }
 
@@ -224,7 +199,11 @@ impl Context for Variables<'_> {
 
 impl ContextWithMutableVariables for Variables<'_> {
     fn set_value(&mut self, identifier: String, value: EvalValue) -> EvalexprResult<()> {
-        match self.0.iter_mut().find(|v| v.identifier == identifier) {
+        match self
+            .0
+            .iter_mut()
+            .find(|v| v.binding.identifier == identifier)
+        {
             Some(variable) => {
                 variable.value = Some(value);
                 variable.assigned = true;

@@ -37,10 +37,16 @@ pub(crate) fn build<W>(
     cx: &mut BuildCx<'_>,
 ) -> Result<Box<dyn Behavior<W>>, String> {
     expect_children(def, 0, 0)?;
+    Ok(Box::new(SetBlackboard {
+        slot: key_slot(def, cx)?,
+    }))
+}
+
+/// The slot of the entry a node's literal `key` names, writable in its scope
+/// (`set_blackboard`, `unset_blackboard`).
+pub(crate) fn key_slot(def: &NodeDef, cx: &mut BuildCx<'_>) -> Result<Slot, String> {
     match def.params.get("key").map(|p| &p.value) {
-        Some(ParamValue::Literal(Value::String(key))) => Ok(Box::new(SetBlackboard {
-            slot: cx.slot_for_write(key)?,
-        })),
+        Some(ParamValue::Literal(Value::String(key))) => cx.slot_for_write(key),
         _ => Err("`key` must be the entry's name written in the tree, without `$`".into()),
     }
 }

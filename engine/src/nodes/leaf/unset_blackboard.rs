@@ -3,13 +3,14 @@
 //! fails with the reason that it was never written, as for an entry nobody wrote.
 
 use crate::blackboard::Slot;
-use crate::def::{NodeDef, ParamValue};
+use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::{Behavior, BuildCx, NodeCx};
 use crate::nodes::expect_children;
+use crate::nodes::leaf::set_blackboard::key_slot;
 use crate::ports::PortDecl;
 use crate::status::Status;
-use crate::value::{Value, ValueType};
+use crate::value::ValueType;
 
 pub(crate) fn spec() -> NodeSpec {
     NodeSpec::new(
@@ -29,12 +30,9 @@ pub(crate) fn build<W>(
     cx: &mut BuildCx<'_>,
 ) -> Result<Box<dyn Behavior<W>>, String> {
     expect_children(def, 0, 0)?;
-    match def.params.get("key").map(|p| &p.value) {
-        Some(ParamValue::Literal(Value::String(key))) => Ok(Box::new(Unset {
-            slot: cx.slot_for_write(key)?,
-        })),
-        _ => Err("`key` must be the entry's name written in the tree, without `$`".into()),
-    }
+    Ok(Box::new(Unset {
+        slot: key_slot(def, cx)?,
+    }))
 }
 
 struct Unset {
