@@ -84,9 +84,9 @@ pub fn stream(
             sent = true;
         }
         if finished {
+            // One `data:` line per line of the file: the page gets the report's exact text.
             let report = std::fs::read_to_string(root.join(REPORT)).unwrap_or_default();
-            let report = report.split_whitespace().collect::<Vec<_>>().join(" ");
-            chunk(out, &message("end", None, report.as_bytes()))?;
+            chunk(out, &message("end", None, report.trim_end().as_bytes()))?;
             break;
         }
         if stop.load(Ordering::Relaxed) {
@@ -187,7 +187,7 @@ mod tests {
         assert!(body.contains("event: trace\nid: 16,12\ndata: {\"a\":1}\ndata: {\"b\":2}\n\n"));
         assert!(body.contains("event: telemetry\nid: 16,12\ndata: t_s,x\ndata: 0.0,1\n\n"));
         assert!(body.contains("event: frames\ndata: 000010_n_raw.png\n\n"));
-        assert!(body.contains("event: end\ndata: { \"status\": \"success\" }\n\n"));
+        assert!(body.contains("event: end\ndata: {\ndata:   \"status\": \"success\"\ndata: }\n\n"));
         assert!(body.ends_with("0\r\n\r\n"));
         // A page that reconnects with the last id gets nothing twice.
         let mut again = Vec::new();
