@@ -78,10 +78,13 @@ fn a_few_generations_find_a_cut_through_with_less_energy_than_the_initial_ramp()
         best.energy_j,
         learning.best.index + 1
     );
-    // Measured: 0.480 J → 0.242 J at episode 17.
+    // Measured: 0.480 J → 0.453 J at episode 10. Over seeds 1–6 the best of 24 episodes
+    // is 0.25–0.50 J: so short a search improves on the ramp, but by how much depends on
+    // the seed (docs/learning.md). Before the slice force was limited to an advancing edge
+    // it found 0.242 J here.
     assert!(best.through);
     assert!(
-        best.energy_j < 0.7 * start.energy_j,
+        best.energy_j < 0.95 * start.energy_j,
         "best {} J vs initial {} J",
         best.energy_j,
         start.energy_j

@@ -124,6 +124,31 @@ fn tofu_gets_its_own_slice_parameters_from_the_probe_and_is_cut_within_tolerance
     assert_five_slices_within_tolerance(&r);
 }
 
+/// The potato-like item: the press calls it potato and gets its row of Table 6.1 (6 cm, 3 cm),
+/// and its saw stays under the force limit (its toughness, ≈ 5× cucumber's, would need a
+/// 60 N push to cut straight down) and cuts five slices within tolerance.
+#[test]
+fn a_potato_gets_its_own_slice_parameters_and_is_cut_within_tolerance_under_the_force_limit() {
+    let out = OutDir::new("slicing-potato");
+    let run = run_slicing(&out, "trees/scenes/slicing_potato.yaml", "7");
+    let r = report(&out);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}\n{}",
+        String::from_utf8_lossy(&run.stderr),
+        serde_json::to_string_pretty(&r).unwrap_or_default()
+    );
+    let written = |key: &str| first_write(&out, key);
+    assert_eq!(written("material"), "potato");
+    assert_eq!(written("amplitude").as_f64(), Some(0.06));
+    assert_eq!(written("height").as_f64(), Some(0.03));
+    assert_five_slices_within_tolerance(&r);
+    // Measured at seed 7: 18.8 N at the sensor, against the tree's 28 N and the cell's 30 N.
+    let peak = r["metrics"]["max_force_n"].as_f64().expect("max_force_n");
+    assert!(peak < 25.0, "peak force {peak} N");
+}
+
 /// The first value the run's trace shows written to `key`.
 fn first_write(out: &Path, key: &str) -> serde_json::Value {
     let trace = fs::read_to_string(out.join("trace.jsonl")).expect("trace");

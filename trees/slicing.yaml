@@ -67,6 +67,17 @@ subtrees:
                     children:
                       # Force and motion alone say what the knife is doing (seed 001 §5.3.2).
                       - monitor_cut: { name: monitor, event: $event }
+                      # A board that slides while the knife is in the item carries the item
+                      # off the cut line: stop this attempt, and the next one cuts where the
+                      # board is now. A look that cannot see the whole marker (the arm over
+                      # it) is no sign of a move: look again half a second later.
+                      - repeat:
+                          name: watch_board
+                          count: -1
+                          child:
+                            sequence:
+                              - wait: { name: between_looks, seconds: 0.5 }
+                              - inverter: { child: { board_moved: { name: board_slid, reference: $board, level: true, threshold: 0.005, pose: $board_seen } } }
                       - sequence:
                           - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.1, contact: $contact }
                           - reactive_fallback:
@@ -95,7 +106,7 @@ subtrees:
                           # that came down on one end of its edge (it leans a few tenths of a
                           # degree in the compliant wrist) is pressed level, and the skin
                           # still under the other end is cut too (a cook's last draw).
-                          - slice: { name: last_draw, amplitude: $amplitude, height: 0.003, max_force: $max_force }
+                          - slice: { name: last_draw, amplitude: $amplitude, height: 0.008, max_push: 8.0, max_force: $max_force }
                 - retract: { name: cut_done, height: 0.06, tau: 1.5 }
             - sequence:
                 - recover: { name: recover_stop }

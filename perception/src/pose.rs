@@ -320,9 +320,12 @@ pub fn level_marker_in_world(
 }
 
 /// Largest relative difference of a level marker's side from their mean that is still a clean
-/// read: corner noise of ~0.2 px on the board marker's 36 px side is ~0.6 %; the knife's
-/// footprint over one edge of it measured 3.3 % (slicing cell, tofu, seed 5).
-const MAX_SIDE_SPREAD: f64 = 0.02;
+/// read. Measured on the slicing cell's board marker (36 px a side), five scenes × eight
+/// seeds: clean reads 0.03–0.73 % (the larger ones from how a turned board's edges fall on
+/// the pixel grid, the same at every read of one pose); reads with the knife over an edge
+/// 1.4–4.6 %. At 2 % a blade lying along the top edge passed at 1.6 % and read the board
+/// 1.5 mm aside and 7 mm low (potato, seed 1, t = 134.8 s).
+const MAX_SIDE_SPREAD: f64 = 0.01;
 
 /// Pixel → the world point on the plane z = `z` along its viewing ray (`camera` maps world to
 /// camera coordinates; lens distortion is not removed: the simulated camera has none).

@@ -13,6 +13,7 @@ cases:
       press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: failure
@@ -26,6 +27,32 @@ cases:
       halted: [stroke, monitor]
       blackboard: { cuts: [], amplitude: 0.069 }
 
+  - name: a board that slides during a cut stops that attempt, and the cut is taken again where the board is now
+    mocks:
+      approach: success
+      retract: success
+      recover: success
+      find_board: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
+      plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
+      press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
+      board_now: { status: success, set: { pose: { position: [0.45, 0.03, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
+      board_again: failure
+      # The watcher sees the board slide on its second tick, while the first cut saws on.
+      watch_board: [running, failure, running]
+      monitor: running
+      touch: success
+      slipping: failure
+      last_draw: success
+      stroke: running
+      on_board: success
+      through: [failure, failure, failure, success, failure, success]
+    expect:
+      status: success
+      ticked: { next_cut: 2, cut_done: 2, recover_stop: 1, lift_after_failure: 1, board_now: 3 }
+      halted: [stroke, monitor]
+      blackboard: { board: { position: [0.45, 0.03, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } }
+
   - name: a cut not yet through is sawn on before the knife lifts
     mocks:
       approach: success
@@ -37,6 +64,7 @@ cases:
       press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: failure
@@ -59,6 +87,7 @@ cases:
       press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: [success, failure]
@@ -81,6 +110,7 @@ cases:
       press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: failure
@@ -103,6 +133,7 @@ cases:
       press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: failure
@@ -125,6 +156,7 @@ cases:
       press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: failure
@@ -147,6 +179,7 @@ cases:
       press: failure
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: failure
@@ -169,6 +202,7 @@ cases:
       press: { status: success, set: { amplitude: 0.069, height: 0.04 } }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
+      board_slid: failure
       monitor: running
       touch: success
       slipping: failure

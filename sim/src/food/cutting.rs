@@ -117,10 +117,12 @@ impl FoodItem {
         let mut samples = [None::<EdgeSample>; EDGE_SAMPLES];
         let mut engaged = 0usize;
         let (mut x_sum, mut top_max, mut lowest) = (0.0, 0.0f64, f64::INFINITY);
+        let mut edge_low = f64::INFINITY;
         for (k, slot) in samples.iter_mut().enumerate() {
             let s = ((k as f64 + 0.5) / EDGE_SAMPLES as f64 - 0.5) * length;
             let world = Point3::from(tcp + edge_dir * s);
             let local = item_pose.inverse_transform_point(&world);
+            edge_low = edge_low.min(local.z);
             let Some((bottom, top)) = self.shape.span_at(local.x, local.y) else {
                 continue;
             };
@@ -139,7 +141,14 @@ impl FoodItem {
             lowest = lowest.min(local.z);
         }
         if engaged == 0 {
-            self.in_kerf = None;
+            // A blade sawn out past the item's side along its own edge is still in the plane
+            // of its kerf, which runs the item's whole width, and slides back into it; it
+            // has left the kerf once its edge is above the cut's top. (Otherwise it came back
+            // in as a new cut, 2.4 mm beside its kerf on a potato's rounded end.)
+            self.in_kerf = self.in_kerf.filter(|&i| {
+                let cut = &self.cuts[i];
+                cut.front.is_some() && edge_low < cut.top
+            });
             self.contact = KnifeContact::default();
             return Wrench::zeros();
         }
@@ -151,13 +160,27 @@ impl FoodItem {
         // give way to (κ above), rather than starting a new crack at its depth, which would
         // take the whole onset load of a fresh bite at once. A new cut needs the edge to
         // come in from outside the item. (Assumption: no source.)
+        // A press that has not cracked the flesh leaves nothing behind: until its first
+        // crack forms, the contact follows the blade (a dent moves with the edge; only a
+        // crack stays where it formed). Without that, a blade sawing on a firm skin before
+        // it bites left a trail of 2 mm-spaced contacts, and the crack formed in whichever
+        // the blade was in at the onset, 2.4 mm off its line (potato, seed 2).
         let kerf = self.in_kerf.filter(|&i| self.cuts[i].front.is_some());
-        let index = match kerf.or_else(|| {
-            self.cuts
-                .iter()
-                .position(|c| (c.position - position).abs() < tolerance)
-        }) {
-            Some(i) => i,
+        let near = |cracked: bool| {
+            self.cuts.iter().position(|c| {
+                c.front.is_some() == cracked && (c.position - position).abs() < tolerance
+            })
+        };
+        let dent = self.in_kerf.filter(|&i| self.cuts[i].front.is_none());
+        let index = match kerf.or_else(|| near(true)).or(dent).or_else(|| near(false)) {
+            Some(i) => {
+                let cut = &mut self.cuts[i];
+                if cut.front.is_none() {
+                    cut.position = position;
+                    cut.top = top_max;
+                }
+                i
+            }
             None => {
                 self.cuts.push(Cut {
                     position,
@@ -263,9 +286,18 @@ impl FoodItem {
             } else {
                 stiffness * (front - s.z).max(0.0)
             };
-            let xi = xi_at(&u);
+            // The slice force is the share of the fracture work the edge's motion along
+            // itself does (Atkins), so it acts only while the edge advances into the flesh:
+            // an edge at rest or rising (the arm's push relaxing, a stroke reversing) does
+            // no fracture work, and rubs the flesh it presses with Coulomb friction μ·q
+            // instead. Blended linearly up to the creep speed. (Assumption; with the slice
+            // force at every speed a blade bouncing up by a fraction of a mm/s while still
+            // pressed read ξ = 50 and a 35 N sideways spike on potato.)
+            let advancing = (u.dot(&push_dir) / law.creep_speed).clamp(0.0, 1.0);
+            let rubbing = m.friction * (u.dot(&edge_dir).abs() / law.creep_speed).min(1.0);
+            let along = advancing * xi_at(&u) + (1.0 - advancing) * rubbing;
             let slice_sign = u.dot(&edge_dir).signum();
-            let mut f = -push_dir * (q * dl) - edge_dir * (slice_sign * xi * q * dl);
+            let mut f = -push_dir * (q * dl) - edge_dir * (slice_sign * along * q * dl);
             // Friction on both flanks over the depth of kerf the blade is in.
             let kerf = (s.top - s.z.max(s.bottom)).min(s.top - front).max(0.0);
             if kerf > 0.0 {

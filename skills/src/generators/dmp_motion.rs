@@ -108,6 +108,13 @@ pub struct DmpMotionConfig {
     /// the DMP rolled on (holding their goal raised the default ball's final shape error
     /// from 3.9 % to 7.2 %).
     pub hold_goal: bool,
+    /// Most the impedance spring may press the tool down, N: the commanded height never
+    /// leads the measured one by more than `max_push / K_z` (a force-bounded impedance). A
+    /// blade's cutting force grows with its push (Atkins: |F| = √(F_push · G_c·ℓ) while the
+    /// crack runs), so bounding the push bounds the whole force whatever the food; the
+    /// depth a stroke reaches is then what the food gave, and a stroke the bound held above
+    /// its goal ends at τ where it is (with its x/y within `tolerance`). `None`: unbounded.
+    pub max_push: Option<f64>,
 }
 
 impl Default for DmpMotionConfig {
@@ -126,6 +133,7 @@ impl Default for DmpMotionConfig {
             keep_goal_depth: false,
             phase_stopping: None,
             hold_goal: false,
+            max_push: None,
         }
     }
 }
@@ -446,13 +454,23 @@ impl MotionGenerator for DmpMotion {
         // remembered error shrinks, "the desired force shape approaches that of f_y(t)";
         // f̂_v alone (±4 N, its Fig. 2) carries no shape of the demonstration. p-DMP desires
         // no force: it only yields to contact.
-        let (p_ref, v_ref) = match self.admittance.as_mut() {
+        let (mut p_ref, mut v_ref) = match self.admittance.as_mut() {
             Some((law, state)) => {
                 let e = law.step(state, &(demonstrated - exerted), &f_e, dt);
                 (p_y - e, v_y - state.rate)
             }
             None => (p_y, v_y),
         };
+        let mut held_up = false;
+        if let Some(push) = self.config.max_push {
+            let lowest = measured.z - push / self.config.gains.translational.z;
+            if p_ref.z < lowest {
+                // The reference rides with the tool, so the damper adds no push either.
+                p_ref.z = lowest;
+                v_ref.z = state.tcp_twist[2];
+                held_up = true;
+            }
+        }
         let w = self.dmp.angular_velocity();
         let mut sp = Setpoint::hold(
             Isometry3::from_parts(Translation3::from(p_ref), self.dmp.orientation()),
@@ -485,6 +503,7 @@ impl MotionGenerator for DmpMotion {
                     && measured.z - target.z < ON_THE_BOARD
             } else {
                 miss < self.config.tolerance
+                    || (held_up && (measured - target).xy().norm() < self.config.tolerance)
             };
             if reached {
                 self.status = MotionStatus::Succeeded;

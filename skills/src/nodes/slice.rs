@@ -38,6 +38,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("materials", ValueType::String, "slicing-table YAML file to read `material` from (default: the skills' table, built in from trees/materials/slicing.yaml)").optional())
         .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0).above(0.0))
         .port(PortDecl::input("descent_speed", ValueType::Float, "fastest descent of the stroke, m/s: a deeper stroke than the demonstration's is slowed (τ grows) to stay under it").default(0.015))
+        .port(PortDecl::input("max_push", ValueType::Float, "most the arm presses the blade down while sawing, N: the cutting force grows with the push, so this bounds it on any food; a stroke held above its goal by it ends where it is").default(5.0).above(0.0))
         .port(PortDecl::input("stiffness", ValueType::Float, "translational stiffness of the arm's impedance during the stroke, N/m (the knife follows the stroke less stiffly where the food resists)").default(1500.0).above(0.0))
         .port(tau_port())
         .needs(Capability::Robot)
@@ -101,6 +102,7 @@ impl<W: Robot> Action<W> for Slice {
                     "invalid_input: stiffness {stiffness} N/m: expected a positive number"
                 ));
             }
+            let max_push: f64 = ctx.input("max_push").map_err(invalid)?;
             let state = measured(ctx)?;
             let config = DmpMotionConfig {
                 tau,
@@ -112,6 +114,7 @@ impl<W: Robot> Action<W> for Slice {
                     ..Gains::default()
                 },
                 tolerance: 0.01,
+                max_push: Some(max_push),
                 ..self.skills.base
             };
             let scale = if skill.x_amplitude > 0.0 {
@@ -136,7 +139,11 @@ impl<W: Robot> Action<W> for Slice {
                 config,
             )
             .map_err(|e| format!("invalid_input: {e}"))?
-            .with_forcing_scale("x", scale);
+            .with_forcing_scale("x", scale)
+            // The blade stays in its cut plane: the demonstration's few mm of motion across
+            // it are the demonstrator's wobble, which in a kerf only bends the slices and
+            // before the first crack moves the cut off its line.
+            .with_forcing_scale("y", 0.0);
             if yaw == 0.0 {
                 Ok(start_motion(ctx, Box::new(motion)))
             } else {

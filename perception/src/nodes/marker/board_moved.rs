@@ -54,6 +54,15 @@ impl BoardMoved {
         )
         .port(
             PortDecl::input(
+                "level",
+                ValueType::Bool,
+                "read the marker as lying level, as `marker_pose` does (compare with a \
+                 reference read the same way)",
+            )
+            .default(false),
+        )
+        .port(
+            PortDecl::input(
                 "id",
                 ValueType::Int,
                 "board marker id (default: the layout's)",
@@ -80,7 +89,8 @@ impl BoardMoved {
             Some(id) => i32::try_from(id).map_err(|_| format!("marker id {id} is out of range"))?,
             None => ctx.world().workspace().board_marker_id,
         };
-        let now = locate(ctx, &self.pipeline, id, None, false).map_err(|e| e.to_string())?;
+        let level = ctx.input::<bool>("level").map_err(s)?;
+        let now = locate(ctx, &self.pipeline, id, None, level).map_err(|e| e.to_string())?;
         let (d, angle) = pose_difference(&now, &reference);
         Ok((d > threshold || angle > angle_threshold, now, d, angle))
     }
