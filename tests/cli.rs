@@ -60,6 +60,17 @@ fn usage_errors_exit_2() {
 }
 
 #[test]
+fn run_refuses_viewer_flags_without_view() {
+    let out = sous(&["run", "trees/slicing.yaml", "--port", "9001"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        text(&out.stderr).contains("add --view"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+#[test]
 fn test_runs_the_built_in_tree_tests_and_prints_the_closing_line() {
     let out = sous(&["test", "trees/"]);
     let stdout = text(&out.stdout);

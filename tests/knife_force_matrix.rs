@@ -65,15 +65,16 @@ fn run(registry: &Registry<Cell>, food: &str, skill: &str) -> Outcome {
     }
 }
 
-/// Not met yet (measured 2026-12-23, knife demonstrations recorded on the simulated arm,
-/// the force rate measured over the 10 ms stop time): 21 of 128 runs stop at the 30 N
-/// predictive force limit, cut_in on 10 foods, shear on 5, cut_off on 3, slice on 3. Seven of
-/// them are corn and spaghetti squash, which seed 001's Table 6.1 calls not sliceable; the
-/// others are firm or rinded foods (potato, orange, bell pepper, apple, lemon, onion, the two
-/// watermelons) meeting an unsawn push at first contact. Was 49 with the kinematic cell's
-/// demonstrations and a one-step force rate. Run with `--ignored --nocapture` for the table.
+/// Not met yet (measured 2026-12-24): 10 of 128 runs stop at the 30 N predictive force limit.
+/// Six are corn and spaghetti squash, which seed 001's Table 6.1 calls not sliceable (corn
+/// cut_off and cut_in, all four skills on spaghetti squash); the others are potato cut_off
+/// and cut_in and cut_in on both watermelons: seed 000's knife skills press without a bound
+/// on their push, and a crack running at push F costs about √(F·G_c·ℓ) (potato's G_c·ℓ is
+/// 60–90 N). `slice` bounds its push (`max_push`) and stays under on every sliceable food.
+/// Was 21 before the food model's slice force was limited to an advancing edge, 49 with the
+/// kinematic cell's demonstrations. Run with `--ignored --nocapture` for the table.
 #[test]
-#[ignore = "not met: 21 of 128 skill/food runs reach the 30 N stop"]
+#[ignore = "not met: 10 of 128 skill/food runs reach the 30 N stop"]
 fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
     let mut registry = Registry::new();
     sous_skills::register(&mut registry).expect("skills");

@@ -321,8 +321,8 @@ fn mission(args: &Options) -> CliResult {
         fault_window: 150.0,
         view: false,
         serve: super::view::Serve {
-            port: 0,
-            bind: std::net::Ipv4Addr::LOCALHOST.into(),
+            port: None,
+            bind: None,
         },
     };
     let done = super::run::execute(&run_args);

@@ -73,6 +73,11 @@ pub struct Args {
 const PROGRESS_PERIOD_S: f64 = 5.0;
 
 pub fn run(args: &Args) -> CliResult {
+    if args.serve.given() && !args.view {
+        return Err(
+            "--port and --bind say where the viewer listens: add --view to serve it".into(),
+        );
+    }
     let Some(done) = execute(args)? else {
         return Ok(Outcome::Failed);
     };
@@ -219,7 +224,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         &loaded.sources,
     ))?;
     let viewer = if args.view {
-        let server = ViewServer::start(&out, args.serve.bind, args.serve.port)?;
+        let server = ViewServer::start(&out, args.serve.bind(), args.serve.port())?;
         eprintln!("viewer at {}", server.url());
         Some(server)
     } else {

@@ -13,13 +13,28 @@ use super::{interrupt, CliResult, Outcome};
 /// Where the viewer listens; shared by `sous view` and `sous run --view`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Serve {
-    /// The viewer's port (0: a free one, printed).
-    #[arg(long, default_value_t = 8765)]
-    pub port: u16,
+    /// The viewer's port (0: a free one, printed) [default: 8765].
+    #[arg(long)]
+    pub port: Option<u16>,
     /// The address to listen on. The default serves only this machine; another address lets
-    /// anyone who can reach it read the run's files.
-    #[arg(long, default_value = "127.0.0.1")]
-    pub bind: IpAddr,
+    /// anyone who can reach it read the run's files [default: 127.0.0.1].
+    #[arg(long)]
+    pub bind: Option<IpAddr>,
+}
+
+impl Serve {
+    pub fn port(&self) -> u16 {
+        self.port.unwrap_or(8765)
+    }
+
+    pub fn bind(&self) -> IpAddr {
+        self.bind.unwrap_or(std::net::Ipv4Addr::LOCALHOST.into())
+    }
+
+    /// Whether `--port` or `--bind` was given.
+    pub fn given(&self) -> bool {
+        self.port.is_some() || self.bind.is_some()
+    }
 }
 
 #[derive(clap::Args)]
@@ -32,7 +47,7 @@ pub struct Args {
 
 pub fn run(args: &Args) -> CliResult {
     interrupt::install()?;
-    let server = match ViewServer::start(&args.run_dir, args.serve.bind, args.serve.port) {
+    let server = match ViewServer::start(&args.run_dir, args.serve.bind(), args.serve.port()) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");
