@@ -149,6 +149,35 @@ fn a_potato_gets_its_own_slice_parameters_and_is_cut_within_tolerance_under_the_
     assert!(peak < 25.0, "peak force {peak} N");
 }
 
+/// An item lying against the board's marker is still found: the search refuses blobs that
+/// run past its square (the table), not ones that touch the hole it leaves for the marker. A
+/// 20 × 12 cm spaghetti squash there was refused as `no_item` before.
+#[test]
+fn an_item_against_the_marker_is_located() {
+    let out = OutDir::new("slicing-beside-marker");
+    fs::create_dir_all(&*out).expect("out dir");
+    let scene = out.join("squash.yaml");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/slicing_cucumber.yaml");
+    fs::write(
+        &scene,
+        format!(
+            "extends: {}\nitems:\n  - {{ food: spaghetti_squash, position: [-0.045, 0.0], yaw: 0.0 }}\n",
+            base.display()
+        ),
+    )
+    .expect("scene");
+    run_slicing(&out, scene.to_str().expect("utf-8 path"), "1");
+    let item = first_write(&out, "item");
+    // The squash is 20 cm long and 12 cm wide; its outline, back-projected at 2 cm above the
+    // board while it is widest at 6 cm, reads about 1.5 cm larger.
+    let (length, width) = (item["length"].as_f64(), item["width"].as_f64());
+    assert!(
+        length.is_some_and(|l| (l - 0.2).abs() < 0.02)
+            && width.is_some_and(|w| (w - 0.12).abs() < 0.02),
+        "{item}"
+    );
+}
+
 /// The first value the run's trace shows written to `key`.
 fn first_write(out: &Path, key: &str) -> serde_json::Value {
     let trace = fs::read_to_string(out.join("trace.jsonl")).expect("trace");

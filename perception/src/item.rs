@@ -151,6 +151,25 @@ pub fn locate_item(
         0,
         Point::new(0, 0),
     )?;
+    // A blob that reaches the edge of the searched square runs on beyond it: the table around
+    // the board, not an item on it. The square's edge, not the marker's hole cut below: an
+    // item lying against the marker is still an item (a spaghetti squash beside it was
+    // refused as `no_item`).
+    let kernel = imgproc::get_structuring_element(
+        imgproc::MORPH_ELLIPSE,
+        core::Size::new(5, 5),
+        Point::new(-1, -1),
+    )?;
+    let mut inner = Mat::default();
+    imgproc::erode(
+        &region,
+        &mut inner,
+        &kernel,
+        Point::new(-1, -1),
+        2,
+        core::BORDER_CONSTANT,
+        imgproc::morphology_default_border_value()?,
+    )?;
     // The marker (and a margin for its quiet zone and blur) is not an item.
     let mut marker_poly: Vector<Vector<Point>> = Vector::new();
     marker_poly.push(polygon(&corners_of(0.65 * side, 0.65 * side)));
@@ -200,11 +219,6 @@ pub fn locate_item(
     foreign.convert_to(&mut foreign8, core::CV_8U, 1.0, 0.0)?;
     let mut mask = Mat::default();
     core::bitwise_and(&foreign8, &region, &mut mask, &core::no_array())?;
-    let kernel = imgproc::get_structuring_element(
-        imgproc::MORPH_ELLIPSE,
-        core::Size::new(5, 5),
-        Point::new(-1, -1),
-    )?;
     let mut opened = Mat::default();
     imgproc::morphology_ex(
         &mask,
@@ -217,18 +231,6 @@ pub fn locate_item(
         imgproc::morphology_default_border_value()?,
     )?;
 
-    // A blob that reaches the edge of the searched square runs on beyond it: the table around
-    // the board, not an item on it.
-    let mut inner = Mat::default();
-    imgproc::erode(
-        &region,
-        &mut inner,
-        &kernel,
-        Point::new(-1, -1),
-        2,
-        core::BORDER_CONSTANT,
-        imgproc::morphology_default_border_value()?,
-    )?;
     let mut labels = Mat::default();
     let mut stats = Mat::default();
     let mut centroids = Mat::default();
