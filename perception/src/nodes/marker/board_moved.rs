@@ -14,12 +14,24 @@ use crate::pose::pose_difference;
 /// Condition: the board's marker is further than a threshold from its reference pose.
 pub struct BoardMoved {
     pipeline: VisionPipeline,
+    /// What the last saved frame showed: a watcher polled every half second saves a frame
+    /// only when that changes (moved, still, or why the board could not be read), not 400
+    /// frames (180 MB, two thirds of the slicing mission's wall time) of a still board.
+    shown: Option<Shown>,
+}
+
+/// The outcome of a look, as far as saving its frame goes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Shown {
+    Moved(bool),
+    Unreadable(std::mem::Discriminant<VisionError>),
 }
 
 impl BoardMoved {
     pub fn new() -> Result<Self, VisionError> {
         Ok(BoardMoved {
             pipeline: pipeline()?,
+            shown: None,
         })
     }
 
@@ -78,7 +90,7 @@ impl BoardMoved {
     }
 
     fn check<W: Camera>(
-        &self,
+        &mut self,
         ctx: &mut TickContext<'_, W>,
     ) -> Result<(bool, Pose, f64, f64), String> {
         let s = |e: sous_engine::PortError| e.to_string();
@@ -90,9 +102,21 @@ impl BoardMoved {
             None => ctx.world().workspace().board_marker_id,
         };
         let level = ctx.input::<bool>("level").map_err(s)?;
-        let now = locate(ctx, &self.pipeline, id, None, level).map_err(|e| e.to_string())?;
-        let (d, angle) = pose_difference(&now, &reference);
-        Ok((d > threshold || angle > angle_threshold, now, d, angle))
+        let moved = |now: &Pose| {
+            let (d, angle) = pose_difference(now, &reference);
+            (d > threshold || angle > angle_threshold, d, angle)
+        };
+        let shown = &mut self.shown;
+        let now = locate(ctx, &self.pipeline, id, None, level, |result| {
+            let outcome = match result {
+                Ok(now) => Shown::Moved(moved(now).0),
+                Err(e) => Shown::Unreadable(std::mem::discriminant(e)),
+            };
+            shown.replace(outcome) != Some(outcome)
+        })
+        .map_err(|e| e.to_string())?;
+        let (is_moved, d, angle) = moved(&now);
+        Ok((is_moved, now, d, angle))
     }
 }
 

@@ -23,13 +23,15 @@ fn marker_id<W>(ctx: &TickContext<'_, W>) -> Result<i32, String> {
     i32::try_from(id).map_err(|_| format!("marker id {id} is out of range"))
 }
 
-/// Detects markers on a fresh frame and locates marker `id` in the world.
+/// Detects markers on a fresh frame and locates marker `id` in the world; the frame is saved
+/// (raw and annotated) when `keep` says so of the result.
 fn locate<W: Camera>(
     ctx: &mut TickContext<'_, W>,
     pipeline: &VisionPipeline,
     id: i32,
     side: Option<f64>,
     level: bool,
+    keep: impl FnOnce(&Result<Pose, VisionError>) -> bool,
 ) -> Result<Pose, VisionError> {
     let frame = capture(ctx)?;
     let layout = ctx.world().workspace();
@@ -44,14 +46,16 @@ fn locate<W: Camera>(
         ),
         Err(e) => e.to_string(),
     };
-    record(
-        ctx,
-        &frame,
-        &Annotation {
-            markers: &markers,
-            lines: vec![line],
-            ..Annotation::default()
-        },
-    )?;
+    if keep(&pose) {
+        record(
+            ctx,
+            &frame,
+            &Annotation {
+                markers: &markers,
+                lines: vec![line],
+                ..Annotation::default()
+            },
+        )?;
+    }
     pose
 }
