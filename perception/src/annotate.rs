@@ -121,10 +121,11 @@ pub fn annotate(image: &Mat, a: &Annotation<'_>) -> Result<Mat, VisionError> {
     }
     for (i, line) in a.lines.iter().enumerate() {
         let org = Point::new(8, 18 + 16 * i as i32);
+        let line = hershey_text(line);
         for (c, t) in [((0.0, 0.0, 0.0), 3), ((255.0, 255.0, 255.0), 1)] {
             imgproc::put_text(
                 &mut out,
-                line,
+                &line,
                 org,
                 imgproc::FONT_HERSHEY_SIMPLEX,
                 0.45,
@@ -136,6 +137,30 @@ pub fn annotate(image: &Mat, a: &Annotation<'_>) -> Result<Mat, VisionError> {
         }
     }
     Ok(out)
+}
+
+/// `text` in the ASCII that OpenCV's Hershey fonts draw: the units and signs the nodes' reasons
+/// use are spelled out, anything else becomes `?` (OpenCV drew "cm²" as "cm??").
+fn hershey_text(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            c if c.is_ascii() => out.push(c),
+            '²' => out.push_str("^2"),
+            '³' => out.push_str("^3"),
+            '°' => out.push_str(" deg"),
+            '±' => out.push_str("+/-"),
+            '×' => out.push('x'),
+            '≤' => out.push_str("<="),
+            '≥' => out.push_str(">="),
+            '→' => out.push_str("->"),
+            'µ' | 'μ' => out.push('u'),
+            '−' | '–' | '—' => out.push('-'),
+            '…' => out.push_str("..."),
+            _ => out.push('?'),
+        }
+    }
+    out
 }
 
 /// Saves `raw` and `annotated` as `<dir>/<t_ms>_<node>_{raw,annotated}.png` (t in simulation
@@ -167,4 +192,18 @@ pub fn save_frames(
         crate::frame_writer::queue(path, img.try_clone()?)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reasons_are_drawn_in_ascii() {
+        assert_eq!(
+            hershey_text("4 cm² within ±1.5 mm, 20° → ok"),
+            "4 cm^2 within +/-1.5 mm, 20 deg -> ok"
+        );
+        assert_eq!(hershey_text("naïve"), "na?ve");
+    }
 }

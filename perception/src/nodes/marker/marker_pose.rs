@@ -109,17 +109,18 @@ impl<W: Camera> Action<W> for MarkerPose {
             Ok(v) => v,
             Err(e) => return ctx.fail(e.to_string()),
         };
-        let located = locate(ctx, &self.pipeline, id, side, level, |_| true).map(|now| match hold {
-            Some(h) => {
-                let (d, angle) = pose_difference(&now, &h);
-                if d <= within && angle <= HOLD_ANGLE {
-                    h
-                } else {
-                    now
+        let located =
+            locate(ctx, &self.pipeline, id, side, level, |_| true).map(|now| match hold {
+                Some(h) => {
+                    let (d, angle) = pose_difference(&now, &h);
+                    if d <= within && angle <= HOLD_ANGLE {
+                        h
+                    } else {
+                        now
+                    }
                 }
-            }
-            None => now,
-        });
+                None => now,
+            });
         match located {
             Ok(pose) => match ctx.set_output("pose", pose) {
                 Ok(()) => Status::Success,
