@@ -103,12 +103,18 @@ fn a_material_that_cannot_be_sliced_fails_with_its_reason_and_the_knife_parked_c
     assert!(last_tcp_z(&out) > 0.05, "the knife was left in the item");
 }
 
-/// Seed 001 §5.3.3: the press tells tofu from cucumber and each gets its own row of Table 6.1
-/// (tofu: no sawing, 5 cm per action), and the tofu is cut as well.
-#[test]
-fn tofu_gets_its_own_slice_parameters_from_the_probe_and_is_cut_within_tolerance() {
-    let out = OutDir::new("slicing-tofu");
-    let run = run_slicing(&out, "trees/scenes/slicing_tofu.yaml", "5");
+/// Runs the slicing mission on `scene` and checks that the press named `material` and took its
+/// row of Table 6.1 (`amplitude`, `height`, m), and that five slices came out within
+/// tolerance; returns the report.
+fn cut_as(
+    scene: &str,
+    seed: &str,
+    material: &str,
+    amplitude: f64,
+    height: f64,
+) -> serde_json::Value {
+    let out = OutDir::new(&format!("slicing-{material}"));
+    let run = run_slicing(&out, scene, seed);
     let r = report(&out);
     assert_eq!(
         run.status.code(),
@@ -118,10 +124,18 @@ fn tofu_gets_its_own_slice_parameters_from_the_probe_and_is_cut_within_tolerance
         serde_json::to_string_pretty(&r).unwrap_or_default()
     );
     let written = |key: &str| first_write(&out, key);
-    assert_eq!(written("material"), "tofu");
-    assert_eq!(written("amplitude").as_f64(), Some(0.0));
-    assert_eq!(written("height").as_f64(), Some(0.05));
+    assert_eq!(written("material"), material);
+    assert_eq!(written("amplitude").as_f64(), Some(amplitude));
+    assert_eq!(written("height").as_f64(), Some(height));
     assert_five_slices_within_tolerance(&r);
+    r
+}
+
+/// Seed 001 §5.3.3: the press tells tofu from cucumber and each gets its own row of Table 6.1
+/// (tofu: no sawing, 5 cm per action), and the tofu is cut as well.
+#[test]
+fn tofu_gets_its_own_slice_parameters_from_the_probe_and_is_cut_within_tolerance() {
+    cut_as("trees/scenes/slicing_tofu.yaml", "5", "tofu", 0.0, 0.05);
 }
 
 /// The potato-like item: the press calls it potato and gets its row of Table 6.1 (6 cm, 3 cm),
@@ -129,21 +143,13 @@ fn tofu_gets_its_own_slice_parameters_from_the_probe_and_is_cut_within_tolerance
 /// 60 N push to cut straight down) and cuts five slices within tolerance.
 #[test]
 fn a_potato_gets_its_own_slice_parameters_and_is_cut_within_tolerance_under_the_force_limit() {
-    let out = OutDir::new("slicing-potato");
-    let run = run_slicing(&out, "trees/scenes/slicing_potato.yaml", "7");
-    let r = report(&out);
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}\n{}",
-        String::from_utf8_lossy(&run.stderr),
-        serde_json::to_string_pretty(&r).unwrap_or_default()
+    let r = cut_as(
+        "trees/scenes/slicing_potato.yaml",
+        "7",
+        "potato",
+        0.06,
+        0.03,
     );
-    let written = |key: &str| first_write(&out, key);
-    assert_eq!(written("material"), "potato");
-    assert_eq!(written("amplitude").as_f64(), Some(0.06));
-    assert_eq!(written("height").as_f64(), Some(0.03));
-    assert_five_slices_within_tolerance(&r);
     // Measured at seed 7: 18.8 N at the sensor, against the tree's 28 N and the cell's 30 N.
     let peak = r["metrics"]["max_force_n"].as_f64().expect("max_force_n");
     assert!(peak < 25.0, "peak force {peak} N");
