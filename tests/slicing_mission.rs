@@ -340,6 +340,14 @@ fn scene_item_errors_point_at_their_line_and_column() {
             ".nan",
             "size.length",
         ),
+        (
+            good.replace(
+                "position: [-0.05, 0.0], yaw: 1.5708",
+                "position: [0.09, 0.0], yaw: 1.5708",
+            ),
+            "0.09, 0.0",
+            "covers the board's marker",
+        ),
     ] {
         let scene = dir.join("scene.yaml");
         fs::write(&scene, &bad).expect("scene");

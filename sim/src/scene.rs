@@ -13,10 +13,12 @@ use serde::{Deserialize, Deserializer};
 use sous_skills::{Gains, JointVector};
 
 use sous_engine::yaml::diagnostics::did_you_mean;
+use sous_perception::WorkspaceLayout;
 
+use crate::camera::BOARD_MARKER_OFFSET;
 use crate::contact::ToolShape;
 use crate::dough::MaterialConfigError;
-use crate::food::ItemConfig;
+use crate::food::{FoodItem, ItemConfig};
 use crate::safety::SafetyLimits;
 use crate::sensors::FtSensorConfig;
 
@@ -610,6 +612,28 @@ fn stiffness_rotational<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::
     each(d, 0.0, 300.0, false, "rotational stiffness (N·m/rad)")
 }
 
+/// The board marker's printed square over its black square's side: the white margin the
+/// detector needs around it.
+const BOARD_MARKER_MARGIN: f64 = 1.3;
+
+/// Whether any part of the board marker's printed square (with its white margin) lies under
+/// `item`'s footprint, sampled on a 1 mm-order grid over the square.
+fn covers_board_marker(item: &FoodItem) -> bool {
+    const GRID: usize = 25;
+    let half = BOARD_MARKER_MARGIN * WorkspaceLayout::default().board_marker_side / 2.0;
+    let (sin, cos) = item.yaw.sin_cos();
+    (0..GRID * GRID).any(|k| {
+        let f = |j: usize| (j as f64 / (GRID - 1) as f64 * 2.0 - 1.0) * half;
+        let (bx, by) = (
+            BOARD_MARKER_OFFSET[0] + f(k % GRID) - item.position[0],
+            BOARD_MARKER_OFFSET[1] + f(k / GRID) - item.position[1],
+        );
+        // Into the item's frame: turned back by its yaw about the board normal.
+        let (x, y) = (cos * bx + sin * by, -sin * bx + cos * by);
+        item.shape.span_at(x, y).is_some()
+    })
+}
+
 impl Scene {
     /// Parses `text`; `file` names it in errors. A scene that `extends:` another needs its
     /// folder: read it with [`Scene::load`].
@@ -703,10 +727,26 @@ impl Scene {
             ));
         };
         let half = [board.size[0] / 2.0, board.size[1] / 2.0];
-        for (i, item) in self.items.iter().enumerate() {
-            if let Err(e) = item.build(i, half) {
-                let path = e.field().unwrap_or_else(|| format!("items[{i}].food"));
-                return Err(at(&path, e.to_string()));
+        for (i, config) in self.items.iter().enumerate() {
+            let item = match config.build(i, half) {
+                Ok(item) => item,
+                Err(e) => {
+                    let path = e.field().unwrap_or_else(|| format!("items[{i}].food"));
+                    return Err(at(&path, e.to_string()));
+                }
+            };
+            if self.camera.is_some() && covers_board_marker(&item) {
+                return Err(at(
+                    &format!("items[{i}].position"),
+                    format!(
+                        "the item covers the board's marker (a {:.0} mm square at [{}, {}] \
+                         on the board, with its white margin): the camera could not find the \
+                         board; place the item clear of it",
+                        BOARD_MARKER_MARGIN * WorkspaceLayout::default().board_marker_side * 1e3,
+                        BOARD_MARKER_OFFSET[0],
+                        BOARD_MARKER_OFFSET[1]
+                    ),
+                ));
             }
         }
         Ok(())

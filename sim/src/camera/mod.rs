@@ -49,6 +49,9 @@ pub struct Board {
     pub colour: [u8; 3],
 }
 
+/// Where every board carries its marker: board frame, m (near one end, on the long axis).
+pub const BOARD_MARKER_OFFSET: [f64; 2] = [0.10, 0.0];
+
 impl Board {
     /// A 30 × 20 × 2 cm beech board with the layout's board marker near one end.
     pub fn new(layout: &WorkspaceLayout, centre: [f64; 2], yaw: f64) -> Self {
@@ -59,7 +62,7 @@ impl Board {
             thickness: 0.02,
             marker_id: layout.board_marker_id,
             marker_side: layout.board_marker_side,
-            marker_offset: [0.10, 0.0],
+            marker_offset: BOARD_MARKER_OFFSET,
             colour: [80, 140, 190],
         }
     }

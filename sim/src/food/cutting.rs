@@ -160,9 +160,10 @@ impl FoodItem {
         // give way to (κ above), rather than starting a new crack at its depth, which would
         // take the whole onset load of a fresh bite at once. A new cut needs the edge to
         // come in from outside the item. (Assumption: no source.)
-        // A press that has not cracked the flesh leaves nothing behind: until its first
-        // crack forms, the contact follows the blade (a dent moves with the edge; only a
-        // crack stays where it formed). Without that, a blade sawing on a firm skin before
+        //
+        // An elastic press that has not cracked the flesh leaves nothing behind: until its
+        // first crack forms, the contact follows the blade (only a crack stays where it
+        // formed). Without that, a blade sawing on a firm skin before
         // it bites left a trail of 2 mm-spaced contacts, and the crack formed in whichever
         // the blade was in at the onset, 2.4 mm off its line (potato, seed 2).
         let kerf = self.in_kerf.filter(|&i| self.cuts[i].front.is_some());
@@ -171,8 +172,12 @@ impl FoodItem {
                 c.front.is_some() == cracked && (c.position - position).abs() < tolerance
             })
         };
-        let dent = self.in_kerf.filter(|&i| self.cuts[i].front.is_none());
-        let index = match kerf.or_else(|| near(true)).or(dent).or_else(|| near(false)) {
+        let pressing = self.in_kerf.filter(|&i| self.cuts[i].front.is_none());
+        let index = match kerf
+            .or_else(|| near(true))
+            .or(pressing)
+            .or_else(|| near(false))
+        {
             Some(i) => {
                 let cut = &mut self.cuts[i];
                 if cut.front.is_none() {
