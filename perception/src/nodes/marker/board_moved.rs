@@ -109,15 +109,40 @@ impl BoardMoved {
         let shown = &mut self.shown;
         let now = locate(ctx, &self.pipeline, id, None, level, |result| {
             let outcome = match result {
-                Ok(now) => Shown::Moved(moved(now).0),
+                Ok(now) => match level_read(now, &reference, level) {
+                    Ok(()) => Shown::Moved(moved(now).0),
+                    Err(e) => Shown::Unreadable(std::mem::discriminant(&e)),
+                },
                 Err(e) => Shown::Unreadable(std::mem::discriminant(e)),
             };
             shown.replace(outcome) != Some(outcome)
         })
         .map_err(|e| e.to_string())?;
+        level_read(&now, &reference, level).map_err(|e| e.to_string())?;
         let (is_moved, d, angle) = moved(&now);
         Ok((is_moved, now, d, angle))
     }
+}
+
+/// Largest height difference between two level reads of a board that lies on the table, m:
+/// a board slides, it does not sink, so a read this far off the reference's height came
+/// from a partly hidden marker whose corners passed the squareness check (its height is
+/// where a wrong side length shows first: 1 % of side is 1 cm). Clean reads of a still
+/// board differ by 0.5 mm in height; a blade over the marker's edge read 7.8 mm low and
+/// 1.3 mm aside at 0.9 % off square (potato, seed 11, t = 95.8 s).
+const LEVEL_HEIGHT_TOLERANCE: f64 = 0.003;
+
+/// A level read of the board marker at `now` is a clean one, compared with `reference`.
+fn level_read(now: &Pose, reference: &Pose, level: bool) -> Result<(), VisionError> {
+    let dz = now.position[2] - reference.position[2];
+    if level && dz.abs() > LEVEL_HEIGHT_TOLERANCE {
+        return Err(VisionError::MarkersNotFound(format!(
+            "the board marker reads {:.1} mm {} its reference: partly hidden",
+            dz.abs() * 1e3,
+            if dz < 0.0 { "below" } else { "above" }
+        )));
+    }
+    Ok(())
 }
 
 impl<W: Camera> Action<W> for BoardMoved {
@@ -139,5 +164,28 @@ impl<W: Camera> Action<W> for BoardMoved {
             }
             Err(reason) => ctx.fail(reason),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(z: f64) -> Pose {
+        Pose {
+            position: [0.6, 0.0, z],
+            orientation: [1.0, 0.0, 0.0, 0.0],
+        }
+    }
+
+    #[test]
+    fn a_level_read_off_the_boards_height_is_a_hidden_marker_not_a_slide() {
+        let reference = at(0.020);
+        assert!(level_read(&at(0.0215), &reference, true).is_ok());
+        let e = level_read(&at(0.0122), &reference, true).expect_err("7.8 mm low");
+        assert!(matches!(e, VisionError::MarkersNotFound(_)), "{e}");
+        assert!(e.to_string().contains("7.8 mm below"), "{e}");
+        // Read in 3-D, a marker may lie at any height.
+        assert!(level_read(&at(0.0122), &reference, false).is_ok());
     }
 }
