@@ -24,7 +24,9 @@ pub struct CuttingLaw {
     pub creep_speed: f64,
     /// The last ligament breaks when the edge comes this close to the board (m).
     pub through_clearance: f64,
-    /// Two cuts closer than this along the item are the same kerf (m).
+    /// A blade in the item this close to a crack along the item is in that crack's kerf (it
+    /// sways, m); one coming in from outside falls into a crack only within half its
+    /// thickness.
     pub kerf_tolerance: f64,
 }
 
@@ -167,9 +169,15 @@ impl FoodItem {
         // it bites left a trail of 2 mm-spaced contacts, and the crack formed in whichever
         // the blade was in at the onset, 2.4 mm off its line (potato, seed 2).
         let kerf = self.in_kerf.filter(|&i| self.cuts[i].front.is_some());
+        // A blade coming in from outside falls into a crack its own plane overlaps (within
+        // half its thickness); further aside, its face rests on whole flesh and it starts
+        // a crack of its own. (Assumption. With the sway tolerance here, a cut re-taken
+        // after the board slid under a pressing blade fell into the crack the slide had
+        // left 1.6–1.8 mm off its line, and the slice beside it came out that much thin.)
         let near = |cracked: bool| {
+            let within = if cracked { thickness / 2.0 } else { tolerance };
             self.cuts.iter().position(|c| {
-                c.front.is_some() == cracked && (c.position - position).abs() < tolerance
+                c.front.is_some() == cracked && (c.position - position).abs() < within
             })
         };
         let pressing = self.in_kerf.filter(|&i| self.cuts[i].front.is_none());
@@ -297,8 +305,15 @@ impl FoodItem {
             // no fracture work, and rubs the flesh it presses with Coulomb friction μ·q
             // instead. Blended linearly up to the creep speed. (Assumption; with the slice
             // force at every speed a blade bouncing up by a fraction of a mm/s while still
-            // pressed read ξ = 50 and a 35 N sideways spike on potato.)
-            let advancing = (u.dot(&push_dir) / law.creep_speed).clamp(0.0, 1.0);
+            // pressed read ξ = 50 and a 35 N sideways spike on potato.) Before the first
+            // crack there is no fracture work to share: the press is elastic and the edge
+            // only rubs (with the slice force there, a blade sawing onto a squash's rind
+            // felt 13 N along its edge at 3 N of push and tripped the force stop).
+            let advancing = if cut.front.is_some() {
+                (u.dot(&push_dir) / law.creep_speed).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
             let rubbing = m.friction * (u.dot(&edge_dir).abs() / law.creep_speed).min(1.0);
             let along = advancing * xi_at(&u) + (1.0 - advancing) * rubbing;
             let slice_sign = u.dot(&edge_dir).signum();
@@ -441,6 +456,22 @@ mod tests {
         plunge(&mut b, 0.003, 0.029, 0.05, 0.05, 0.0);
         plunge(&mut b, 0.003, 0.045, 0.035, 0.01, 0.0);
         assert_eq!(b.items()[0].cuts().len(), 2);
+    }
+
+    #[test]
+    fn a_blade_brought_in_again_falls_into_a_crack_only_within_half_its_thickness() {
+        let mut b = block("apple");
+        plunge(&mut b, 0.0, 0.045, 0.03, 0.01, 0.0);
+        plunge(&mut b, 0.0, 0.03, 0.05, 0.05, 0.0);
+        // Half a millimetre aside, the 2 mm blade's plane overlaps the crack: one cut.
+        plunge(&mut b, 0.0005, 0.045, 0.032, 0.01, 0.0);
+        plunge(&mut b, 0.0005, 0.032, 0.05, 0.05, 0.0);
+        assert_eq!(b.items()[0].cuts().len(), 1);
+        // 1.7 mm aside, its face rests on whole flesh: a cut of its own.
+        plunge(&mut b, 0.0017, 0.045, 0.035, 0.01, 0.0);
+        let cuts = b.items()[0].cuts();
+        assert_eq!(cuts.len(), 2);
+        assert!((cuts[1].position - 0.0017).abs() < 2e-4, "{:?}", cuts[1]);
     }
 
     #[test]
