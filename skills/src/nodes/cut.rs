@@ -50,12 +50,18 @@ pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
     }
 }
 
+/// Default bound on the push, N. Measured by the ablation (`sous bench knife-skills`, seed 1,
+/// 630 runs): unbounded, cr-DMP's cut_in succeeded in 65 of 70 runs, at 10 N in 70 (cut_off
+/// 67 and 66 of 70, the rest within a run); seed 000's lemon demonstrations push 9 N at most.
+pub const MAX_PUSH: f64 = 10.0;
+
 pub fn spec() -> NodeSpec {
     NodeSpec::new("cut", Category::Action, "Cuts with a learned knife skill (cut_off | cut_in | shear) by p-, f- or cr-DMP (seed 000), ending at `target`; cr re-plans when the target moves.")
         .port(PortDecl::input("skill", ValueType::String, "`cut_off` (through to the board), `cut_in` (oblique, partway) or `shear` (along the surface)").default("cut_off").one_of(&["cut_off", "cut_in", "shear"]))
         .port(PortDecl::input("method", ValueType::String, "`p` (positions only), `f` (+ force compensation) or `cr` (+ re-planning)").default("cr").one_of(&["p", "f", "cr"]))
         .port(PortDecl::input("target", ValueType::Vector3, "where the knife edge ends (m, world frame): for cut_off, the board under the cut line; read every tick"))
         .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0))
+        .port(PortDecl::input("max_push", ValueType::Float, "most the arm presses the blade down, N: a crack's force grows with the push, so this bounds the cut's force on any food; an item that gives less than the skill's path asks holds the blade back (cut_off then fails, cut_in and shear end where they are)").default(MAX_PUSH).above(0.0))
         .port(tau_port())
         .needs(Capability::Robot)
 }
@@ -89,6 +95,7 @@ impl<W: Robot> Action<W> for Cut {
             })?;
             let target = vector(ctx.input("target").map_err(invalid)?);
             let max_force: f64 = ctx.input("max_force").map_err(invalid)?;
+            let max_push: f64 = ctx.input("max_push").map_err(invalid)?;
             let tau = read_tau(ctx)?;
             let state = measured(ctx)?;
             let skill = self
@@ -100,6 +107,7 @@ impl<W: Robot> Action<W> for Cut {
                 tau,
                 max_force,
                 keep_goal_depth: skill_name == "cut_off",
+                max_push: Some(max_push),
                 ..in_food(&self.skills.base, method)
             };
             self.target = TargetHandle::default();
