@@ -1,7 +1,7 @@
 //! One episode of seed 002's cutting skill (§IV-B) on the simulated arm: a fresh knife cell
 //! with one catalogue item, the knife brought 2 cm over the item's top by the `approach`
-//! node, then the force policy θ pressing it down until it reaches the board, rises 20 cm or
-//! 30 s pass. Reward R = −∫F_z v_z dt (the press's work, J) when the item is cut through;
+//! node, then the force policy θ pressing it down until the item is cut through, the knife
+//! reaches the board, rises 20 cm or 30 s pass. Reward R = −∫F_z v_z dt (the press's work, J) when the item is cut through;
 //! −100 when the knife never touched it (seed 002), and between −100 and −50 by the depth
 //! reached when it touched but did not cut through.
 
@@ -46,7 +46,7 @@ pub struct Episode {
     pub through: bool,
     /// Whether the knife touched the item at all.
     pub touched: bool,
-    /// How it ended: `on_board`, `rose`, `timeout` or the safety stop's reason.
+    /// How it ended: `through`, `on_board`, `rose`, `timeout` or the safety stop's reason.
     pub end: String,
     pub duration_s: f64,
     /// Largest contact force magnitude (the model's), N.
@@ -133,9 +133,16 @@ pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Epis
         .map_err(|e| e.to_string())?;
     let (mut energy, mut touched, mut peak, mut steps) = (0.0, false, 0.0f64, 0u64);
     let max_steps = ((config.time_limit + 1.0) / CONTROL_DT) as u64;
+    // Seed 002 §IV-B: the episode ends on cut-through, as the food model tells it (the edge
+    // a fraction of a millimetre over the board). Running on, the knife went on into the
+    // board (the initial ramp at 18 mm/s with a 14 N press), and whether that impact
+    // tripped the force stop turned on its phase: it did once the trajectory was 0.1 s
+    // earlier.
+    let mut cut_through = false;
     while start.cell.motion_status().is_running()
         && start.cell.stop_reason().is_none()
         && steps < max_steps
+        && !cut_through
     {
         let cell = &mut start.cell;
         let press = -cell.setpoint().wrench[2];
@@ -145,11 +152,13 @@ pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Epis
         energy += press * down * CONTROL_DT;
         peak = peak.max(cell.contact_wrench().fixed_rows::<3>(0).norm());
         touched |= start.touching();
+        cut_through = start.cut()?.0;
     }
     let (through, depth_fraction) = start.cut()?;
     let cell = &start.cell;
     let end = match (cell.stop_reason(), cell.motion_status()) {
         (Some(reason), _) => reason.to_string(),
+        (None, _) if cut_through => "through".to_string(),
         (None, MotionStatus::Succeeded) => "on_board".to_string(),
         (None, MotionStatus::Failed(reason)) => {
             reason.split(':').next().unwrap_or("failed").to_string()
