@@ -65,16 +65,23 @@ fn run(registry: &Registry<Cell>, food: &str, skill: &str) -> Outcome {
     }
 }
 
-/// Not met yet (measured 2026-12-24): 10 of 128 runs stop at the 30 N predictive force limit.
-/// Six are corn and spaghetti squash, which seed 001's Table 6.1 calls not sliceable (corn
-/// cut_off and cut_in, all four skills on spaghetti squash); the others are potato cut_off
-/// and cut_in and cut_in on both watermelons: seed 000's knife skills press without a bound
-/// on their push, and a crack running at push F costs about √(F·G_c·ℓ) (potato's G_c·ℓ is
-/// 60–90 N). `slice` bounds its push (`max_push`) and stays under on every sliceable food.
-/// Was 21 before the food model's slice force was limited to an advancing edge, 49 with the
-/// kinematic cell's demonstrations. Run with `--ignored --nocapture` for the table.
+/// Not met yet (measured 2026-12-24, second session): 8 of 128 runs stop at the 30 N
+/// predictive force limit. Six are corn (cut_off, cut_in) and spaghetti squash (all four
+/// skills), which seed 001's Table 6.1 calls not sliceable: on the squash's hard rind the
+/// flank friction flips with each stroke reversal and the monitor's rate term reads the flip
+/// as a force about to cross the limit. The others: potato cut_off, whose sawing sticks and
+/// slips along the edge (the knife lurches 50 mm/s sideways when the crack gives and meets
+/// the flesh again at 21 N), and watermelon shear. Was 10 before the uncracked press lost its
+/// slice force (potato and both watermelons' cut_in: a rind's first contact); 21 before the
+/// slice force was limited to an advancing edge, 49 with the kinematic cell's
+/// demonstrations. `cut`'s push bound (10 N) leaves the count at 8. A safety layer that also
+/// slowed every descent onto food (not only onto the board) brought it to 4 and was left
+/// out for now: it moved the learning test's initial ramp 0.1 s earlier, and that ramp's
+/// impact on the board then tripped the force stop (a marginal case either way), and a
+/// position clamp is the wrong tool for generators whose setpoint follows the knife. Run
+/// with `--ignored --nocapture` for the table.
 #[test]
-#[ignore = "not met: 10 of 128 skill/food runs reach the 30 N stop"]
+#[ignore = "not met: 8 of 128 skill/food runs reach the 30 N stop"]
 fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
     let mut registry = Registry::new();
     sous_skills::register(&mut registry).expect("skills");
