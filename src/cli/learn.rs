@@ -94,9 +94,9 @@ pub struct SliceArgs {
     after_help = "An episode cuts one catalogue item on the knife scene's board (same \
                         placement and sensor noise every episode, from --seed) and ends when \
                         the item is cut through, the knife reaches the board, rises 20 cm or \
-                        30 s pass. Reward: \
-                        −∫F_z v_z dt (J) when the item is cut through; −100 when the knife \
-                        never touched it; −100…−50 by the depth reached otherwise. Same seed, \
+                        30 s pass. Reward: −∫F_z v_z dt (J) when the item is cut through; \
+                        −100 when the knife never touched it; −100…−50 by the depth reached \
+                        otherwise. Same seed, \
                         same result, whatever --jobs. --episodes 0 only runs --init once."
 )]
 pub struct CutArgs {

@@ -1,9 +1,9 @@
 //! One episode of seed 002's cutting skill (§IV-B) on the simulated arm: a fresh knife cell
 //! with one catalogue item, the knife brought 2 cm over the item's top by the `approach`
 //! node, then the force policy θ pressing it down until the item is cut through, the knife
-//! reaches the board, rises 20 cm or 30 s pass. Reward R = −∫F_z v_z dt (the press's work, J) when the item is cut through;
-//! −100 when the knife never touched it (seed 002), and between −100 and −50 by the depth
-//! reached when it touched but did not cut through.
+//! reaches the board, rises 20 cm or 30 s pass. Reward R = −∫F_z v_z dt (the press's work,
+//! J) when the item is cut through; −100 when the knife never touched it (seed 002), and
+//! between −100 and −50 by the depth reached when it touched but did not cut through.
 
 use serde::{Deserialize, Serialize};
 use sous_sim::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
@@ -135,9 +135,9 @@ pub fn run_episode(setup: &EpisodeSetup, theta: PolicyParameters) -> Result<Epis
     let max_steps = ((config.time_limit + 1.0) / CONTROL_DT) as u64;
     // Seed 002 §IV-B: the episode ends on cut-through, as the food model tells it (the edge
     // a fraction of a millimetre over the board). Running on, the knife went on into the
-    // board (the initial ramp at 18 mm/s with a 14 N press), and whether that impact
-    // tripped the force stop turned on its phase: it did once the trajectory was 0.1 s
-    // earlier.
+    // board (the test's initial ramp at 18 mm/s with a 14 N press), and whether that
+    // impact tripped the force stop turned on its phase: it did under a safety-layer change
+    // that only moved the trajectory 0.1 s earlier.
     let mut cut_through = false;
     while start.cell.motion_status().is_running()
         && start.cell.stop_reason().is_none()
