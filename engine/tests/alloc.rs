@@ -1,8 +1,11 @@
 //! Ticking is allocation-free in steady state: a counting global allocator watches 200 root
 //! ticks of the 1 000-node benchmark tree and of a tree using every stateful built-in,
-//! expression checks included.
+//! expression checks included. Only the test's own thread is counted: libtest's main thread
+//! may still be allocating its bookkeeping for the spawned test while the test measures, which a
+//! loaded CI machine showed (4 allocations counted that were not the tree's).
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use sous_engine::bench::{bench_registry, bench_tree};
@@ -13,10 +16,21 @@ struct Counting;
 
 static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
 
+thread_local! {
+    /// Whether this thread's allocations are counted (const-initialised: reading it never allocates).
+    static WATCHED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn count() {
+    if WATCHED.try_with(Cell::get).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
 // SAFETY: forwards every call to the system allocator unchanged; only counts.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(layout) }
     }
 
@@ -25,7 +39,7 @@ unsafe impl GlobalAlloc for Counting {
     }
 
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -51,6 +65,7 @@ fn allocations_over(tree: &mut Tree<Clock>, ticks: usize) -> u64 {
 
 #[test]
 fn steady_state_ticks_do_not_allocate() {
+    WATCHED.with(|w| w.set(true));
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     let mut bench = bench_tree().unwrap();
     assert!(
