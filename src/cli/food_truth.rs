@@ -1,16 +1,16 @@
 //! Ground truth of a slicing mission, read from the simulator's food model (not from vision):
-//! the cuts that went through every item, in the order they were made, and the slices between
-//! them. The first through cut of an item trims its end (the heel); each later one separates
-//! a slice from the cut before it.
+//! the planes of the cuts that went through each item, and the slices between them. The plane
+//! nearest an end of the item trims it (the heel); each next one parallel to it separates a
+//! slice from its neighbour, measured across the two planes.
 
 use sous_sim::food::CuttingBoard;
 
-/// The slices the knife separated, in cutting order.
+/// The slices the knife separated, from the trimmed end on.
 pub struct SliceTruth {
     /// Thickness of each slice, m.
     pub thickness_m: Vec<f64>,
-    /// Distance of each item's first through cut from the nearer end of that item, m (the
-    /// first item's, when several were cut).
+    /// Distance of the trimming cut from its end of the item, m (the first item's, when
+    /// several were cut).
     pub heel_m: Option<f64>,
 }
 
@@ -19,17 +19,21 @@ pub fn slices(board: &CuttingBoard) -> SliceTruth {
     let mut thickness_m = Vec::new();
     let mut heel_m = None;
     for item in board.items() {
-        let through: Vec<f64> = item
-            .cuts()
-            .iter()
-            .filter(|c| c.through)
-            .map(|c| c.position)
-            .collect();
-        if let Some(first) = through.first() {
-            let half = item.shape.length() / 2.0;
-            heel_m.get_or_insert((half - first.abs()).max(0.0));
+        let Some(first) = item.cuts().iter().find(|c| c.through) else {
+            continue;
+        };
+        // The planes that part the item, from the end the knife trimmed (the plane nearer its
+        // end of the item) on: sorted, not in the order the cuts were started, since a cut
+        // may reuse the place of an earlier press.
+        let half = item.shape.half_extent(first.normal);
+        let mut planes = item.slice_positions();
+        if let (Some(&low), Some(&high)) = (planes.first(), planes.last()) {
+            if half - high < half + low {
+                planes.reverse();
+            }
+            heel_m.get_or_insert((half - planes[0].abs()).max(0.0));
         }
-        thickness_m.extend(through.windows(2).map(|w| (w[1] - w[0]).abs()));
+        thickness_m.extend(planes.windows(2).map(|w| (w[1] - w[0]).abs()));
     }
     SliceTruth {
         thickness_m,

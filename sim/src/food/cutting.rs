@@ -3,7 +3,7 @@
 //! flanks; the crack front advances with the edge until it reaches the board. A skin
 //! (rind, peel, crust) is a tougher outer layer the crack must get through first.
 
-use super::{Cut, FoodItem};
+use super::{Cut, FoodItem, PARALLEL_COSINE};
 use crate::contact::{wrench_at, ToolShape, ToolState, Wrench};
 use nalgebra::{Isometry3, Point3, Vector3};
 
@@ -118,7 +118,7 @@ impl FoodItem {
         // Sample the edge; keep the samples under or in the item.
         let mut samples = [None::<EdgeSample>; EDGE_SAMPLES];
         let mut engaged = 0usize;
-        let (mut x_sum, mut top_max, mut lowest) = (0.0, 0.0f64, f64::INFINITY);
+        let (mut x_sum, mut y_sum, mut top_max, mut lowest) = (0.0, 0.0, 0.0f64, f64::INFINITY);
         let mut edge_low = f64::INFINITY;
         for (k, slot) in samples.iter_mut().enumerate() {
             let s = ((k as f64 + 0.5) / EDGE_SAMPLES as f64 - 0.5) * length;
@@ -139,6 +139,7 @@ impl FoodItem {
             });
             engaged += 1;
             x_sum += local.x;
+            y_sum += local.y;
             top_max = top_max.max(top);
             lowest = lowest.min(local.z);
         }
@@ -155,7 +156,31 @@ impl FoodItem {
             return Wrench::zeros();
         }
         let dl = length / EDGE_SAMPLES as f64;
-        let position = x_sum / engaged as f64;
+        // The cut plane is the blade's face, wherever it crosses the item (a vertical plane:
+        // its normal is the face normal's projection on the item's xy plane).
+        let face = item_pose.inverse_transform_vector(&(tool.pose.rotation * Vector3::y()));
+        // Signed as the cuts it is parallel to are, so that one family's offsets are along one
+        // direction (a blade across the item's y would otherwise flip sign with each cut's
+        // yaw of a tenth of a degree); the first of a family takes positive x (or y).
+        let mut normal = match face.xy().try_normalize(1.0e-6) {
+            Some(n) if n.x > 0.0 || (n.x == 0.0 && n.y > 0.0) => [n.x, n.y],
+            Some(n) => [-n.x, -n.y],
+            None => [1.0, 0.0],
+        };
+        let dot = |c: &Cut| c.normal[0] * normal[0] + c.normal[1] * normal[1];
+        if let Some(c) = self.cuts.iter().find(|c| dot(c).abs() > PARALLEL_COSINE) {
+            if dot(c) < 0.0 {
+                normal = [-normal[0], -normal[1]];
+            }
+        }
+        let position = (normal[0] * x_sum + normal[1] * y_sum) / engaged as f64;
+        let plane = Cut {
+            normal,
+            position,
+            front: None,
+            top: top_max,
+            through: false,
+        };
         let tolerance = law.kerf_tolerance.max(thickness);
         // A blade in a crack stays in its kerf when it drifts sideways (a compliant arm
         // sways a few mm while sawing): it presses the kerf wall, which the bending slices
@@ -177,7 +202,9 @@ impl FoodItem {
         let near = |cracked: bool| {
             let within = if cracked { thickness / 2.0 } else { tolerance };
             self.cuts.iter().position(|c| {
-                c.front.is_some() == cracked && (c.position - position).abs() < within
+                c.front.is_some() == cracked
+                    && c.is_parallel_to(&plane)
+                    && (c.position - position).abs() < within
             })
         };
         let pressing = self.in_kerf.filter(|&i| self.cuts[i].front.is_none());
@@ -189,18 +216,12 @@ impl FoodItem {
             Some(i) => {
                 let cut = &mut self.cuts[i];
                 if cut.front.is_none() {
-                    cut.position = position;
-                    cut.top = top_max;
+                    *cut = plane;
                 }
                 i
             }
             None => {
-                self.cuts.push(Cut {
-                    position,
-                    front: None,
-                    top: top_max,
-                    through: false,
-                });
+                self.cuts.push(plane);
                 self.cuts.len() - 1
             }
         };
@@ -344,6 +365,7 @@ mod tests {
     use crate::contact::ContactModel;
     use crate::food::{catalogue, CuttingBoard, FoodShape};
     use nalgebra::{Translation3, UnitQuaternion, Vector6};
+    use std::f64::consts::FRAC_PI_2;
 
     const KNIFE: ToolShape = ToolShape::Knife {
         length: 0.2,
@@ -578,5 +600,40 @@ mod tests {
         // Beyond the item's moved end nothing is touched but the board.
         let w = b.step(&knife(0.03 + 0.11, 0.0, 0.02, 0.01, 0.0), 1e-3);
         assert_eq!(w, Wrench::zeros());
+    }
+
+    #[test]
+    fn a_cut_along_the_items_long_axis_is_a_plane_across_its_width() {
+        // An apple turned a quarter turn on the board: the blade, along world y, runs along
+        // the item's x. Its cuts are planes normal to the item's y, 1 cm apart across it.
+        let entry = catalogue::lookup("apple").unwrap();
+        let turned = FoodItem::new(entry.material, entry.shape, [0.0, 0.0], FRAC_PI_2);
+        let mut b = CuttingBoard::new(Isometry3::identity(), [0.4, 0.3]).with_item(turned);
+        for k in 0..3 {
+            let x = -0.01 + 0.01 * k as f64;
+            plunge(&mut b, x, 0.08, 0.0, 0.02, 0.0);
+            plunge(&mut b, x, 0.0, 0.08, 0.05, 0.0);
+        }
+        let item = &b.items()[0];
+        assert_eq!(item.cuts().len(), 3, "{:?}", item.cuts());
+        for c in item.cuts() {
+            assert!(c.through, "{c:?}");
+            assert!(
+                c.normal[0].abs() < 1e-6 && (c.normal[1] - 1.0).abs() < 1e-6,
+                "{c:?}"
+            );
+        }
+        // World x = −1, 0, +1 cm is item y = +1, 0, −1 cm.
+        let planes = item.slice_positions();
+        for (p, want) in planes.iter().zip([-0.01, 0.0, 0.01]) {
+            assert!((p - want).abs() < 1e-6, "{planes:?}");
+        }
+        // Across its width the apple is 2 × 40 mm: two 1 cm slices between two 3 cm caps.
+        let pieces = item.piece_lengths();
+        assert_eq!(pieces.len(), 4, "{pieces:?}");
+        assert!(
+            (pieces[0] - 0.03).abs() < 1e-6 && (pieces[1] - 0.01).abs() < 1e-6,
+            "{pieces:?}"
+        );
     }
 }

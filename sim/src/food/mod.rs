@@ -115,6 +115,19 @@ impl FoodShape {
         }
     }
 
+    /// Half the item's extent along `normal`, a unit direction in the item's xy plane (m):
+    /// how far the item reaches from its centre across a cut with that normal.
+    pub fn half_extent(&self, normal: [f64; 2]) -> f64 {
+        let [nx, ny] = [normal[0].abs(), normal[1].abs()];
+        match *self {
+            FoodShape::Box { size } => (nx * size[0] + ny * size[1]) / 2.0,
+            FoodShape::Cylinder { radius, length } => nx * length / 2.0 + ny * radius,
+            FoodShape::Ellipsoid {
+                semi_axes: [a, b, _],
+            } => (a * nx).hypot(b * ny),
+        }
+    }
+
     /// The lower and upper surface heights above item-frame point (x, y), or `None`
     /// outside the footprint (m).
     pub fn span_at(&self, x: f64, y: f64) -> Option<(f64, f64)> {
@@ -139,10 +152,15 @@ impl FoodShape {
     }
 }
 
-/// One cut in an item: a crack from the top down, in the plane where the knife entered.
+/// One cut in an item: a crack from the top down, in the plane where the knife entered. The
+/// plane is vertical, at any angle to the item: a round item has no long axis to cut across.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cut {
-    /// Position of the cut plane along the item's long axis, item frame x (m).
+    /// Unit normal of the cut plane in the item's xy plane (item frame): (1, 0) for a cut
+    /// across the long axis. Parallel cuts share its sign; the first takes positive x (or y).
+    pub normal: [f64; 2],
+    /// Offset of the cut plane from the item's centre along `normal` (m): the position along
+    /// the long axis for a cut across it.
     pub position: f64,
     /// Height of the crack front above the board; `None` until the first crack forms (m).
     pub front: Option<f64>,
@@ -152,7 +170,17 @@ pub struct Cut {
     pub through: bool,
 }
 
+/// Cut planes closer to parallel than this (the cosine of 10°) are one family of slices; a
+/// blade held in the compliant wrist yaws by tenths of a degree between cuts.
+pub(crate) const PARALLEL_COSINE: f64 = 0.985;
+
 impl Cut {
+    /// Whether this cut's plane is parallel to `other`'s (within 10°).
+    pub fn is_parallel_to(&self, other: &Cut) -> bool {
+        (self.normal[0] * other.normal[0] + self.normal[1] * other.normal[1]).abs()
+            > PARALLEL_COSINE
+    }
+
     /// How far the crack has gone down from the top (m).
     pub fn depth(&self) -> f64 {
         self.front.map_or(0.0, |f| (self.top - f).max(0.0))
@@ -213,22 +241,30 @@ impl FoodItem {
         self.cuts.iter().any(|c| c.through)
     }
 
-    /// Positions of the through cuts along the long axis (item frame x, m), ascending.
+    /// Offsets of the through cuts parallel to the first through cut, along its normal (m),
+    /// ascending: the planes that part the item into slices.
     pub fn slice_positions(&self) -> Vec<f64> {
-        let mut p: Vec<f64> = self
-            .cuts
-            .iter()
-            .filter(|c| c.through)
+        let mut through = self.cuts.iter().filter(|c| c.through);
+        let Some(first) = through.next() else {
+            return Vec::new();
+        };
+        let mut p: Vec<f64> = std::iter::once(first)
+            .chain(through.filter(|c| c.is_parallel_to(first)))
             .map(|c| c.position)
             .collect();
         p.sort_by(f64::total_cmp);
         p
     }
 
-    /// Thicknesses of the pieces between consecutive through cuts and the item's ends,
-    /// along the long axis from −x to +x (m). An uncut item is one piece.
+    /// Thicknesses of the pieces between consecutive through cuts parallel to the first and
+    /// the item's ends, along that cut's normal (m). An uncut item is one piece, along x.
     pub fn piece_lengths(&self) -> Vec<f64> {
-        let half = self.shape.length() / 2.0;
+        let normal = self
+            .cuts
+            .iter()
+            .find(|c| c.through)
+            .map_or([1.0, 0.0], |c| c.normal);
+        let half = self.shape.half_extent(normal);
         let mut edges = vec![-half];
         edges.extend(
             self.slice_positions()
@@ -276,6 +312,15 @@ mod tests {
         assert!(lo.abs() < 1e-12 && (hi - 0.06).abs() < 1e-12);
         assert!(e.span_at(0.039, 0.029).is_none());
         assert_eq!(e.height(), 0.06);
+        // Half extents across a cut: along the axes, and 45° across an ellipse.
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!((c.half_extent([1.0, 0.0]) - 0.1).abs() < 1e-12);
+        assert!((c.half_extent([0.0, -1.0]) - 0.02).abs() < 1e-12);
+        assert!((e.half_extent([h, h]) - 0.05 * h).abs() < 1e-12);
+        let b = FoodShape::Box {
+            size: [0.08, 0.06, 0.04],
+        };
+        assert!((b.half_extent([h, h]) - 0.07 * h).abs() < 1e-12);
     }
 
     #[test]
@@ -285,6 +330,7 @@ mod tests {
         assert_eq!(item.piece_lengths(), vec![0.2]);
         for (position, through) in [(0.05, true), (0.08, true), (0.0, false)] {
             item.cuts.push(Cut {
+                normal: [1.0, 0.0],
                 position,
                 front: Some(0.01),
                 top: 0.04,
@@ -299,5 +345,15 @@ mod tests {
                 && (p[2] - 0.02).abs() < 1e-12
         );
         assert!((item.cut_depth() - 0.03).abs() < 1e-12);
+        // A through cut at an angle to the first parts no slice of the family.
+        item.cuts.push(Cut {
+            normal: [0.0, 1.0],
+            position: 0.0,
+            front: Some(0.0),
+            top: 0.04,
+            through: true,
+        });
+        assert_eq!(item.slice_positions(), vec![0.05, 0.08]);
+        assert_eq!(item.piece_lengths().len(), 3);
     }
 }
