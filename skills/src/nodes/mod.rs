@@ -140,11 +140,17 @@ fn tau_port() -> PortDecl {
 
 /// Reads `tau` and checks it.
 fn read_tau<W>(ctx: &TickContext<'_, W>) -> Result<f64, String> {
-    let tau: f64 = ctx.input("tau").map_err(invalid)?;
-    if tau > 0.0 && tau.is_finite() {
-        Ok(tau)
+    read_positive(ctx, "tau")
+}
+
+/// Reads a port that must hold a finite positive number. The loader checks a literal's bound;
+/// a value from the blackboard is checked here, when it is read.
+fn read_positive<W>(ctx: &TickContext<'_, W>, port: &str) -> Result<f64, String> {
+    let value: f64 = ctx.input(port).map_err(invalid)?;
+    if value > 0.0 && value.is_finite() {
+        Ok(value)
     } else {
-        Err(format!("invalid_input: tau must be > 0, got {tau}"))
+        Err(format!("invalid_input: {port} must be > 0, got {value}"))
     }
 }
 

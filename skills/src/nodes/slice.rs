@@ -11,8 +11,8 @@ use sous_engine::{
 };
 
 use super::{
-    blade_turn, invalid, level_blade, measured, or_fail, poll_motion, read_tau, start_motion,
-    tau_port, SkillContext,
+    blade_turn, invalid, level_blade, measured, or_fail, poll_motion, read_positive, read_tau,
+    start_motion, tau_port, SkillContext,
 };
 use crate::control::admittance::Admittance;
 use crate::generators::turned::local_pose;
@@ -96,12 +96,7 @@ impl<W: Robot> Action<W> for Slice {
                 0.0
             };
             let tau = read_tau(ctx)?.max(descent / descent_speed);
-            let stiffness: f64 = ctx.input("stiffness").map_err(invalid)?;
-            if !(stiffness.is_finite() && stiffness > 0.0) {
-                return Err(format!(
-                    "invalid_input: stiffness {stiffness} N/m: expected a positive number"
-                ));
-            }
+            let stiffness = read_positive(ctx, "stiffness")?;
             let max_push: f64 = ctx.input("max_push").map_err(invalid)?;
             let state = measured(ctx)?;
             let config = DmpMotionConfig {
