@@ -268,9 +268,12 @@ pub fn locate_item(
         .max_by_key(|&(_, a)| a);
     let Some((label, _)) = best else {
         return Err(VisionError::NoItem(format!(
-            "no blob of at least {:.0} cm² unlike the board within {:.0} cm of its marker",
+            "no blob of at least {:.0} cm² unlike the board within {:.0} cm of its marker \
+             (unlike: more than {:.0} grey levels from the board's colour; an item of the \
+             board's colour is not seen)",
             search.min_area * 1e4,
-            search.radius * 100.0
+            search.radius * 100.0,
+            search.colour_threshold
         )));
     };
     let mut blob = Mat::default();

@@ -148,7 +148,9 @@ fn food_colour(name: &str) -> [u8; 3] {
         "tofu" => [215, 238, 245],
         "lemon" | "frozen_lemon" | "banana" | "old_banana" | "corn" => [50, 215, 235],
         "carrot" | "old_carrot" | "orange" => [30, 120, 240],
-        "bread" => [80, 150, 210],
+        // A baked crust, darker than the beech board (Maillard browning: crust L* ≈ 50 against
+        // the wood's ≈ 70; assumption of that order).
+        "bread" => [45, 95, 150],
         "cheese" | "old_cheese" => [90, 200, 240],
         _ => [90, 140, 110],
     }
