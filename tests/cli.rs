@@ -183,3 +183,23 @@ fn bench_tick_json_has_the_promised_fields() {
     }
     assert_eq!(v["nodes"], 1000);
 }
+
+#[test]
+fn a_reader_that_goes_away_stops_sous_quietly_with_141() {
+    use std::io::Read;
+    // 160 kB of schema: more than a pipe holds, so sous is still writing when the reader leaves.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sous"))
+        .arg("schema")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the sous binary runs");
+    let mut head = [0u8; 16];
+    let mut stdout = child.stdout.take().expect("piped stdout");
+    stdout.read_exact(&mut head).expect("the schema starts");
+    drop(stdout);
+    let out = child.wait_with_output().expect("sous ends");
+    assert_eq!(out.status.code(), Some(141), "{}", text(&out.stderr));
+    assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
+}

@@ -71,7 +71,7 @@ pub type CliResult = Result<Outcome, Box<dyn std::error::Error>>;
     after_help = "Exit codes: 0 all is well; 1 invalid input or failed outcome (diagnostics, \
                   failing tests, failed mission); 2 sous could not run (usage, I/O); 130 or 143 \
                   a mission stopped by SIGINT or SIGTERM (its report says `interrupted`), or `sous view` \
-                  stopped."
+                  stopped; 141 the reader of the output went away (`sous nodes | head`)."
 )]
 pub struct Cli {
     #[command(subcommand)]
