@@ -34,15 +34,15 @@ tree:
   sequence:
     - approach: { name: park_first, to: $park, tau: 3.0 }
     - subtree: { tree: find_board_and_item, board_marker: $board_marker, board: $board, item: $item }
-    - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at }
-    - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, amplitude: $amplitude, height: $height }
+    - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at, clearance: $clearance }
+    - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, clearance: $clearance, amplitude: $amplitude, height: $height }
     - repeat:
         name: slicing
         count: $cut_count
         child:
           sequence:
             - pop_front: { name: next_cut, queue: $cuts, value: $cut }
-            - subtree: { tree: cut_one, cut: $cut, board: $board, board_marker: $board_marker, park: $park, amplitude: $amplitude, height: $height, max_force: $max_force }
+            - subtree: { tree: cut_one, cut: $cut, board: $board, board_marker: $board_marker, park: $park, clearance: $clearance, amplitude: $amplitude, height: $height, max_force: $max_force }
     - approach: { name: park_last, to: $park, tau: 3.0 }
 subtrees:
   # One cut: above it, down to the item, saw until the event monitor says through, lift. A
@@ -50,7 +50,7 @@ subtrees:
   # limit, the arm's reflex) leaves the cut unfinished: clear the stop, lift and take that cut
   # again; the third failed attempt fails the mission with its reason.
   cut_one:
-    ports: { cut: in, board: inout, board_marker: in, park: in, amplitude: in, height: in, max_force: in }
+    ports: { cut: in, board: inout, board_marker: in, park: in, clearance: in, amplitude: in, height: in, max_force: in }
     tree:
       retry:
         name: cut_attempts
@@ -60,7 +60,7 @@ subtrees:
             - sequence:
                 - subtree: { tree: see_board, board: $board, board_marker: $board_marker, park: $park }
                 - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
-                - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
+                - approach: { name: above_cut, to: $cut_world, height: $clearance, tau: 2.0 }
                 - parallel:
                     name: watched_cut
                     success_count: 1
@@ -79,7 +79,7 @@ subtrees:
                               - wait: { name: between_looks, seconds: 0.5 }
                               - inverter: { child: { board_moved: { name: board_slid, reference: $board, level: true, threshold: 0.005, pose: $board_seen } } }
                       - sequence:
-                          - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.1, contact: $contact }
+                          - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.2, contact: $contact }
                           - reactive_fallback:
                               name: until_through
                               children:
@@ -96,7 +96,7 @@ subtrees:
                                 - sequence:
                                     - repeat:
                                         name: strokes
-                                        count: 6
+                                        count: 10
                                         child:
                                           sequence:
                                             - slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force }
@@ -107,8 +107,8 @@ subtrees:
                           # degree in the compliant wrist) is pressed level, and the skin
                           # still under the other end is cut too (a cook's last draw).
                           - slice: { name: last_draw, amplitude: $amplitude, height: 0.008, max_push: 8.0, max_force: $max_force }
-                - retract: { name: cut_done, height: 0.06, tau: 1.5 }
+                - retract: { name: cut_done, height: $clearance, tau: 1.5, stiffness: 1500.0 }
             - sequence:
                 - recover: { name: recover_stop }
-                - retract: { name: lift_after_failure, height: 0.08 }
+                - retract: { name: lift_after_failure, height: $clearance }
                 - always_failure

@@ -32,8 +32,8 @@ tree:
   sequence:
     - approach: { name: park_first, to: $park, tau: 3.0 }
     - subtree: { tree: find_board_and_item, board_marker: $board_marker, board: $board, item: $item }
-    - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at }
-    - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, amplitude: $amplitude, height: $height, reference_hardness: $reference_hardness }
+    - plan_slices: { name: plan, item: $item, slices: $slices, thickness: $thickness, frame: $board, cuts: $cuts, count: $cut_count, probe: $probe_at, clearance: $clearance }
+    - subtree: { tree: judge_material, name: judge, at: $probe_at, board: $board, item: $item, clearance: $clearance, amplitude: $amplitude, height: $height, reference_hardness: $reference_hardness }
     - lookup_policy: { name: policy, hardness: $reference_hardness, theta: $theta, level: $firmness }
     - repeat:
         name: slicing
@@ -41,7 +41,7 @@ tree:
         child:
           sequence:
             - pop_front: { name: next_cut, queue: $cuts, value: $cut }
-            - subtree: { tree: press_one, cut: $cut, board: $board, board_marker: $board_marker, park: $park, theta: $theta, amplitude: $amplitude, max_force: $max_force }
+            - subtree: { tree: press_one, cut: $cut, board: $board, board_marker: $board_marker, park: $park, clearance: $clearance, theta: $theta, amplitude: $amplitude, max_force: $max_force }
     - approach: { name: park_last, to: $park, tau: 3.0 }
 subtrees:
   # One cut: above it, down to the item, the policy presses until the knife is on the board,
@@ -49,7 +49,7 @@ subtrees:
   # or a stop (the force limit, the arm's reflex): clear the stop, lift and take the cut
   # again; the third failed attempt fails the mission with its reason.
   press_one:
-    ports: { cut: in, board: inout, board_marker: in, park: in, theta: in, amplitude: in, max_force: in }
+    ports: { cut: in, board: inout, board_marker: in, park: in, clearance: in, theta: in, amplitude: in, max_force: in }
     tree:
       retry:
         name: cut_attempts
@@ -59,12 +59,12 @@ subtrees:
             - sequence:
                 - subtree: { tree: see_board, board: $board, board_marker: $board_marker, park: $park }
                 - to_world: { name: cut_point, pose: $cut, frame: $board, world: $cut_world }
-                - approach: { name: above_cut, to: $cut_world, height: 0.06, tau: 2.0 }
-                - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.1, contact: $contact }
+                - approach: { name: above_cut, to: $cut_world, height: $clearance, tau: 2.0 }
+                - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.2, contact: $contact }
                 - force_cut: { name: press_through, theta: $theta, board_height: $board.position.z }
                 - slice: { name: last_draw, amplitude: $amplitude, height: 0.003, max_force: $max_force }
-                - retract: { name: cut_done, height: 0.06, tau: 1.5 }
+                - retract: { name: cut_done, height: $clearance, tau: 1.5, stiffness: 1500.0 }
             - sequence:
                 - recover: { name: recover_stop }
-                - retract: { name: lift_after_failure, height: 0.08 }
+                - retract: { name: lift_after_failure, height: $clearance }
                 - always_failure

@@ -25,7 +25,7 @@ subtrees:
   # reference hardness w (seed 000), whose firmness level picks a learned policy (seed 002).
   judge_material:
     # A stop on the way (the arm's reflex) clears, lifts and presses again, up to three times.
-    ports: { at: in, board: in, item: in, amplitude: out, height: out, reference_hardness: out }
+    ports: { at: in, board: in, item: in, clearance: in, amplitude: out, height: out, reference_hardness: out }
     tree:
       retry:
         name: judge_attempts
@@ -34,12 +34,12 @@ subtrees:
           fallback:
             - sequence:
                 - to_world: { name: probe_point, pose: $at, frame: $board, world: $probe_world }
-                - approach: { name: above_probe, to: $probe_world, height: 0.06, tau: 2.0 }
+                - approach: { name: above_probe, to: $probe_world, height: $clearance, tau: 2.0 }
                 - probe_material: { name: press, depth: 0.0008, speed: 0.005, width: $item.width, stiffness: $stiffness, hardness: $hardness, material: $material, amplitude: $amplitude, height: $height, reference_hardness: $reference_hardness }
-                - retract: { name: probe_lift, height: 0.06 }
+                - retract: { name: probe_lift, height: $clearance }
             - sequence:
                 - recover: { name: recover_probe }
-                - retract: { name: lift_after_probe, height: 0.08 }
+                - retract: { name: lift_after_probe, height: $clearance }
                 - always_failure
   # The board's pose before a cut, taken anew only when it moved: each frame's noise (0.3 mm
   # read level) would otherwise move every cut by as much. When the arm hides the marker,

@@ -12,6 +12,9 @@ use sous_engine::{
 use super::{invalid, isometry, or_fail};
 use crate::dmp::model::quaternion_array;
 
+/// Room kept above an item when the knife moves over it, m.
+const CLEARANCE_MARGIN: f64 = 0.02;
+
 /// Room kept beyond the last cut so the last slice is a whole one, not the item's rounded
 /// far end, m.
 const FAR_END_MARGIN: f64 = 0.005;
@@ -30,6 +33,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::output("cuts", ValueType::List, "knife poses, in cutting order"))
         .port(PortDecl::output("count", ValueType::Int, "number of cuts (slices + 1)"))
         .port(PortDecl::output("probe", ValueType::Pose, "where a press can judge the material without marking a slice: the middle of what is left beyond the last cut (or of the heel, when that is longer)").optional())
+        .port(PortDecl::output("clearance", ValueType::Float, "height above the board that clears the item, m: its width plus 2 cm (a camera from above sees no height; a food lies on a broad face, so it is no taller than it is wide)").optional())
 }
 
 /// The item's centre, unit axis and length, from `locate_item`'s map.
@@ -142,6 +146,15 @@ impl PlanSlices {
         ctx.set_output("cuts", Value::List(cuts)).map_err(invalid)?;
         ctx.set_output("count", count).map_err(invalid)?;
         ctx.set_output("probe", probe).map_err(invalid)?;
+        // Assumption: no taller than wide (a stable rest on the board); no width, no better
+        // bound than the length.
+        let width = item
+            .field("width")
+            .and_then(|w| w.as_f64())
+            .filter(|w| w.is_finite() && *w > 0.0)
+            .unwrap_or(length);
+        ctx.set_output("clearance", width.min(length) + CLEARANCE_MARGIN)
+            .map_err(invalid)?;
         Ok(Status::Success)
     }
 }
