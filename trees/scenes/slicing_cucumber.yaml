@@ -4,8 +4,11 @@
 seed: 1
 
 arm:
-  base: { position: [0.0, 0.0, 0.0] }
-  # Franka's "ready" pose: flange at (0.307, 0, 0.590) m pointing down.
+  base: { position: [-0.05, 0.0, 0.0] }
+  # 5 cm behind the world origin, so that a board placed nearest the arm (35 cm out, ±20°)
+  # still leaves every cut of a round item clear of the elbow limit (j4 = −3.07 rad): at
+  # 28 cm the knife lifted from the board folds the elbow within 0.01 rad of it.
+  # Franka's "ready" pose: flange at (0.257, 0, 0.590) m pointing down.
   initial_joints: [0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854]
   gains:
     translational: [1000.0, 1000.0, 1000.0]   # N/m
