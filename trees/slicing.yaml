@@ -90,23 +90,25 @@ subtrees:
                                 - sequence:
                                     - cut_event: { name: through, is: "through|on_board", event: $event }
                                     - near_surface: { name: on_board, surface: $board, within: 0.003 }
-                                # Slicing actions, each `height` deeper, until through. A knife
-                                # still slipping along the skin when a stroke ends did not bite
-                                # where planned: the attempt fails and the cut is taken again.
+                                # Slicing actions, each `height` deeper and in the cut's plane
+                                # (the arm's lag is not carried from stroke to stroke), until
+                                # through. A knife still slipping along the skin when a stroke
+                                # ends did not bite where planned: the attempt fails and the
+                                # cut is taken again.
                                 - sequence:
                                     - repeat:
                                         name: strokes
                                         count: 10
                                         child:
                                           sequence:
-                                            - slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force }
+                                            - slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force, plane: $cut_world }
                                             - inverter: { child: { cut_event: { name: slipping, is: slipping, event: $event } } }
                                     - always_failure: { name: not_through }
                           # One more stroke along the board, pressing 3 mm into it: a blade
                           # that came down on one end of its edge (it leans a few tenths of a
                           # degree in the compliant wrist) is pressed level, and the skin
                           # still under the other end is cut too (a cook's last draw).
-                          - slice: { name: last_draw, amplitude: $amplitude, height: 0.008, max_push: 8.0, max_force: $max_force }
+                          - slice: { name: last_draw, amplitude: $amplitude, height: 0.008, max_push: 8.0, max_force: $max_force, plane: $cut_world }
                 - retract: { name: cut_done, height: $clearance, tau: 1.5, stiffness: 1500.0 }
             - sequence:
                 - recover: { name: recover_stop }

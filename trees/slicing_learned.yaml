@@ -62,7 +62,7 @@ subtrees:
                 - approach: { name: above_cut, to: $cut_world, height: $clearance, tau: 2.0 }
                 - reach_until_contact: { name: touch, speed: 0.01, threshold: 1.0, max_distance: 0.2, contact: $contact }
                 - force_cut: { name: press_through, theta: $theta, board_height: $board.position.z }
-                - slice: { name: last_draw, amplitude: $amplitude, height: 0.003, max_force: $max_force }
+                - slice: { name: last_draw, amplitude: $amplitude, height: 0.003, max_force: $max_force, plane: $cut_world }
                 - retract: { name: cut_done, height: $clearance, tau: 1.5, stiffness: 1500.0 }
             - sequence:
                 - recover: { name: recover_stop }

@@ -171,6 +171,36 @@ fn slice_uses_seed_001_parameters() {
     );
 }
 
+/// With `plane`, a stroke starts in the cut's plane (normal to the blade, the tool's y), not
+/// where the knife lags: a knife 4 mm off the plane across the blade saws on the plane, and
+/// along the blade and in height it starts where it is.
+#[test]
+fn slice_strokes_start_in_the_cuts_plane() {
+    let blade_normal = home().rotation * nalgebra::Vector3::y();
+    let start = Isometry3::from_parts(
+        Translation3::from(nalgebra::Vector3::new(0.5, 0.0, 0.09) + blade_normal * 0.004),
+        home().rotation,
+    );
+    let q = home().rotation.into_inner().coords;
+    let end_offset = |plane: &str| {
+        let mut cell = TestCell::new(start, None);
+        let yaml = format!("tree:\n  slice: {{ material: cucumber{plane} }}\n",);
+        let (outcome, _) = run_tree(&yaml, &mut cell);
+        assert_eq!(outcome.status, Status::Success, "{:?}", outcome.reason);
+        let off = cell.tcp.translation.vector - nalgebra::Vector3::new(0.5, 0.0, 0.09);
+        (off.dot(&blade_normal), off.z)
+    };
+    let on_plane = format!(
+        ", plane: {{ position: [0.5, 0.0, 0.2], orientation: [{}, {}, {}, {}] }}",
+        q.w, q.x, q.y, q.z
+    );
+    let (across, down) = end_offset(&on_plane);
+    assert!(across.abs() < 3e-4, "{across}");
+    assert!((down + 0.04).abs() < 0.003, "{down}");
+    let (across, _) = end_offset("");
+    assert!((across - 0.004).abs() < 3e-4, "{across}");
+}
+
 /// `monitor_cut` beside a guarded descent through the test cell's lemon: the monitor writes
 /// the events as they come, and `cut_event` halts the descent once the knife is through on
 /// the board, before the move's own 30 N threshold would end it (and fail the tree). The

@@ -22,7 +22,8 @@ pub struct CuttingLaw {
     pub flank_pressure_factor: f64,
     /// Speed below which friction and the slice/push ratio are regularised (m/s).
     pub creep_speed: f64,
-    /// The last ligament breaks when the edge comes this close to the board (m).
+    /// The last ligament breaks when the edge comes this close to the lowest flesh under it
+    /// (the board, for a flat-bottomed item), m.
     pub through_clearance: f64,
     /// A blade in the item this close to a crack along the item is in that crack's kerf (it
     /// sways, m); one coming in from outside falls into a crack only within half its
@@ -93,7 +94,9 @@ impl FoodItem {
     /// force ξ·q_c makes up the fracture energy G_c per unit crack area). Flank friction
     /// μ·N, N = κ·E*·(2 flanks × contact length × kerf depth), opposes the blade's in-plane
     /// motion whatever ξ is, which bounds what slicing saves. The crack is through when the
-    /// edge reaches `through_clearance` above the board.
+    /// edge reaches `through_clearance` above the lowest flesh under it: the board for a
+    /// flat-bottomed item, higher where a round item curves up off the board (an apple's
+    /// end rests 20 mm above it).
     ///
     /// Not modelled: the blade's faces pushing an item sideways (a blade swept sideways into
     /// an item below its top starts a cut at once), items sliding or tipping, slices falling.
@@ -119,6 +122,7 @@ impl FoodItem {
         let mut samples = [None::<EdgeSample>; EDGE_SAMPLES];
         let mut engaged = 0usize;
         let (mut x_sum, mut y_sum, mut top_max, mut lowest) = (0.0, 0.0, 0.0f64, f64::INFINITY);
+        let mut floor = f64::INFINITY;
         let mut edge_low = f64::INFINITY;
         for (k, slot) in samples.iter_mut().enumerate() {
             let s = ((k as f64 + 0.5) / EDGE_SAMPLES as f64 - 0.5) * length;
@@ -142,6 +146,7 @@ impl FoodItem {
             y_sum += local.y;
             top_max = top_max.max(top);
             lowest = lowest.min(local.z);
+            floor = floor.min(bottom);
         }
         if engaged == 0 {
             // A blade sawn out past the item's side along its own edge is still in the plane
@@ -303,7 +308,7 @@ impl FoodItem {
                     }
                 }
             }
-            if cut.front.is_some() && lowest <= law.through_clearance {
+            if cut.front.is_some() && lowest <= floor + law.through_clearance {
                 cut.through = true;
                 cut.front = Some(0.0);
             }
@@ -600,6 +605,28 @@ mod tests {
         // Beyond the item's moved end nothing is touched but the board.
         let w = b.step(&knife(0.03 + 0.11, 0.0, 0.02, 0.01, 0.0), 1e-3);
         assert_eq!(w, Wrench::zeros());
+    }
+
+    #[test]
+    fn a_cut_near_a_round_items_end_is_through_below_its_flesh_not_at_the_board() {
+        // 5 mm from an apple's end its flesh rests 18 mm above the board (semi-axes 40, 40,
+        // 35 mm): an edge at 15 mm has parted the end.
+        let entry = catalogue::lookup("apple").unwrap();
+        let apple = FoodItem::new(entry.material, entry.shape, [0.0, 0.0], 0.0);
+        let mut b = CuttingBoard::new(Isometry3::identity(), [0.4, 0.3]).with_item(apple);
+        plunge(&mut b, 0.035, 0.08, 0.015, 0.02, 0.0);
+        assert!(b.items()[0].is_cut_through(), "{:?}", b.items()[0].cuts());
+        // At the centre the flesh reaches the board: 15 mm above it is not through.
+        plunge(&mut b, 0.0, 0.08, 0.015, 0.02, 0.0);
+        let centre = b.items()[0]
+            .cuts()
+            .iter()
+            .find(|c| c.position.abs() < 0.005);
+        assert!(
+            centre.is_some_and(|c| !c.through),
+            "{:?}",
+            b.items()[0].cuts()
+        );
     }
 
     #[test]

@@ -7,12 +7,12 @@ use std::sync::Arc;
 
 use nalgebra::Vector3;
 use sous_engine::{
-    Action, Capability, Category, NodeSpec, PortDecl, Status, TickContext, ValueType,
+    Action, Capability, Category, NodeSpec, PortDecl, Pose, Status, TickContext, ValueType,
 };
 
 use super::{
-    blade_turn, invalid, level_blade, measured, or_fail, poll_motion, read_positive, read_tau,
-    start_motion, tau_port, SkillContext,
+    blade_turn, invalid, isometry, level_blade, measured, or_fail, poll_motion, read_positive,
+    read_tau, start_motion, tau_port, SkillContext,
 };
 use crate::control::admittance::Admittance;
 use crate::generators::turned::local_pose;
@@ -40,6 +40,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("descent_speed", ValueType::Float, "fastest descent of the stroke, m/s: a deeper stroke than the demonstration's is slowed (τ grows) to stay under it").default(0.015))
         .port(PortDecl::input("max_push", ValueType::Float, "most the arm presses the blade down while sawing, N: the cutting force grows with the push, so this bounds it on any food; a stroke held above its goal by it ends where it is").default(5.0).above(0.0))
         .port(PortDecl::input("stiffness", ValueType::Float, "translational stiffness of the arm's impedance during the stroke, N/m (the knife follows the stroke less stiffly where the food resists)").default(1500.0).above(0.0))
+        .port(PortDecl::input("plane", ValueType::Pose, "the cut's pose (world): each stroke starts in the plane through it normal to its blade (its y axis), so what the compliant arm lags behind one stroke across the blade is not carried into the next").optional())
         .port(tau_port())
         .needs(Capability::Robot)
 }
@@ -80,12 +81,7 @@ impl<W: Robot> Action<W> for Slice {
                 ));
             }
             let max_force: f64 = ctx.input("max_force").map_err(invalid)?;
-            let descent_speed: f64 = ctx.input("descent_speed").map_err(invalid)?;
-            if !(descent_speed > 0.0 && descent_speed.is_finite()) {
-                return Err(format!(
-                    "invalid_input: descent_speed must be > 0, got {descent_speed}"
-                ));
-            }
+            let descent_speed = read_positive(ctx, "descent_speed")?;
             // A deeper stroke replayed at the demonstrated pace would descend faster than
             // the cell lets a tool come down near a surface: its clamped height would lag
             // the sawing and end the stroke pushing straight down, where a blade cuts worst
@@ -98,7 +94,15 @@ impl<W: Robot> Action<W> for Slice {
             let tau = read_tau(ctx)?.max(descent / descent_speed);
             let stiffness = read_positive(ctx, "stiffness")?;
             let max_push: f64 = ctx.input("max_push").map_err(invalid)?;
-            let state = measured(ctx)?;
+            let mut state = measured(ctx)?;
+            // Strokes started where the knife is would add up its lag across the blade: near
+            // the arm's reach a potato's cut walked 22 mm off its line in 70 s of strokes.
+            if let Some(plane) = ctx.input_opt::<Pose>("plane").map_err(invalid)? {
+                let plane = isometry(&plane);
+                let normal = plane.rotation * Vector3::y();
+                let t = &mut state.tcp.translation.vector;
+                *t -= normal * (*t - plane.translation.vector).dot(&normal);
+            }
             let config = DmpMotionConfig {
                 tau,
                 max_force,
