@@ -95,8 +95,8 @@ impl FoodItem {
     /// μ·N, N = κ·E*·(2 flanks × contact length × kerf depth), opposes the blade's in-plane
     /// motion whatever ξ is, which bounds what slicing saves. The crack is through when the
     /// edge reaches `through_clearance` above the lowest flesh under it: the board for a
-    /// flat-bottomed item, higher where a round item curves up off the board (an apple's
-    /// end rests 20 mm above it).
+    /// flat-bottomed item, higher where a round item curves up off the board (5 mm from an
+    /// apple's end, 18 mm above it).
     ///
     /// Not modelled: the blade's faces pushing an item sideways (a blade swept sideways into
     /// an item below its top starts a cut at once), items sliding or tipping, slices falling.
