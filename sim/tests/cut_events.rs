@@ -328,14 +328,17 @@ const ISSUE_BAR: f64 = 0.95;
 /// bar: on_item precision (first touches and kerf pauses it reads late or as a slip),
 /// slipping (light rubbing the truth counts as contact, the knife's bounce in its kerf),
 /// through recall (a knife that saws on the board with a light push is told through only
-/// when it presses on).
+/// when it presses on; and a round item's end, whose flesh rests above the board, is through
+/// in the model once the edge passes under it, while the monitor feels through only at the
+/// board: that change to the food model moved slicing precision from .942 to .918, through
+/// recall from .849 to .776 and slipping precision from .794 to .776, at 1 kHz).
 const FLOORS: [(CutEvent, f64, f64); 6] = [
     (CutEvent::InAir, 0.95, 0.95),
     (CutEvent::OnItem, 0.69, 0.87),
-    (CutEvent::Slicing, 0.92, 0.93),
-    (CutEvent::Slipping, 0.76, 0.83),
+    (CutEvent::Slicing, 0.89, 0.93),
+    (CutEvent::Slipping, 0.74, 0.83),
     (CutEvent::OnBoard, 0.97, 0.89),
-    (CutEvent::Through, 0.96, 0.82),
+    (CutEvent::Through, 0.96, 0.75),
 ];
 
 /// Runs every food's session and returns the confusion at 1 kHz and at 100 Hz, printing the
