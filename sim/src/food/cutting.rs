@@ -172,9 +172,12 @@ impl FoodItem {
             Some(n) => [-n.x, -n.y],
             None => [1.0, 0.0],
         };
-        let dot = |c: &Cut| c.normal[0] * normal[0] + c.normal[1] * normal[1];
-        if let Some(c) = self.cuts.iter().find(|c| dot(c).abs() > PARALLEL_COSINE) {
-            if dot(c) < 0.0 {
+        if let Some(c) = self
+            .cuts
+            .iter()
+            .find(|c| c.facing(normal).abs() > PARALLEL_COSINE)
+        {
+            if c.facing(normal) < 0.0 {
                 normal = [-normal[0], -normal[1]];
             }
         }

@@ -177,8 +177,12 @@ pub(crate) const PARALLEL_COSINE: f64 = 0.985;
 impl Cut {
     /// Whether this cut's plane is parallel to `other`'s (within 10°).
     pub fn is_parallel_to(&self, other: &Cut) -> bool {
-        (self.normal[0] * other.normal[0] + self.normal[1] * other.normal[1]).abs()
-            > PARALLEL_COSINE
+        self.facing(other.normal).abs() > PARALLEL_COSINE
+    }
+
+    /// Cosine of the angle between this cut's normal and `normal` (unit, item xy plane).
+    pub fn facing(&self, normal: [f64; 2]) -> f64 {
+        self.normal[0] * normal[0] + self.normal[1] * normal[1]
     }
 
     /// How far the crack has gone down from the top (m).
