@@ -7,8 +7,12 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn schema() -> serde_json::Value {
+    schema_of("tree")
+}
+
+fn schema_of(format: &str) -> serde_json::Value {
     let out = Command::new(env!("CARGO_BIN_EXE_sous"))
-        .arg("schema")
+        .args(["schema", format])
         .output()
         .expect("sous schema runs");
     assert!(out.status.success());
@@ -17,6 +21,12 @@ fn schema() -> serde_json::Value {
 
 /// The tree files under `dir` (scene files, in `scenes/`, describe worlds, not trees).
 fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    files_under(dir, out, |p| !p.to_string_lossy().ends_with(".test.yaml"));
+}
+
+/// The `*.yaml` files under `dir` that `keep` accepts, sorted, outside `scenes/` and
+/// `materials/`.
+fn files_under(dir: &Path, out: &mut Vec<PathBuf>, keep: fn(&Path) -> bool) {
     let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
         .expect("readable dir")
         .map(|e| e.expect("entry").path())
@@ -30,10 +40,8 @@ fn yaml_files(dir: &Path, out: &mut Vec<PathBuf>) {
             continue;
         }
         if p.is_dir() {
-            yaml_files(&p, out);
-        } else if p.extension().is_some_and(|e| e == "yaml")
-            && !p.to_string_lossy().ends_with(".test.yaml")
-        {
+            files_under(&p, out, keep);
+        } else if p.extension().is_some_and(|e| e == "yaml") && keep(&p) {
             out.push(p);
         }
     }
@@ -103,4 +111,46 @@ fn a_misspelt_kind_or_port_is_named_by_the_validator() {
         // One mistake, not a screenful of every kind that did not match.
         assert!(found.len() <= 3, "{file}: {found:#?}");
     }
+}
+
+#[test]
+fn every_tree_test_validates_and_a_misspelt_key_is_named() {
+    let validator =
+        jsonschema::draft202012::new(&schema_of("test")).expect("a valid draft 2020-12 schema");
+    let mut files = Vec::new();
+    files_under(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("trees"),
+        &mut files,
+        |p| p.to_string_lossy().ends_with(".test.yaml"),
+    );
+    assert!(files.len() >= 10, "{files:?}");
+    for file in &files {
+        let errors: Vec<String> = validator
+            .iter_errors(&as_json(file))
+            .map(|e| format!("{} at {}", e, e.instance_path))
+            .collect();
+        assert!(errors.is_empty(), "{}: {errors:#?}", file.display());
+    }
+    // The mistakes the tree-test reader refuses, each named by the validator.
+    let case = |body: &str| -> serde_json::Value {
+        serde_yaml::from_str(&format!("tree: t.yaml\ncases:\n  - name: c\n{body}")).expect("YAML")
+    };
+    for (body, word) in [
+        ("    expcet: { status: success }\n", "expcet"),
+        ("    expect: { staus: success }\n", "staus"),
+        ("    expect: { status: sucess }\n", "sucess"),
+        ("    mocks: { a: { status: success, sett: {} } }\n", "sett"),
+        ("    world: real\n", "real"),
+        ("    expect: { ticks: { most: 3 } }\n", "most"),
+    ] {
+        let found: Vec<String> = validator
+            .iter_errors(&case(body))
+            .map(|e| e.to_string())
+            .collect();
+        assert!(
+            found.iter().any(|e| e.contains(word)),
+            "{body}: no error names `{word}`: {found:#?}"
+        );
+    }
+    assert!(validator.is_valid(&case("    expect: { ticks: { max: 3 } }\n")));
 }

@@ -86,7 +86,7 @@ pub enum Command {
     Test(test::Args),
     /// Print a tree with its kinds, names and ports.
     Show(show::Args),
-    /// Print the JSON Schema of the tree format, with every registered node.
+    /// Print the JSON Schema of tree files (with every registered node) or tree tests.
     Schema(schema::Args),
     /// The node reference: every kind, or one, with its ports, types, ranges and an example.
     Nodes(nodes::Args),

@@ -10,6 +10,7 @@ pub mod render;
 pub mod report;
 pub mod schema;
 pub mod spanned;
+pub mod test_schema;
 
 use std::path::Path;
 

@@ -9,7 +9,7 @@ use crate::value::ValueType;
 use crate::yaml::json::value_to_json;
 use crate::yaml::loader::{Catalog, SUBTREE_KIND};
 
-const IDENT: &str = "^[A-Za-z_][A-Za-z0-9_]*$";
+pub(crate) const IDENT: &str = "^[A-Za-z_][A-Za-z0-9_]*$";
 const REF: &str = "^\\$[A-Za-z_][A-Za-z0-9_]*(\\.[A-Za-z_][A-Za-z0-9_]*)*$";
 /// A literal string: empty, not starting with `$`, or starting with the `$$` escape.
 const LITERAL_STRING: &str = "^(?:$|[^$]|\\$\\$)";
@@ -284,7 +284,7 @@ fn literal(ty: ValueType) -> Json {
 }
 
 /// Any literal: not null, and no unescaped `$` at the start of a string.
-fn literal_any() -> Json {
+pub(crate) fn literal_any() -> Json {
     json!({
         "anyOf": [
             { "type": ["boolean", "number", "array", "object"] },
