@@ -3,11 +3,11 @@
 //! pipeline's reason (`markers_not_found`, `occluded`, `no_dough`, …) when they cannot see.
 
 mod dough;
-mod item;
+mod locate_item;
 mod marker;
 
 pub use dough::{DoughWithinTolerance, PlanStroke};
-pub use item::LocateItem;
+pub use locate_item::LocateItem;
 pub use marker::{BoardMoved, MarkerPose, MarkerVisible};
 
 use sous_engine::{Action, NodeSpec, Registry, RegistryError, Status, TickContext};

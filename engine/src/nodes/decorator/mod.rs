@@ -5,7 +5,7 @@ pub(crate) mod force_failure;
 pub(crate) mod force_success;
 pub(crate) mod inverter;
 pub(crate) mod keep_running_until_failure;
-pub(crate) mod loop_queue;
+pub(crate) mod r#loop;
 pub(crate) mod precondition;
 pub(crate) mod repeat;
 pub(crate) mod repeat_until_success;

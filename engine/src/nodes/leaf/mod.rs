@@ -1,7 +1,8 @@
 //! Logic leaves: constant statuses, waiting on the simulation clock, blackboard writes,
 //! scripts and expression checks.
 
-pub(crate) mod always;
+pub(crate) mod always_failure;
+pub(crate) mod always_success;
 pub(crate) mod check;
 pub(crate) mod pop_front;
 pub(crate) mod script;
