@@ -34,7 +34,7 @@ use crate::safety::Safety;
 use crate::scene::Scene;
 use crate::sensors::FtSensor;
 use crate::tools::Tool;
-use crate::world::{Board, Furniture, Table};
+use crate::world::{BoardBody, Furniture, Table};
 
 /// A safety stop clears only once the contact force is below this fraction of the limit…
 const RECOVERY_FORCE_FRACTION: f64 = 0.2;
@@ -685,7 +685,7 @@ impl Cell {
         &self.furniture.table
     }
 
-    pub fn board(&self) -> Option<&Board> {
+    pub fn board(&self) -> Option<&BoardBody> {
         self.furniture.board.as_ref()
     }
 

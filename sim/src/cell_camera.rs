@@ -12,8 +12,8 @@ use sous_perception::{Camera, CameraError, Frame, Intrinsics, WorkspaceLayout};
 use crate::faults::{FaultKind, Faults};
 
 use crate::camera::{
-    Board, CameraModel, CameraRenderer, ItemFootprint, Outline, RenderError, SensorEffects,
-    TableScene, ThicknessMap, ToolFootprint,
+    BoardAppearance, CameraModel, CameraRenderer, ItemFootprint, Outline, RenderError,
+    SensorEffects, TableScene, ThicknessMap, ToolFootprint,
 };
 use crate::cell::Cell;
 use crate::contact::ToolShape;
@@ -92,7 +92,7 @@ impl Cell {
         if let Some(board) = self.board() {
             let (_, _, yaw) = board.pose.rotation.euler_angles();
             let t = board.pose.translation.vector;
-            let mut drawn = Board::new(&layout, [t.x, t.y], yaw);
+            let mut drawn = BoardAppearance::new(&layout, [t.x, t.y], yaw);
             drawn.size = [board.size.x, board.size.y];
             drawn.thickness = board.size.z;
             scene = scene.with_board(drawn);

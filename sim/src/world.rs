@@ -61,9 +61,12 @@ pub struct Table {
     pub collider: ColliderHandle,
 }
 
-/// The cutting board: a box whose top-face centre is at `pose`.
+/// The cutting board's rigid body in the physics world: a kinematic box whose top-face centre
+/// is at `pose` (world frame). What the camera draws of it is
+/// [`BoardAppearance`](crate::camera::BoardAppearance); the food lying on it is
+/// [`CuttingBoard`](crate::food::CuttingBoard).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Board {
+pub struct BoardBody {
     /// Top-face centre now.
     pub pose: Isometry3<f64>,
     /// Top-face centre at t = 0.
@@ -78,7 +81,7 @@ pub struct Board {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Furniture {
     pub table: Table,
-    pub board: Option<Board>,
+    pub board: Option<BoardBody>,
     disturbances: Vec<Disturbance>,
 }
 
@@ -124,7 +127,7 @@ impl Furniture {
                 body,
                 &mut world.bodies,
             );
-            Board {
+            BoardBody {
                 pose,
                 initial: pose,
                 size,
@@ -196,8 +199,8 @@ impl Furniture {
         wrench
     }
 
-    /// Board displacement at time `t`: each disturbance slides it at constant speed from `at`
-    /// to `at + duration`.
+    /// Board displacement (world, m) at time `t` (s): each disturbance slides it at constant
+    /// speed from `at` to `at + duration`.
     pub fn board_shift(&self, t: f64) -> Vector3<f64> {
         self.disturbances
             .iter()

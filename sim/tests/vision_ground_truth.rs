@@ -10,8 +10,8 @@ use opencv::prelude::*;
 use sous_perception::pose::{pose_difference, to_pose};
 use sous_perception::{VisionError, VisionPipeline, WorkspaceLayout, MEASURING_AXES};
 use sous_sim::camera::{
-    Board, CameraModel, CameraRenderer, ItemFootprint, Outline, SensorEffects, TableScene,
-    ThicknessMap, ToolFootprint,
+    BoardAppearance, CameraModel, CameraRenderer, ItemFootprint, Outline, SensorEffects,
+    TableScene, ThicknessMap, ToolFootprint,
 };
 
 fn noisy() -> SensorEffects {
@@ -27,8 +27,8 @@ fn renderer(layout: &WorkspaceLayout) -> CameraRenderer {
 }
 
 /// A board to the right of the workspace, slightly turned, its marker in view.
-fn board(layout: &WorkspaceLayout) -> Board {
-    Board::new(layout, [0.78, 0.0], FRAC_PI_2 + 0.05)
+fn board(layout: &WorkspaceLayout) -> BoardAppearance {
+    BoardAppearance::new(layout, [0.78, 0.0], FRAC_PI_2 + 0.05)
 }
 
 fn round() -> ThicknessMap {

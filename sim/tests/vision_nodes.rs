@@ -6,14 +6,14 @@ use std::path::Path;
 use sous_engine::yaml::loader::load_str;
 use sous_engine::{Registry, Status, Tree, Value};
 use sous_perception::WorkspaceLayout;
-use sous_sim::camera::{Board, SensorEffects, SimCamera, TableScene, ThicknessMap};
+use sous_sim::camera::{BoardAppearance, SensorEffects, SimCamera, TableScene, ThicknessMap};
 
 /// An elliptical dough of semi-axes `a` (along x) and `b` (along y), m.
 fn camera(a: f64, b: f64) -> SimCamera {
     let layout = WorkspaceLayout::default();
     let scene = TableScene::new(layout)
         .with_dough(ThicknessMap::ellipse([0.5, 0.0], a, b, 0.0, 0.012))
-        .with_board(Board::new(
+        .with_board(BoardAppearance::new(
             &layout,
             [0.78, 0.0],
             std::f64::consts::FRAC_PI_2,

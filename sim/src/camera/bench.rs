@@ -9,7 +9,9 @@ use opencv::core::Mat;
 use serde::Serialize;
 use sous_perception::{DoughTarget, StrokePlanner, VisionPipeline, WorkspaceLayout};
 
-use super::{Board, CameraModel, CameraRenderer, SensorEffects, TableScene, ThicknessMap};
+use super::{
+    BoardAppearance, CameraModel, CameraRenderer, SensorEffects, TableScene, ThicknessMap,
+};
 
 /// How many distinct frames to render and how many timed passes to make over them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -126,7 +128,7 @@ fn scene(i: usize, seed: u64) -> TableScene {
     };
     TableScene::new(layout)
         .with_dough(dough)
-        .with_board(Board::new(
+        .with_board(BoardAppearance::new(
             &layout,
             [0.78, 0.0],
             PI / 2.0 + 0.05 * (k * 0.9).sin(),

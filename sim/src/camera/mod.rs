@@ -34,11 +34,12 @@ impl Default for TableSurface {
     }
 }
 
-/// The cutting board: a box of `size` (length along its local x, width along y) and
-/// `thickness` (m), centre and yaw on the table, carrying one marker at `marker_offset` (board
-/// frame, m) on its top face.
+/// What the camera renders of the cutting board: a box of `size` (length along its local x,
+/// width along y) and `thickness` (m), centre and yaw on the table, carrying one marker at
+/// `marker_offset` (board frame, m) on its top face. The board's rigid body in the physics
+/// world is [`BoardBody`](crate::world::BoardBody).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Board {
+pub struct BoardAppearance {
     pub centre: [f64; 2],
     pub yaw: f64,
     pub size: [f64; 2],
@@ -52,10 +53,10 @@ pub struct Board {
 /// Where every board carries its marker: board frame, m (near one end, on the long axis).
 pub const BOARD_MARKER_OFFSET: [f64; 2] = [0.10, 0.0];
 
-impl Board {
+impl BoardAppearance {
     /// A 30 × 20 × 2 cm beech board with the layout's board marker near one end.
     pub fn new(layout: &WorkspaceLayout, centre: [f64; 2], yaw: f64) -> Self {
-        Board {
+        BoardAppearance {
             centre,
             yaw,
             size: [0.30, 0.20],
@@ -322,7 +323,7 @@ impl Default for SensorEffects {
 pub struct TableScene {
     pub layout: WorkspaceLayout,
     pub table: TableSurface,
-    pub board: Option<Board>,
+    pub board: Option<BoardAppearance>,
     pub dough: Option<ThicknessMap>,
     pub items: Vec<ItemFootprint>,
     pub tool: Option<ToolFootprint>,
@@ -351,7 +352,7 @@ impl TableScene {
         self
     }
 
-    pub fn with_board(mut self, board: Board) -> Self {
+    pub fn with_board(mut self, board: BoardAppearance) -> Self {
         self.board = Some(board);
         self
     }
@@ -411,7 +412,7 @@ mod tests {
     #[test]
     fn the_board_marker_sits_on_the_board_top() {
         let layout = WorkspaceLayout::default();
-        let board = Board::new(&layout, [0.6, 0.3], std::f64::consts::FRAC_PI_2);
+        let board = BoardAppearance::new(&layout, [0.6, 0.3], std::f64::consts::FRAC_PI_2);
         let m = board.marker(layout.table_z);
         assert!((m.centre[0] - 0.6).abs() < 1e-12 && (m.centre[1] - 0.4).abs() < 1e-12);
         assert!((m.centre[2] - 0.02).abs() < 1e-12);
