@@ -25,15 +25,27 @@ use crate::sensors::FtSensorConfig;
 /// A scene that failed to load.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SceneError {
+    /// A value or field at a known place in a scene file is wrong.
     #[error("{file}:{line}:{column}: {message}")]
     Invalid {
+        /// The file that wrote the offending value (in an `extends:` chain, the one that set it).
         file: String,
+        /// 1-based line of the value.
         line: usize,
+        /// 1-based column of the value.
         column: usize,
+        /// What is wrong, with the allowed range or a did-you-mean where there is one.
         message: String,
     },
+    /// An error with no place in the file: unreadable file, YAML that does not parse, a
+    /// scene with `extends:` given as text.
     #[error("{file}: {message}")]
-    Other { file: String, message: String },
+    Other {
+        /// The scene file.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 /// A whole scene. World frame: z up, metres, radians, seconds.
@@ -43,17 +55,24 @@ pub struct Scene {
     /// Seed of every random stream of the cell (sensor noise, …).
     #[serde(default)]
     pub seed: u64,
+    /// The Panda arm: base pose, start joints, nullspace posture and holding gains.
     pub arm: ArmConfig,
     /// `tool: { rolling_pin: {…} }`, `tool: { knife: {…} }` or `tool: { disc_probe: {…} }`.
     #[serde(with = "serde_yaml::with::singleton_map")]
     pub tool: ToolConfig,
+    /// The wrist force/torque sensor's noise and low-pass filter.
     pub ft_sensor: FtSensorSection,
+    /// Safety limits the arm is stopped at, and how setpoints may approach a surface.
     pub limits: LimitsSection,
+    /// The table the arm and board stand on.
     pub table: TableConfig,
+    /// The cutting board on the table; none when absent (food `items:` need one).
     #[serde(default)]
     pub board: Option<BoardConfig>,
+    /// Scripted pushes of the board during the run; none when absent.
     #[serde(default)]
     pub disturbances: Vec<Disturbance>,
+    /// The overhead camera vision nodes see through; none when absent.
     #[serde(default)]
     pub camera: Option<CameraConfig>,
     /// Owned by the dough model: kept as YAML for it to parse with its own types.
@@ -72,13 +91,16 @@ pub struct Scene {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseConfig {
+    /// Position x, y, z, world frame, m.
     #[serde(deserialize_with = "finite3")]
     pub position: [f64; 3],
+    /// Roll, pitch, yaw, rad; default `[0, 0, 0]`.
     #[serde(default, deserialize_with = "finite3")]
     pub rpy: [f64; 3],
 }
 
 impl PoseConfig {
+    /// The pose as a rigid transform (the posed frame in the world).
     pub fn isometry(&self) -> Isometry3<f64> {
         Isometry3::from_parts(
             Translation3::from(Vector3::from(self.position)),
@@ -87,39 +109,44 @@ impl PoseConfig {
     }
 }
 
+/// The arm: a Franka Panda under Cartesian impedance control.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ArmConfig {
-    /// Pose of the arm base (DH frame 0).
+    /// Pose of the arm base (DH frame 0) in the world.
     pub base: PoseConfig,
-    /// Joint angles at t = 0, rad (checked against the joint limits when the cell is built).
+    /// Joint angles q1…q7 at t = 0, rad, each in [−10, 10] (checked against the Panda's joint
+    /// limits when the cell is built).
     #[serde(deserialize_with = "finite7")]
     pub initial_joints: [f64; 7],
-    /// Posture the nullspace task pulls towards; the initial joints when absent.
+    /// Joint angles q1…q7 (rad) the nullspace task pulls towards; the initial joints when
+    /// absent.
     #[serde(default, deserialize_with = "option_finite7")]
     pub posture: Option<[f64; 7]>,
     /// Gains the arm holds with when no skill runs.
     pub gains: GainsConfig,
 }
 
+/// Cartesian impedance gains; damping is `2·ζ·√K` per axis.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GainsConfig {
-    /// N/m per world axis, each in [0, 5000].
+    /// Translational stiffness along world x, y, z, N/m, each in [0, 5000].
     #[serde(deserialize_with = "stiffness_translational")]
     pub translational: [f64; 3],
-    /// N·m/rad per world axis, each in [0, 300].
+    /// Rotational stiffness about world x, y, z, N·m/rad, each in [0, 300].
     #[serde(deserialize_with = "stiffness_rotational")]
     pub rotational: [f64; 3],
-    /// ζ in [0, 2].
+    /// Damping ratio ζ, in [0, 2] (1 = critical).
     #[serde(deserialize_with = "damping_ratio")]
     pub damping_ratio: f64,
-    /// N·m/rad in [0, 100].
+    /// Stiffness of the nullspace posture task, N·m/rad, in [0, 100].
     #[serde(deserialize_with = "nullspace")]
     pub nullspace: f64,
 }
 
 impl GainsConfig {
+    /// The gains as the skills' controller takes them.
     pub fn gains(&self) -> Gains {
         Gains {
             translational: Vector3::from(self.translational),
@@ -131,40 +158,58 @@ impl GainsConfig {
 }
 
 /// The tool on the flange, with its mass (kg) and the TCP's distance below the flange (m).
+/// Tool frame: x the tool's long axis, z from the flange towards the work.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum ToolConfig {
+    /// A rolling pin: a cylinder along the tool x axis, centred on the TCP.
     RollingPin {
+        /// Cylinder radius, m, in (0, 2].
         #[serde(deserialize_with = "length")]
         radius: f64,
+        /// Cylinder length along the tool x axis, m, in (0, 2].
         #[serde(deserialize_with = "length")]
         length: f64,
+        /// Tool mass, kg, in [0, 5].
         #[serde(deserialize_with = "tool_mass")]
         mass: f64,
+        /// TCP (the pin's axis) below the flange along the flange z axis, m, in [0, 1].
         #[serde(deserialize_with = "offset")]
         offset: f64,
     },
+    /// A knife: a thin blade in the tool x–z plane whose cutting edge runs along the tool x
+    /// axis through the TCP.
     Knife {
+        /// Edge length, m, in (0, 2].
         #[serde(deserialize_with = "length")]
         length: f64,
+        /// Blade height from the edge up towards the flange, m, in (0, 2].
         #[serde(deserialize_with = "length")]
         height: f64,
+        /// Blade thickness along the tool y axis, m, in (0, 2].
         #[serde(deserialize_with = "length")]
         thickness: f64,
+        /// Tool mass, kg, in [0, 5].
         #[serde(deserialize_with = "tool_mass")]
         mass: f64,
+        /// TCP (the middle of the edge) below the flange along the flange z axis, m, in [0, 1].
         #[serde(deserialize_with = "offset")]
         offset: f64,
     },
     /// Seed 000's hardness probe: a flat disc (`diameter`, 1 cm in the paper) on a rod of
     /// `length` (default 5 cm).
     DiscProbe {
+        /// Disc (and rod) diameter, m, in (0, 2].
         #[serde(deserialize_with = "length")]
         diameter: f64,
+        /// Rod length from the disc's face up towards the flange, m, in (0, 2]; default 0.05.
         #[serde(default = "default_probe_length", deserialize_with = "length")]
         length: f64,
+        /// Tool mass, kg, in [0, 5].
         #[serde(deserialize_with = "tool_mass")]
         mass: f64,
+        /// TCP (the centre of the disc's face) below the flange along the flange z axis, m,
+        /// in [0, 1].
         #[serde(deserialize_with = "offset")]
         offset: f64,
     },
@@ -175,6 +220,7 @@ fn default_probe_length() -> f64 {
 }
 
 impl ToolConfig {
+    /// The tool's geometry in the TCP frame.
     pub fn shape(&self) -> ToolShape {
         match *self {
             ToolConfig::RollingPin { radius, length, .. } => {
@@ -196,6 +242,7 @@ impl ToolConfig {
         }
     }
 
+    /// Tool mass, kg.
     pub fn mass(&self) -> f64 {
         match *self {
             ToolConfig::RollingPin { mass, .. }
@@ -204,6 +251,7 @@ impl ToolConfig {
         }
     }
 
+    /// TCP distance below the flange along the flange z axis, m.
     pub fn offset(&self) -> f64 {
         match *self {
             ToolConfig::RollingPin { offset, .. }
@@ -213,21 +261,25 @@ impl ToolConfig {
     }
 }
 
+/// The force/torque sensor between flange and tool: white noise on each axis, then a
+/// low-pass filter.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FtSensorSection {
-    /// N, in [0, 10].
+    /// Standard deviation of the force noise per axis, N, in [0, 10].
     #[serde(deserialize_with = "force_noise")]
     pub force_noise_std: f64,
-    /// N·m, in [0, 1].
+    /// Standard deviation of the torque noise per axis, N·m, in [0, 1].
     #[serde(deserialize_with = "torque_noise")]
     pub torque_noise_std: f64,
-    /// Hz, in [0, 500] (0 = unfiltered).
+    /// Cut-off frequency of the sensor's low-pass filter, Hz, in (0, 500] (0 is refused: it
+    /// would pass nothing).
     #[serde(deserialize_with = "cutoff")]
     pub cutoff_hz: f64,
 }
 
 impl FtSensorSection {
+    /// The sensor model's configuration.
     pub fn config(&self) -> FtSensorConfig {
         FtSensorConfig {
             force_noise_std: self.force_noise_std,
@@ -237,13 +289,16 @@ impl FtSensorSection {
     }
 }
 
+/// Safety limits, world frame: the running motion is stopped with a failure when the contact
+/// force, TCP speed or TCP position exceeds them; setpoints are clamped into the workspace box
+/// and, near a surface, slowed and kept from pressing deeper than `press_depth`.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LimitsSection {
-    /// N, in (0, 500].
+    /// Largest contact force magnitude on the tool, N, in (0, 500].
     #[serde(deserialize_with = "force_limit")]
     pub contact_force: f64,
-    /// m/s, in (0, 3].
+    /// Largest TCP linear speed, m/s, in (0, 3].
     #[serde(deserialize_with = "speed_limit")]
     pub tcp_speed: f64,
     /// How far below the contact surface (table top plus the tool's reach below the TCP) a
@@ -261,6 +316,7 @@ pub struct LimitsSection {
         deserialize_with = "approach_speed"
     )]
     pub approach_speed: f64,
+    /// Axis-aligned box (world frame) the TCP must stay in.
     pub workspace: WorkspaceBox,
 }
 
@@ -270,6 +326,7 @@ fn default_approach_zone() -> f64 {
     0.05
 }
 
+/// 2 cm/s: slow enough for a soft arm to meet the surface without an impact spike.
 fn default_approach_speed() -> f64 {
     0.02
 }
@@ -278,16 +335,20 @@ fn default_press_depth() -> f64 {
     0.01
 }
 
+/// An axis-aligned box in the world frame; `min` must be below `max` on every axis.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorkspaceBox {
+    /// Lower corner x, y, z, m.
     #[serde(deserialize_with = "finite3")]
     pub min: [f64; 3],
+    /// Upper corner x, y, z, m.
     #[serde(deserialize_with = "finite3")]
     pub max: [f64; 3],
 }
 
 impl LimitsSection {
+    /// The limits the safety layer checks every control step.
     pub fn limits(&self) -> SafetyLimits {
         SafetyLimits {
             contact_force: self.contact_force,
@@ -298,19 +359,20 @@ impl LimitsSection {
     }
 }
 
-/// The table: a box whose top face is at `top_z`.
+/// The table: a fixed box whose top face is at `top_z`, axis-aligned in the world frame.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TableConfig {
+    /// Table top height above the world origin, m.
     #[serde(deserialize_with = "finite")]
     pub top_z: f64,
-    /// Centre of the top face in x, y, m.
+    /// Centre of the top face in world x, y, m.
     #[serde(deserialize_with = "finite2")]
     pub center: [f64; 2],
-    /// Extent in x, y, m, each in (0, 10].
+    /// Extent of the top face along world x, y, m, each in (0, 10].
     #[serde(deserialize_with = "extent2")]
     pub size: [f64; 2],
-    /// m, in (0, 10].
+    /// Table thickness below the top face, m, in (0, 10].
     #[serde(deserialize_with = "extent")]
     pub thickness: f64,
 }
@@ -319,8 +381,10 @@ pub struct TableConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BoardConfig {
+    /// Centre of the board's top face in the world; its axes are the board frame (x along
+    /// the length, z up). Put `position` z at the table top plus the board's thickness.
     pub pose: PoseConfig,
-    /// Extent in x, y, z, m, each in (0, 10].
+    /// Length, width, thickness along the board's x, y, z, m, each in (0, 10].
     #[serde(deserialize_with = "extent3")]
     pub size: [f64; 3],
     /// Where the board really lies is drawn from the scene seed around `pose` (seed 000 §IV
@@ -380,10 +444,13 @@ impl BoardConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Disturbance {
+    /// Time the push starts, s, in [0, 1e6].
     #[serde(deserialize_with = "time")]
     pub at: f64,
+    /// Board displacement x, y, z over the push, world frame, m; pushes add up.
     #[serde(deserialize_with = "finite3")]
     pub move_board: [f64; 3],
+    /// How long the push takes, s, in [0, 1e6] (0: a jump); default 0.2.
     #[serde(default = "default_duration", deserialize_with = "time")]
     pub duration: f64,
 }
@@ -396,25 +463,32 @@ fn default_duration() -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CameraConfig {
+    /// Image width, px, in [1, 8192].
     pub width: u32,
+    /// Image height, px, in [1, 8192].
     pub height: u32,
+    /// Focal length along the image x axis, px, in (0, 1e5].
     #[serde(deserialize_with = "focal")]
     pub fx: f64,
+    /// Focal length along the image y axis, px, in (0, 1e5].
     #[serde(deserialize_with = "focal")]
     pub fy: f64,
+    /// Principal point x, px (usually width / 2).
     #[serde(deserialize_with = "finite")]
     pub cx: f64,
+    /// Principal point y, px (usually height / 2).
     #[serde(deserialize_with = "finite")]
     pub cy: f64,
-    /// Camera pose in the world (optical frame: z along the view direction).
+    /// Camera pose in the world (optical frame: z along the view direction, x to the image's
+    /// right, y down it).
     pub pose: PoseConfig,
-    /// Pixel noise standard deviation, grey levels in [0, 255].
+    /// Pixel noise standard deviation, grey levels, in [0, 255]; default 0.
     #[serde(default, deserialize_with = "pixel_noise")]
     pub noise_std: f64,
-    /// Blur radius, px in [0, 50].
+    /// Blur radius, px, in [0, 50] (a Gaussian of σ = radius / 2); default 0.
     #[serde(default, deserialize_with = "blur")]
     pub blur_px: f64,
-    /// Exposure gain in (0, 10].
+    /// Exposure gain, in (0, 10] (1 = nominal); default 1.
     #[serde(default = "unit", deserialize_with = "exposure")]
     pub exposure: f64,
     /// The square the four workspace markers frame, one diagonally outside each corner
@@ -429,8 +503,10 @@ pub struct CameraConfig {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WorkspaceConfig {
+    /// Centre of the square on the table, world x, y, m.
     #[serde(deserialize_with = "finite2")]
     pub centre: [f64; 2],
+    /// Side of the square, m, in (0, 3].
     #[serde(deserialize_with = "workspace_size")]
     pub size: f64,
 }
