@@ -16,12 +16,16 @@ use super::{
 /// How many distinct frames to render and how many timed passes to make over them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct VisionBenchConfig {
+    /// Distinct scenes rendered, one frame each.
     pub frames: usize,
+    /// Timed passes over all frames.
     pub passes: usize,
+    /// Seed of the rendered scenes' texture and noise.
     pub seed: u64,
 }
 
 impl Default for VisionBenchConfig {
+    /// 12 frames, 5 passes, seed 1.
     fn default() -> Self {
         VisionBenchConfig {
             frames: 12,
@@ -34,9 +38,13 @@ impl Default for VisionBenchConfig {
 /// Summary of one timed quantity over all frames and passes (milliseconds).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Timing {
+    /// Median, ms.
     pub median: f64,
+    /// Mean, ms.
     pub mean: f64,
+    /// 90th percentile, ms.
     pub p90: f64,
+    /// Fastest, ms.
     pub min: f64,
 }
 
@@ -61,9 +69,13 @@ impl Timing {
 /// What `sous bench vision` reports.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct VisionBenchReport {
+    /// Distinct frames timed.
     pub frames: usize,
+    /// Timed passes over them.
     pub passes: usize,
+    /// Frame width, px.
     pub width: u32,
+    /// Frame height, px.
     pub height: u32,
     /// `aruco::detect_markers` alone (the reference cost of seeing markers at all).
     pub detect_ms: Timing,
@@ -108,6 +120,7 @@ impl VisionBenchReport {
 /// Why the benchmark could not run.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum VisionBenchError {
+    /// Rendering a frame or setting up the pipeline failed.
     #[error("vision bench: {0}")]
     Setup(String),
 }

@@ -18,8 +18,11 @@ pub const DOUGH_EDGE_THICKNESS: f64 = 0.0005;
 /// and its extent (x_min, y_min, x_max, y_max) in metres. Its height is the layout's table_z.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TableSurface {
+    /// Mean colour, BGR.
     pub colour: [u8; 3],
+    /// Amplitude of the smooth texture around `colour`, grey levels.
     pub texture_contrast: f64,
+    /// x_min, y_min, x_max, y_max of the drawn table top, world frame, m.
     pub extent: [f64; 4],
 }
 
@@ -40,13 +43,21 @@ impl Default for TableSurface {
 /// world is [`BoardBody`](crate::world::BoardBody).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoardAppearance {
+    /// Centre of the board in world x, y, m.
     pub centre: [f64; 2],
+    /// Rotation of the board frame about world z, rad.
     pub yaw: f64,
+    /// Length along the board's x and width along its y, m.
     pub size: [f64; 2],
+    /// Height of the top face above the table, m.
     pub thickness: f64,
+    /// ArUco id (4×4_50 dictionary) of the marker on the top face.
     pub marker_id: i32,
+    /// Side of the marker's black square, m.
     pub marker_side: f64,
+    /// Marker centre in the board frame (x, y from the board's centre), m.
     pub marker_offset: [f64; 2],
+    /// Board colour, BGR.
     pub colour: [u8; 3],
 }
 
@@ -68,7 +79,8 @@ impl BoardAppearance {
         }
     }
 
-    /// The board marker as placed in the world (on the top face, yaw of the board).
+    /// The board marker as placed in the world (on the top face, yaw of the board); `table_z`
+    /// is the table top height, m.
     pub fn marker(&self, table_z: f64) -> MarkerPlacement {
         let (sin, cos) = self.yaw.sin_cos();
         let [ox, oy] = self.marker_offset;
@@ -88,7 +100,9 @@ impl BoardAppearance {
 /// The outline of a flat-topped thing seen from above.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Outline {
+    /// A rectangle of the footprint's size.
     Rectangle,
+    /// The ellipse inscribed in that rectangle.
     Ellipse,
 }
 
@@ -96,11 +110,17 @@ pub enum Outline {
 /// `size` (full lengths along its local x and y, m) at `top` height above the table.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ItemFootprint {
+    /// Centre in world x, y, m.
     pub centre: [f64; 2],
+    /// Rotation of the item's local x about world z, rad.
     pub yaw: f64,
+    /// Full lengths along the item's local x and y, m.
     pub size: [f64; 2],
+    /// Height of the top face above the table top (not the board's), m.
     pub top: f64,
+    /// Shape of the top face.
     pub outline: Outline,
+    /// Colour, BGR.
     pub colour: [u8; 3],
 }
 
@@ -109,15 +129,21 @@ pub struct ItemFootprint {
 /// top) with yaw about z.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ToolFootprint {
+    /// Centre in world x, y and the height of the silhouette's top in world z, m.
     pub centre: [f64; 3],
+    /// Rotation of the long axis about world z, rad.
     pub yaw: f64,
+    /// Extent along the long axis, m.
     pub length: f64,
+    /// Extent across it, m.
     pub width: f64,
+    /// Colour, BGR (drawn shaded as a cylinder).
     pub colour: [u8; 3],
 }
 
 impl ToolFootprint {
-    /// A beech rolling pin (4.5 cm diameter, 40 cm long) whose axis is at `centre`.
+    /// A beech rolling pin (4.5 cm diameter, 40 cm long) whose axis is at `centre` (world, m),
+    /// turned by `yaw` (rad) about world z.
     pub fn rolling_pin(centre: [f64; 3], yaw: f64) -> Self {
         ToolFootprint {
             centre: [centre[0], centre[1], centre[2] + 0.0225],
@@ -134,17 +160,24 @@ impl ToolFootprint {
 /// centres the thickness is bilinear; beyond the grid it falls to zero over half a cell.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ThicknessMap {
+    /// World x, y of the grid's corner (the outer corner of cell (0, 0)), m.
     pub origin: [f64; 2],
+    /// Side of a square cell, m.
     pub cell_size: f64,
+    /// Cells along world x.
     pub nx: usize,
+    /// Cells along world y.
     pub ny: usize,
+    /// Thickness at each cell centre, row-major (`j * nx + i`), m.
     pub thickness: Vec<f64>,
 }
 
 /// Area (m²) and centroid (world xy) of what the renderer draws as dough.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoughFootprint {
+    /// Area, m².
     pub area: f64,
+    /// Centroid in world x, y, m (NaN when nothing is drawn).
     pub centroid: [f64; 2],
 }
 
@@ -302,8 +335,11 @@ impl ThicknessMap {
 /// pixels of the final image) and an exposure gain (1 = nominal).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SensorEffects {
+    /// Standard deviation of the additive pixel noise, grey levels.
     pub noise_sigma: f64,
+    /// σ of the Gaussian blur, px of the final image (0: none).
     pub blur_sigma: f64,
+    /// Exposure gain, 1 = nominal.
     pub exposure: f64,
 }
 
@@ -321,12 +357,19 @@ impl Default for SensorEffects {
 /// What lies on the table, as the camera renderer draws it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TableScene {
+    /// Workspace square, its four markers, the table height and the board marker's id and size.
     pub layout: WorkspaceLayout,
+    /// The table top's look.
     pub table: TableSurface,
+    /// The cutting board with its marker, if any.
     pub board: Option<BoardAppearance>,
+    /// The dough's thickness over the table, if any.
     pub dough: Option<ThicknessMap>,
+    /// Food items (or anything flat-topped), drawn above the board in this order.
     pub items: Vec<ItemFootprint>,
+    /// The tool on the flange, drawn on top of everything.
     pub tool: Option<ToolFootprint>,
+    /// Sensor and optics effects applied to every frame.
     pub effects: SensorEffects,
     /// Seeds the table texture (fixed for a scene) and, mixed with the frame number, the noise.
     pub seed: u64,
@@ -347,31 +390,43 @@ impl TableScene {
         }
     }
 
+    /// The scene with `dough` on the table.
+    #[must_use]
     pub fn with_dough(mut self, dough: ThicknessMap) -> Self {
         self.dough = Some(dough);
         self
     }
 
+    /// The scene with the cutting board drawn as `board`.
+    #[must_use]
     pub fn with_board(mut self, board: BoardAppearance) -> Self {
         self.board = Some(board);
         self
     }
 
+    /// The scene with `item` added on top of the items already there.
+    #[must_use]
     pub fn with_item(mut self, item: ItemFootprint) -> Self {
         self.items.push(item);
         self
     }
 
+    /// The scene with the tool drawn as `tool`.
+    #[must_use]
     pub fn with_tool(mut self, tool: ToolFootprint) -> Self {
         self.tool = Some(tool);
         self
     }
 
+    /// The scene rendered with `effects`.
+    #[must_use]
     pub fn with_effects(mut self, effects: SensorEffects) -> Self {
         self.effects = effects;
         self
     }
 
+    /// The scene with the texture and noise seed `seed`.
+    #[must_use]
     pub fn with_seed(mut self, seed: u64) -> Self {
         self.seed = seed;
         self

@@ -9,7 +9,9 @@ use sous_perception::{Intrinsics, WorkspaceLayout};
 /// optical axis; OpenCV's convention) to world points (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraModel {
+    /// Focal lengths, principal point and image size (px), distortion coefficients.
     pub intrinsics: Intrinsics,
+    /// The camera (optical) frame in the world frame.
     pub camera_in_world: Isometry3<f64>,
 }
 

@@ -20,8 +20,11 @@ use super::{CameraModel, Outline, TableScene, TableSurface, ThicknessMap, DOUGH_
 /// Why a frame could not be rendered.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RenderError {
+    /// The scene or camera describes something that cannot be drawn (e.g. a degenerate
+    /// size, invalid sensor effects).
     #[error("scene cannot be rendered: {0}")]
     InvalidScene(String),
+    /// An OpenCV call failed.
     #[error("opencv: {0}")]
     OpenCv(String),
 }
@@ -46,6 +49,7 @@ const MARKER_CELL_PX: i32 = 16;
 
 /// Renders [`TableScene`]s as seen by one camera.
 pub struct CameraRenderer {
+    /// The camera the frames are seen through.
     pub model: CameraModel,
     /// Resolution of the orthographic table view and of raised layers (px/m).
     pub ortho_px_per_m: f64,
@@ -186,6 +190,7 @@ struct Layer {
 }
 
 impl CameraRenderer {
+    /// A renderer for `model` at 2500 px/m and 2× supersampling, drawing DICT_4X4_50 markers.
     pub fn new(model: CameraModel) -> Result<Self, RenderError> {
         Ok(CameraRenderer {
             model,
@@ -762,7 +767,9 @@ fn draw_dough(
 /// A camera over a [`TableScene`]: the simulated cell's camera, and the test double for
 /// vision nodes. Each capture renders the next frame (fresh noise); time is set by the owner.
 pub struct SimCamera {
+    /// The camera and its renderer.
     pub renderer: CameraRenderer,
+    /// What lies on the table; the owner updates it between captures.
     pub scene: TableScene,
     /// Simulation time stamped on frames (s).
     pub time: f64,
