@@ -8,28 +8,58 @@ use serde::Deserialize;
 /// scene file (`dough.viscosity`, `items[2].size.radius`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MaterialConfigError {
+    /// A number outside its allowed range, or NaN/±inf.
     #[error("{field} = {value} is out of range: allowed {range}")]
     OutOfRange {
+        /// Dotted path of the field.
         field: String,
+        /// The value given.
         value: f64,
+        /// The allowed interval, e.g. `(0, 1]`.
         range: String,
     },
+    /// A field that must be given in this case was not.
     #[error("{field} is required {when}")]
-    Missing { field: String, when: String },
+    Missing {
+        /// Dotted path of the field.
+        field: String,
+        /// The case, e.g. `for shape: ellipse`.
+        when: String,
+    },
+    /// A field that must not be given in this case was.
     #[error("{field} is not allowed {when}")]
-    NotAllowed { field: String, when: String },
+    NotAllowed {
+        /// Dotted path of the field.
+        field: String,
+        /// The case, e.g. `unless shape: ellipse`.
+        when: String,
+    },
     /// `hint` is empty or " (did you mean `…`?)".
     #[error("unknown food `{name}`{hint}; the catalogue has: {known}")]
     UnknownFood {
+        /// The food name given.
         name: String,
+        /// Empty, or a did-you-mean suggestion.
         hint: String,
+        /// The catalogue's names, comma-separated.
         known: String,
     },
     /// A value that is in range on its own but not with the others (an item off the board).
     #[error("{field}: {message}")]
-    Invalid { field: String, message: String },
+    Invalid {
+        /// Dotted path of the field.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The section does not parse (wrong type, unknown field, missing key).
     #[error("{section}: {message}")]
-    Parse { section: String, message: String },
+    Parse {
+        /// The section, e.g. `dough`.
+        section: String,
+        /// serde's message.
+        message: String,
+    },
 }
 
 impl MaterialConfigError {
@@ -102,39 +132,49 @@ pub enum DoughShape {
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DoughConfig {
+    /// Initial outline: `ball`, `disc`, `ellipse` or `blob`.
     pub shape: DoughShape,
-    /// Centre of the outline on the table, world x–y (m).
+    /// Centre of the outline on the table, world x–y (m), each in [−10, 10].
     pub centre: [f64; 2],
-    /// Outline diameter (m); the major diameter for an ellipse, the mean one for a blob.
+    /// Outline diameter (m), in (0, 1] and at most the smaller `grid_size` / 1.2; the major
+    /// diameter for an ellipse, the mean one for a blob.
     pub diameter: f64,
-    /// Ellipse only: the diameter across the major axis (m).
+    /// Ellipse only (required there, refused otherwise): the diameter across the major axis
+    /// (m), in (0, `diameter`].
     #[serde(default)]
     pub minor_diameter: Option<f64>,
-    /// Rotation of the ellipse's major axis (and of the blob's outline) about world z (rad).
+    /// Rotation of the ellipse's major axis (and of the blob's outline) about world z (rad),
+    /// in [−10, 10]; default 0.
     #[serde(default)]
     pub yaw: f64,
-    /// Dough volume (m³). Exactly one of `volume` and `thickness` sets the height.
+    /// Dough volume (m³), in (0, 0.01]. Exactly one of `volume` and `thickness` sets the
+    /// height.
     #[serde(default)]
     pub volume: Option<f64>,
-    /// Thickness (m): the cap height of a ball or blob, the uniform thickness of a disc/ellipse.
+    /// Thickness (m): the cap height of a ball or blob, in (0, `diameter` / 2]; the uniform
+    /// thickness of a disc/ellipse, in (0, 0.1].
     #[serde(default)]
     pub thickness: Option<f64>,
-    /// Height of the table plane the dough rests on, world z (m).
+    /// Height of the table plane the dough rests on, world z (m), in [−5, 5]; default 0.
     #[serde(default)]
     pub table_height: f64,
-    /// Side lengths of the square-celled grid, centred on `centre` (m). The dough must never
-    /// spread beyond it: material reaching the border piles up there.
+    /// Side lengths of the square-celled grid, centred on `centre` (m), each in (0, 2];
+    /// default 0.5 × 0.5. The dough must never spread beyond it: material reaching the border
+    /// piles up there.
     #[serde(default = "default_grid_size")]
     pub grid_size: [f64; 2],
-    /// Grid cell side (m).
+    /// Grid cell side (m), in [0.0002, 0.02]; default 0.002. The grid must have 16 to 4·10⁶
+    /// cells.
     #[serde(default = "default_cell_size")]
     pub cell_size: f64,
-    /// Blob only: relative amplitude of the outline's radial wobble.
+    /// Blob only: relative amplitude of the outline's radial wobble, in [0, 0.4]; default
+    /// 0.15.
     #[serde(default = "default_roughness")]
     pub roughness: f64,
-    /// Seed of the blob outline.
+    /// Seed of the blob outline; default 0.
     #[serde(default)]
     pub seed: u64,
+    /// Rheology; every key defaults to the [`DoughLaw`](crate::dough::DoughLaw) value.
     #[serde(default)]
     pub law: DoughLawConfig,
 }
@@ -154,19 +194,21 @@ fn default_roughness() -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DoughLawConfig {
-    /// Yield stress σ_y (Pa).
+    /// Yield stress σ_y (Pa), in [0, 1e5]; default 500.
     pub yield_stress: f64,
-    /// Viscosity η of the flow above yield (Pa·s).
+    /// Viscosity η of the flow above yield (Pa·s), in [0, 1e7]; default 1e4.
     pub viscosity: f64,
-    /// Elastic modulus E of the unyielded dough (Pa).
+    /// Elastic modulus E of the unyielded dough (Pa), in [100, 1e7]; default 3e4.
     pub elastic_modulus: f64,
-    /// Density ρ (kg/m³).
+    /// Density ρ (kg/m³), in [100, 5000]; default 1100.
     pub density: f64,
-    /// Cap on the damping the viscous term puts on the pin (N·s/m): a numerical guard.
+    /// Cap on the damping the viscous term puts on the pin (N·s/m), in (0, 1e6]; default
+    /// 2000. A numerical guard, not physics.
     pub max_damping: f64,
 }
 
 impl Default for DoughLawConfig {
+    /// The [`DoughLaw`](crate::dough::DoughLaw) defaults.
     fn default() -> Self {
         let law = crate::dough::DoughLaw::default();
         DoughLawConfig {

@@ -40,14 +40,20 @@ pub use config::{DoughConfig, DoughLawConfig, DoughShape, MaterialConfigError};
 /// squeeze-flow stiffening of thin layers (pressure ∝ (w/h)²) is not modelled.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoughLaw {
+    /// Yield stress σ_y, Pa.
     pub yield_stress: f64,
+    /// Newtonian viscosity η of the flow above yield, Pa·s.
     pub viscosity: f64,
+    /// Elastic modulus E of the unyielded dough, Pa.
     pub elastic_modulus: f64,
+    /// Density ρ, kg/m³.
     pub density: f64,
+    /// Cap on the damping the viscous term puts on the pin, N·s/m (numerical guard).
     pub max_damping: f64,
 }
 
 impl Default for DoughLaw {
+    /// The values and sources listed above.
     fn default() -> Self {
         DoughLaw {
             yield_stress: 500.0,
@@ -96,7 +102,9 @@ pub struct ThicknessMap<'a> {
     pub origin: [f64; 2],
     /// Cell side (m).
     pub cell_size: f64,
+    /// Cells along world x.
     pub nx: usize,
+    /// Cells along world y.
     pub ny: usize,
     /// Table plane height, world z (m).
     pub table_z: f64,
@@ -113,8 +121,9 @@ pub struct Outline {
     pub centroid: [f64; 2],
     /// Diameter of the circle of the same area (m).
     pub equivalent_diameter: f64,
-    /// Major and minor diameters of the ellipse with the same second moments (m).
+    /// Major diameter of the ellipse with the same second moments (m).
     pub major_diameter: f64,
+    /// Minor diameter of that ellipse (m).
     pub minor_diameter: f64,
     /// Direction of the major axis from world x (rad).
     pub orientation: f64,
@@ -123,10 +132,15 @@ pub struct Outline {
 /// Thickness statistics over the cells thicker than a threshold (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ThicknessStats {
+    /// Number of cells counted.
     pub cells: usize,
+    /// Mean thickness (m).
     pub mean: f64,
+    /// Population standard deviation of the thickness (m).
     pub std_dev: f64,
+    /// Thinnest counted cell (m).
     pub min: f64,
+    /// Thickest cell (m).
     pub max: f64,
 }
 
@@ -264,6 +278,7 @@ impl DoughSheet {
         self.origin + Vector2::new((i as f64 + 0.5) * self.cell, (j as f64 + 0.5) * self.cell)
     }
 
+    /// The dough's rheology.
     pub fn law(&self) -> &DoughLaw {
         &self.law
     }
