@@ -14,11 +14,14 @@ use sous_skills::events::CutEvent;
 /// c = 300 N·s/m per end damps the impact. The board never pulls (no adhesion).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoardContact {
+    /// Penalty stiffness per end of the edge, N/m.
     pub stiffness: f64,
+    /// Damping per end, N·s/m.
     pub damping: f64,
 }
 
 impl Default for BoardContact {
+    /// k = 1·10⁵ N/m, c = 300 N·s/m (see above).
     fn default() -> Self {
         BoardContact {
             stiffness: 1.0e5,
@@ -54,21 +57,29 @@ impl CuttingBoard {
         }
     }
 
+    /// The board with `item` added on it.
+    #[must_use]
     pub fn with_item(mut self, item: FoodItem) -> Self {
         self.items.push(item);
         self
     }
 
+    /// The board whose items are cut under `law`.
+    #[must_use]
     pub fn with_law(mut self, law: CuttingLaw) -> Self {
         self.law = law;
         self
     }
 
+    /// The board with the knife-on-board contact `contact`.
+    #[must_use]
     pub fn with_contact(mut self, contact: BoardContact) -> Self {
         self.contact = contact;
         self
     }
 
+    /// The board labelling knife steps with `truth` (e.g. other thresholds).
+    #[must_use]
     pub fn with_truth(mut self, truth: CutTruth) -> Self {
         self.truth = truth;
         self
@@ -84,6 +95,7 @@ impl CuttingBoard {
         self.pose = pose;
     }
 
+    /// Board frame in the world: origin at the centre of the top surface, z its normal.
     pub fn pose(&self) -> &Isometry3<f64> {
         &self.pose
     }
@@ -93,6 +105,7 @@ impl CuttingBoard {
         self.pose.translation.z
     }
 
+    /// The items on the board, in scene order.
     pub fn items(&self) -> &[FoodItem] {
         &self.items
     }

@@ -8,7 +8,9 @@ use super::{FoodMaterial, FoodShape, Skin};
 /// One catalogue entry: the material and the shape of a typical item.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CatalogueEntry {
+    /// The food's mechanical figures.
     pub material: FoodMaterial,
+    /// Shape and size of a typical item (item frame, m).
     pub shape: FoodShape,
 }
 

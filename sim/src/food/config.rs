@@ -23,13 +23,16 @@ use serde::Deserialize;
 pub struct ItemConfig {
     /// Catalogue name (`apple`, `cucumber`, …).
     pub food: String,
-    /// Centre of the item on the board, board x–y (m).
+    /// Centre of the item on the board, board x–y (m). The whole footprint must lie on the
+    /// board.
     pub position: [f64; 2],
-    /// Rotation of the item's long axis from board x (rad).
+    /// Rotation of the item's long axis from board x (rad), in [−10, 10]; default 0.
     #[serde(default)]
     pub yaw: f64,
+    /// Overrides of the catalogue's size; none: the catalogue's.
     #[serde(default)]
     pub size: Option<SizeOverride>,
+    /// Overrides of the catalogue's material figures; none: the catalogue's.
     #[serde(default)]
     pub material: Option<MaterialOverride>,
 }
@@ -38,14 +41,22 @@ pub struct ItemConfig {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialOverride {
+    /// Young's modulus E, Pa, in (1e3, 1e9].
     pub youngs_modulus: Option<f64>,
+    /// Poisson's ratio ν, in [0, 0.499].
     pub poisson_ratio: Option<f64>,
+    /// Density, kg/m³, in [100, 3000].
     pub density: Option<f64>,
+    /// Fracture toughness G_c, J/m², in (0, 1e5].
     pub fracture_toughness: Option<f64>,
+    /// Knife–food friction coefficient, in [0, 2].
     pub friction: Option<f64>,
+    /// Stress at which a flat punch crushes into the flesh, Pa, in (0, 1e8].
     pub compressive_strength: Option<f64>,
+    /// Relative drop of the knife's line load when the first crack forms, in [0, 0.95].
     pub fragility: Option<f64>,
-    /// m, in (0, 0.05]: the outer layer's thickness ([`super::Skin`]).
+    /// m, in (0, 0.05]: the outer layer's thickness ([`super::Skin`]). A food without a skin
+    /// in the catalogue needs both skin keys.
     pub skin_thickness: Option<f64>,
     /// Skin G_c / flesh G_c, in [1, 100].
     pub skin_toughness_factor: Option<f64>,
@@ -56,9 +67,13 @@ pub struct MaterialOverride {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SizeOverride {
+    /// Length along the item's long axis, m, in (0, 0.5].
     pub length: Option<f64>,
+    /// Width across it on the board, m, in (0, 0.5]; box and ellipsoid only.
     pub width: Option<f64>,
+    /// Height above the board, m, in (0, 0.5]; box and ellipsoid only.
     pub height: Option<f64>,
+    /// Radius, m, in (0, 0.25]; lying cylinder only.
     pub radius: Option<f64>,
 }
 

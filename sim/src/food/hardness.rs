@@ -14,25 +14,41 @@ use crate::{Cell, CONTROL_DT};
 /// Why a hardness measurement gave no value.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum HardnessError {
+    /// The scene's tool is not `disc_probe`.
     #[error("the scene's tool is not a disc probe (`tool: {{ disc_probe: … }}`)")]
     NotADiscProbe,
+    /// The scene has no `board:`.
     #[error("the scene has no board to put the item on")]
     NoBoard,
+    /// The item or the cell could not be built (unknown food, bad scene).
     #[error("cannot build the probe cell: {0}")]
     Cell(String),
+    /// The safety layer stopped the arm (its reason).
     #[error("the arm stopped: {0}")]
     Stopped(String),
+    /// The probe descended its whole travel without the F/T sensor reading contact.
     #[error("no contact within {travel_mm:.1} mm below the start ({food})")]
-    NoContact { food: String, travel_mm: f64 },
+    NoContact {
+        /// The food probed.
+        food: String,
+        /// How far the setpoint descended from the start, mm.
+        travel_mm: f64,
+    },
+    /// The depth did not hold within `depth_tolerance` before the procedure's timeout.
     #[error(
         "the arm could not hold {depth_mm:.2} mm in {food} (reached {reached_mm:.2} mm at \
          {force:.1} N after {seconds:.1} s)"
     )]
     NotSettled {
+        /// The food probed.
         food: String,
+        /// Target indentation, mm.
         depth_mm: f64,
+        /// Indentation reached, mm.
         reached_mm: f64,
+        /// F/T force along the board normal then, N.
         force: f64,
+        /// Simulated time since the cell's start, s.
         seconds: f64,
     },
 }
@@ -40,6 +56,7 @@ pub enum HardnessError {
 /// One measurement: seed 000's w and how it was obtained. SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HardnessMeasurement {
+    /// The catalogue food measured.
     pub food: String,
     /// Mean F/T force along the board normal over the hold at the pressing depth (N).
     pub w: f64,
@@ -70,15 +87,17 @@ pub struct ProbeProcedure {
     /// Forces up to this are the toe: a line through them back to zero force gives the
     /// contact height (toe compensation, as ASTM D695 does for compression curves), N.
     pub toe_end: f64,
-    /// Proportional gain from depth error to setpoint speed, 1/s, and the speed's cap, m/s.
+    /// Proportional gain from depth error to setpoint speed, 1/s.
     /// The press must not overshoot: a crushed dent backed off to the depth unloads
     /// elastically and reads low (8/s and 8 mm/s read potato 3 % low, kiwi 10 %).
     pub depth_gain: f64,
+    /// Cap on that setpoint speed, m/s.
     pub max_speed: f64,
     /// The depth counts as held within this of its target, m…
     pub depth_tolerance: f64,
     /// …for this long, then the force is averaged over `average_time`, s.
     pub settle_time: f64,
+    /// Time the force is averaged over once the depth has settled, s.
     pub average_time: f64,
     /// Give up after this much simulated time, s.
     pub timeout: f64,
@@ -87,6 +106,7 @@ pub struct ProbeProcedure {
 }
 
 impl Default for ProbeProcedure {
+    /// Seed 000's 5 mm depth, a 4 mm/s seek, 0.1 N trigger and a 20 s timeout.
     fn default() -> Self {
         ProbeProcedure {
             depth: super::FlatPunch::SEED_000_DEPTH,

@@ -23,11 +23,13 @@ pub use truth::{CutTruth, TruthThresholds};
 /// Mechanical figures of one food (SI units; sources in [`catalogue::CATALOGUE`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FoodMaterial {
+    /// Catalogue name, as `items[].food` spells it.
     pub name: &'static str,
     /// Young's modulus E (Pa).
     pub youngs_modulus: f64,
+    /// Poisson's ratio ν (dimensionless, < 0.5).
     pub poisson_ratio: f64,
-    /// kg/m³.
+    /// Density (kg/m³).
     pub density: f64,
     /// Fracture toughness G_c, energy per unit crack area (J/m²).
     pub fracture_toughness: f64,
@@ -89,11 +91,22 @@ impl FoodMaterial {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum FoodShape {
     /// A block: full side lengths along x, y, z.
-    Box { size: [f64; 3] },
+    Box {
+        /// Full side lengths along item x, y, z (m).
+        size: [f64; 3],
+    },
     /// A cylinder lying on its side, its axis along x.
-    Cylinder { radius: f64, length: f64 },
+    Cylinder {
+        /// Radius (m).
+        radius: f64,
+        /// Length along item x (m).
+        length: f64,
+    },
     /// An ellipsoid resting on the board (fruit, potato): semi-axes along x, y, z.
-    Ellipsoid { semi_axes: [f64; 3] },
+    Ellipsoid {
+        /// Semi-axes along item x, y, z (m).
+        semi_axes: [f64; 3],
+    },
 }
 
 impl FoodShape {
@@ -194,10 +207,13 @@ impl Cut {
 /// A food item on the board.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FoodItem {
+    /// What the item is made of.
     pub material: FoodMaterial,
+    /// Its shape in the item frame.
     pub shape: FoodShape,
     /// Pose on the board: board-frame x, y (m) and yaw about the board normal (rad).
     pub position: [f64; 2],
+    /// Yaw of the item's long axis from board x, about the board normal (rad).
     pub yaw: f64,
     cuts: Vec<Cut>,
     /// The cut whose crack the blade was in at the last knife step, while it stays in the item.
@@ -212,6 +228,7 @@ pub struct FoodItem {
 const CUT_CAPACITY: usize = 32;
 
 impl FoodItem {
+    /// An uncut item of `material` and `shape` at board-frame `position` (m), `yaw` (rad).
     pub fn new(material: FoodMaterial, shape: FoodShape, position: [f64; 2], yaw: f64) -> Self {
         FoodItem {
             material,

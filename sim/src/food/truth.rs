@@ -73,6 +73,7 @@ impl Default for CutTruth {
 }
 
 impl CutTruth {
+    /// A labeller that starts in the air, with `thresholds`.
     pub fn new(thresholds: TruthThresholds) -> Self {
         CutTruth {
             thresholds,
@@ -90,6 +91,7 @@ impl CutTruth {
         self.event
     }
 
+    /// The thresholds the labels are decided by.
     pub fn thresholds(&self) -> &TruthThresholds {
         &self.thresholds
     }
