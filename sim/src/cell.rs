@@ -95,19 +95,28 @@ impl<M> Copy for ModelHandle<M> {}
 /// Why a cell could not be built or advanced.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CellError {
+    /// The scene's `arm.initial_joints` puts a joint outside the arm model's limits.
     #[error("initial joint {joint} = {value} rad is outside its limits [{min}, {max}]")]
     JointOutOfRange {
+        /// Joint number, 1…7.
         joint: usize,
+        /// The scene's angle, rad.
         value: f64,
+        /// Lower limit, rad.
         min: f64,
+        /// Upper limit, rad.
         max: f64,
     },
+    /// Rapier could not build the arm.
     #[error(transparent)]
     Multibody(#[from] MultibodyError),
+    /// The `dough:` section could not be turned into a dough sheet.
     #[error("dough: {0}")]
     Dough(String),
+    /// The scene's camera could not be set up.
     #[error("camera: {0}")]
     Camera(String),
+    /// The `items:` could not be put on the board.
     #[error("items: {0}")]
     Food(String),
 }
@@ -122,12 +131,14 @@ pub struct CellBuilder {
 
 impl CellBuilder {
     /// Replaces the arm model (the Panda by default).
+    #[must_use]
     pub fn arm_model(mut self, model: ArmModel) -> Self {
         self.model = model;
         self
     }
 
     /// Registers a contact model; models are stepped in the order they were added.
+    #[must_use]
     pub fn contact_model<M: ContactModel + Any>(mut self, model: M) -> Self {
         self.models.push(Box::new(model));
         self
@@ -135,11 +146,15 @@ impl CellBuilder {
 
     /// Adds a fixed rigid box (half extents in m, centre pose in the world) that the tool meets
     /// through Rapier's contact solver, e.g. a pot or a wall; the F/T sensor reads that contact.
+    #[must_use]
     pub fn obstacle(mut self, half_extents: Vector3<f64>, pose: Isometry3<f64>) -> Self {
         self.obstacles.push((half_extents, pose));
         self
     }
 
+    /// The cell at t = 0: the arm at the scene's initial joints, holding its TCP pose with the
+    /// scene's gains; furniture and camera as the scene has them; the builder's contact models
+    /// stepped first, then the scene's dough and food.
     pub fn build(self) -> Result<Cell, CellError> {
         let scene = self.scene;
         let model = self.model;
@@ -349,6 +364,7 @@ pub struct Cell {
 }
 
 impl Cell {
+    /// A builder for the cell of `scene`, with the Panda arm model and no extra models.
     pub fn builder(scene: Scene) -> CellBuilder {
         CellBuilder {
             scene,
@@ -372,6 +388,7 @@ impl Cell {
         self.models.get(handle.index)?.as_any().downcast_ref()
     }
 
+    /// The contact model behind `handle`, to change.
     pub fn contact_model_mut<M: ContactModel + Any>(
         &mut self,
         handle: ModelHandle<M>,
@@ -659,10 +676,13 @@ impl Cell {
         self.stopped.as_deref()
     }
 
+    /// What the arm measured at the last step: joints, TCP pose and twist, filtered F/T
+    /// wrench (world frame).
     pub fn state(&self) -> &RobotState {
         &self.state
     }
 
+    /// The scene the cell was built from.
     pub fn scene(&self) -> &Scene {
         &self.scene
     }
@@ -677,14 +697,18 @@ impl Cell {
         }
     }
 
+    /// The tool's geometry in the TCP frame.
     pub fn tool_shape(&self) -> ToolShape {
         self.tool.shape
     }
 
+    /// The table's geometry and collider.
     pub fn table(&self) -> &Table {
         &self.furniture.table
     }
 
+    /// The cutting board's body where the disturbances have moved it now; `None` without a
+    /// `board:`.
     pub fn board(&self) -> Option<&BoardBody> {
         self.furniture.board.as_ref()
     }
@@ -694,6 +718,7 @@ impl Cell {
         &self.frames
     }
 
+    /// The arm's kinematic chain (base, DH table, TCP offset).
     pub fn kinematics(&self) -> &Kinematics {
         &self.kinematics
     }

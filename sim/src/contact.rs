@@ -12,24 +12,38 @@ use sous_skills::events::CutEvent;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ToolShape {
     /// A cylinder whose axis is the TCP x axis, centred on the TCP. Metres.
-    RollingPin { radius: f64, length: f64 },
+    RollingPin {
+        /// Cylinder radius, m.
+        radius: f64,
+        /// Length along TCP x, m.
+        length: f64,
+    },
     /// A thin blade in the TCP x–z plane: the cutting edge is the segment from
     /// (−length/2, 0, 0) to (length/2, 0, 0); the blade rises from the edge towards the flange
     /// (−z) by `height`; `thickness` along y. Metres.
     Knife {
+        /// Edge length along TCP x, m.
         length: f64,
+        /// Blade height from the edge towards the flange, m.
         height: f64,
+        /// Blade thickness along TCP y, m.
         thickness: f64,
     },
     /// A flat disc of `diameter` whose face lies in the TCP x–y plane at the TCP, facing
     /// +z (the work), on a rod of the same diameter rising `length` towards the flange (−z):
     /// seed 000's 1 cm hardness probe. Metres.
-    DiscProbe { diameter: f64, length: f64 },
+    DiscProbe {
+        /// Disc and rod diameter, m.
+        diameter: f64,
+        /// Rod length from the face towards the flange, m.
+        length: f64,
+    },
 }
 
 /// The tool's state during one control step, as a material model sees it. World frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ToolState {
+    /// The tool's geometry (TCP frame).
     pub shape: ToolShape,
     /// TCP pose.
     pub pose: Isometry3<f64>,

@@ -37,7 +37,9 @@ impl DemoItem {
 
 /// A knife-scene cell with one item on its board, ready to record or replay a knife skill.
 pub struct BoardCell {
+    /// The cell of the knife scene.
     pub cell: Cell,
+    /// The cutting board with the item, registered in `cell`.
     pub board: ModelHandle<CuttingBoard>,
     /// The board's top-face pose at the start (world frame).
     pub board_pose: Isometry3<f64>,

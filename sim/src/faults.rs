@@ -32,6 +32,7 @@ pub enum FaultKind {
 }
 
 impl FaultKind {
+    /// Every kind, in declaration order.
     pub const ALL: [FaultKind; 7] = [
         FaultKind::DropFrames,
         FaultKind::BlankFrames,
@@ -47,11 +48,14 @@ impl FaultKind {
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Fault {
+    /// What goes wrong: `drop_frames`, `blank_frames`, `occlude_marker`, `force_bias`,
+    /// `force_spike`, `reflex_stop` or `shake_board`.
     pub kind: FaultKind,
-    /// Start, s of simulated time.
+    /// Start, s of simulated time, in [0, 1e6].
     #[serde(deserialize_with = "crate::scene::time")]
     pub at: f64,
-    /// How long it lasts, s (a spike and a reflex stop are instants).
+    /// How long it lasts, s, in [0, 1e6]; default 0 (an instant: one control step). A spike
+    /// and a reflex stop are instants.
     #[serde(default, deserialize_with = "crate::scene::time")]
     pub duration: f64,
     /// The sensor's extra reading (`force_bias`, `force_spike`), N.
@@ -134,10 +138,12 @@ pub struct Faults {
 }
 
 impl Faults {
+    /// The schedule `list` (any order).
     pub fn new(list: Vec<Fault>) -> Self {
         Faults { list }
     }
 
+    /// Whether there are no faults at all.
     pub fn is_empty(&self) -> bool {
         self.list.is_empty()
     }

@@ -14,8 +14,9 @@ pub struct SafetyLimits {
     pub contact_force: f64,
     /// Largest TCP linear speed, m/s.
     pub tcp_speed: f64,
-    /// Axis-aligned box the TCP must stay in, m.
+    /// Lower corner of the axis-aligned box the TCP must stay in, m.
     pub workspace_min: Vector3<f64>,
+    /// Upper corner of that box, m.
     pub workspace_max: Vector3<f64>,
 }
 
@@ -23,25 +24,47 @@ pub struct SafetyLimits {
 /// `MotionStatus::Failed`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SafetyViolation {
+    /// The contact force, growing at its current rate, would cross the limit within the
+    /// stop time.
     #[error("force_limit: contact force {measured:.2} N reaching the limit of {limit:.2} N")]
-    Force { measured: f64, limit: f64 },
+    Force {
+        /// Raw contact force magnitude now, N.
+        measured: f64,
+        /// The scene's `limits.contact_force`, N.
+        limit: f64,
+    },
+    /// The TCP moved faster than the limit.
     #[error("speed_limit: TCP speed {measured:.3} m/s above the limit of {limit:.3} m/s")]
-    Speed { measured: f64, limit: f64 },
+    Speed {
+        /// TCP linear speed, m/s.
+        measured: f64,
+        /// The scene's `limits.tcp_speed`, m/s.
+        limit: f64,
+    },
+    /// A joint moved faster than the arm model's velocity limit.
     #[error(
         "speed_limit: joint {joint} at {measured:.3} rad/s above its limit of {limit:.3} rad/s"
     )]
     JointSpeed {
+        /// Joint number, 1…7.
         joint: usize,
+        /// Joint speed magnitude, rad/s.
         measured: f64,
+        /// The joint's limit, rad/s.
         limit: f64,
     },
+    /// The TCP left the workspace box by more than the tolerance.
     #[error("workspace_limit: TCP at [{:.3}, {:.3}, {:.3}] m left the workspace box", .position.x, .position.y, .position.z)]
-    Workspace { position: Vector3<f64> },
+    Workspace {
+        /// TCP position, world frame, m.
+        position: Vector3<f64>,
+    },
 }
 
 /// Clamps setpoints and checks measurements against [`SafetyLimits`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Safety {
+    /// The scene's limits.
     pub limits: SafetyLimits,
     /// Distance from the TCP down to the tool's lowest point, m: the TCP touches a surface at
     /// height h when it is at h + reach.
@@ -51,6 +74,7 @@ pub struct Safety {
     /// Within `approach_zone` m above the touching height a setpoint may descend at most
     /// `approach_speed` m/s, so the tool meets a surface slowly whatever the generator asks.
     pub approach_zone: f64,
+    /// Fastest setpoint descent inside the approach zone, m/s.
     pub approach_speed: f64,
     /// How far the TCP may stray outside the box before it counts as a violation (the
     /// setpoint is inside; a compliant arm under contact can lag it a little), m.

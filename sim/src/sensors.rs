@@ -28,6 +28,7 @@ pub struct FtSensor {
 }
 
 impl FtSensor {
+    /// A sensor reading zero, drawing its noise from `rng`.
     pub fn new(config: FtSensorConfig, rng: ChaCha8Rng) -> Self {
         FtSensor {
             config,

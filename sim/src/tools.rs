@@ -11,6 +11,7 @@ use crate::contact::ToolShape;
 /// A tool rigidly mounted on the flange.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tool {
+    /// Geometry in the TCP frame.
     pub shape: ToolShape,
     /// Tool mass, kg (assumed uniform over the shape).
     pub mass: f64,
@@ -20,6 +21,7 @@ pub struct Tool {
 }
 
 impl Tool {
+    /// A tool of `shape` and `mass` (kg) whose TCP is `offset` (m) along the flange z axis.
     pub fn new(shape: ToolShape, mass: f64, offset: f64) -> Self {
         Tool {
             shape,

@@ -54,10 +54,15 @@ fn furniture_groups() -> InteractionGroups {
 /// Table geometry, world frame: the top face is the rectangle `center ± size/2` at `top_z`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Table {
+    /// Top face height, world z, m.
     pub top_z: f64,
+    /// Centre of the top face, world x, y, m.
     pub center: [f64; 2],
+    /// Extent of the top face along world x, y, m.
     pub size: [f64; 2],
+    /// Thickness below the top face, m.
     pub thickness: f64,
+    /// The table's fixed collider.
     pub collider: ColliderHandle,
 }
 
@@ -73,19 +78,25 @@ pub struct BoardBody {
     pub initial: Isometry3<f64>,
     /// Extent along its x, y, z, m.
     pub size: Vector3<f64>,
+    /// The kinematic body whose frame is `pose`.
     pub body: RigidBodyHandle,
+    /// The box collider, attached to `body` below its top face.
     pub collider: ColliderHandle,
 }
 
 /// Table, board and the board's scripted motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Furniture {
+    /// The table.
     pub table: Table,
+    /// The cutting board's body, if the scene has a board.
     pub board: Option<BoardBody>,
     disturbances: Vec<Disturbance>,
 }
 
 impl Furniture {
+    /// Inserts the table (a fixed collider) and the board (a kinematic body at its config
+    /// pose) into `world`; `disturbances` script the board's motion from then on.
     pub fn insert(
         world: &mut PhysicsWorld,
         table: &TableConfig,

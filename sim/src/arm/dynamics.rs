@@ -11,6 +11,7 @@ use super::panda::LinkInertia;
 /// link 7).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ArmInertia {
+    /// Links 1…7, each in its own DH frame.
     pub links: [LinkInertia; DOF],
 }
 

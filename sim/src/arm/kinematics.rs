@@ -15,13 +15,16 @@ pub type PointJacobian = SMatrix<f64, 6, DOF>;
 pub struct ArmFrames {
     /// Poses of the DH frames 1…7 (frame i turns with joint i about its z axis).
     pub links: [Isometry3<f64>; DOF],
+    /// Flange pose.
     pub flange: Isometry3<f64>,
+    /// Tool centre point pose (the flange pose times the tool's TCP offset).
     pub tcp: Isometry3<f64>,
 }
 
 /// The arm's kinematic chain placed in the world: base pose, DH table, flange and TCP.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Kinematics {
+    /// DH table, limits and inertias of the arm.
     pub model: ArmModel,
     /// Pose of the arm base (DH frame 0) in the world.
     pub base: Isometry3<f64>,
@@ -30,6 +33,8 @@ pub struct Kinematics {
 }
 
 impl Kinematics {
+    /// The chain of `model` with its base at `base` (world) and the tool's TCP at
+    /// `tcp_in_flange` (flange frame).
     pub fn new(model: ArmModel, base: Isometry3<f64>, tcp_in_flange: Isometry3<f64>) -> Self {
         Kinematics {
             model,

@@ -34,10 +34,12 @@ pub fn from_pose(pose: &Pose) -> Isometry3<f64> {
     )
 }
 
+/// nalgebra vector → Rapier vector (glam).
 pub fn to_vector(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 
+/// Rapier vector (glam) → nalgebra vector.
 pub fn from_vector(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
 }
@@ -72,6 +74,7 @@ pub struct ArmMultibody {
     pub root: RigidBodyHandle,
     /// Bodies of links 1…7, each with its DH frame as body frame.
     pub links: [RigidBodyHandle; DOF],
+    /// Revolute joints 1…7 (joint i moves link i about the z axis of DH frame i − 1).
     pub joints: [MultibodyJointHandle; DOF],
     /// Joint limits (rad), the model's.
     limits: [[f64; 2]; DOF],

@@ -37,8 +37,11 @@ impl DhRow {
 /// its own frame. kg, m, kg·m².
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LinkInertia {
+    /// Mass, kg.
     pub mass: f64,
+    /// Centre of mass in the body frame, m.
     pub com: Vector3<f64>,
+    /// Inertia tensor about the centre of mass, body-frame axes, kg·m².
     pub inertia: Matrix3<f64>,
 }
 
@@ -78,8 +81,9 @@ pub struct ArmModel {
     pub dh: [DhRow; DOF],
     /// Flange offset along z of frame 7, m.
     pub flange_d: f64,
-    /// Joint position limits, rad.
+    /// Lower joint position limits, rad.
     pub q_min: JointVector,
+    /// Upper joint position limits, rad.
     pub q_max: JointVector,
     /// Joint velocity limits, rad/s.
     pub dq_max: JointVector,
