@@ -1,6 +1,8 @@
 //! sous-sim: the simulated kitchen cell. The only crate that knows the simulated world: the
 //! Rapier multibody arm, tools, table and board, dough and food models, and the camera.
 
+#![warn(missing_docs)]
+
 pub mod arm;
 pub mod bench;
 pub mod calibrate;
