@@ -54,35 +54,49 @@ fn furniture_groups() -> InteractionGroups {
 /// Table geometry, world frame: the top face is the rectangle `center ± size/2` at `top_z`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Table {
+    /// Top face height, world z, m.
     pub top_z: f64,
+    /// Centre of the top face, world x, y, m.
     pub center: [f64; 2],
+    /// Extent of the top face along world x, y, m.
     pub size: [f64; 2],
+    /// Thickness below the top face, m.
     pub thickness: f64,
+    /// The table's fixed collider.
     pub collider: ColliderHandle,
 }
 
-/// The cutting board: a box whose top-face centre is at `pose`.
+/// The cutting board's rigid body in the physics world: a kinematic box whose top-face centre
+/// is at `pose` (world frame). What the camera draws of it is
+/// [`BoardAppearance`](crate::camera::BoardAppearance); the food lying on it is
+/// [`CuttingBoard`](crate::food::CuttingBoard).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Board {
+pub struct BoardBody {
     /// Top-face centre now.
     pub pose: Isometry3<f64>,
     /// Top-face centre at t = 0.
     pub initial: Isometry3<f64>,
     /// Extent along its x, y, z, m.
     pub size: Vector3<f64>,
+    /// The kinematic body whose frame is `pose`.
     pub body: RigidBodyHandle,
+    /// The box collider, attached to `body` below its top face.
     pub collider: ColliderHandle,
 }
 
 /// Table, board and the board's scripted motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Furniture {
+    /// The table.
     pub table: Table,
-    pub board: Option<Board>,
+    /// The cutting board's body, if the scene has a board.
+    pub board: Option<BoardBody>,
     disturbances: Vec<Disturbance>,
 }
 
 impl Furniture {
+    /// Inserts the table (a fixed collider) and the board (a kinematic body at its config
+    /// pose) into `world`; `disturbances` script the board's motion from then on.
     pub fn insert(
         world: &mut PhysicsWorld,
         table: &TableConfig,
@@ -124,7 +138,7 @@ impl Furniture {
                 body,
                 &mut world.bodies,
             );
-            Board {
+            BoardBody {
                 pose,
                 initial: pose,
                 size,
@@ -196,8 +210,8 @@ impl Furniture {
         wrench
     }
 
-    /// Board displacement at time `t`: each disturbance slides it at constant speed from `at`
-    /// to `at + duration`.
+    /// Board displacement (world, m) at time `t` (s): each disturbance slides it at constant
+    /// speed from `at` to `at + duration`.
     pub fn board_shift(&self, t: f64) -> Vector3<f64> {
         self.disturbances
             .iter()
