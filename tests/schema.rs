@@ -154,3 +154,73 @@ fn every_tree_test_validates_and_a_misspelt_key_is_named() {
     }
     assert!(validator.is_valid(&case("    expect: { ticks: { max: 3 } }\n")));
 }
+
+#[test]
+fn every_scene_validates_and_a_misspelt_field_is_named() {
+    let validator =
+        jsonschema::draft202012::new(&schema_of("scene")).expect("a valid draft 2020-12 schema");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes");
+    let mut scenes: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .expect("readable dir")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    scenes.sort();
+    assert!(scenes.len() >= 8, "{scenes:?}");
+    let (mut whole, mut derived) = (0, 0);
+    for file in &scenes {
+        let scene = as_json(file);
+        if scene.get("extends").is_some() {
+            derived += 1;
+        } else {
+            whole += 1;
+        }
+        let errors: Vec<String> = validator
+            .iter_errors(&scene)
+            .map(|e| format!("{} at {}", e, e.instance_path))
+            .collect();
+        assert!(errors.is_empty(), "{}: {errors:#?}", file.display());
+    }
+    assert!(
+        whole >= 2 && derived >= 2,
+        "{whole} whole, {derived} derived"
+    );
+    let base = as_json(&dir.join("slicing_cucumber.yaml"));
+    let changed = |edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut scene = base.clone();
+        edit(&mut scene);
+        scene
+    };
+    // A whole scene lacking a section, and typos at three depths: each refused and named.
+    let cases: [(serde_json::Value, &str); 4] = [
+        (
+            changed(&|s| drop(s.as_object_mut().map(|o| o.remove("arm")))),
+            "arm",
+        ),
+        (changed(&|s| s["tabel"] = s["table"].clone()), "tabel"),
+        (
+            changed(&|s| s["limits"]["contact_forse"] = 30.into()),
+            "contact_forse",
+        ),
+        (changed(&|s| s["items"][0]["fod"] = "apple".into()), "fod"),
+    ];
+    for (scene, word) in &cases {
+        let found: Vec<String> = validator
+            .iter_errors(scene)
+            .map(|e| e.to_string())
+            .collect();
+        assert!(
+            found.iter().any(|e| e.contains(word)),
+            "no error names `{word}`: {found:#?}"
+        );
+    }
+    // A derived scene says only what differs; an item of its list is still whole.
+    let derived: serde_json::Value =
+        serde_yaml::from_str("extends: slicing_cucumber.yaml\nlimits: { contact_force: 25.0 }\n")
+            .expect("YAML");
+    assert!(validator.is_valid(&derived));
+    let partial_item: serde_json::Value =
+        serde_yaml::from_str("extends: slicing_cucumber.yaml\nitems: [{ yaw: 0.5 }]\n")
+            .expect("YAML");
+    assert!(!validator.is_valid(&partial_item));
+}

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use crate::scene::Disturbance;
 
 /// What goes wrong.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, schemars::JsonSchema, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum FaultKind {
     /// The camera delivers no frame (`capture` fails with `dropped_frame`).
@@ -45,7 +45,7 @@ impl FaultKind {
 }
 
 /// One fault of a scene's `faults:` list.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Fault {
     /// What goes wrong: `drop_frames`, `blank_frames`, `occlude_marker`, `force_bias`,

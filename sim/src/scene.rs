@@ -5,6 +5,7 @@
 //! and say only what differs (`scene/extends.rs`).
 
 mod extends;
+mod schema;
 
 use std::path::Path;
 
@@ -14,6 +15,8 @@ use sous_skills::{Gains, JointVector};
 
 use sous_engine::yaml::diagnostics::did_you_mean;
 use sous_perception::WorkspaceLayout;
+
+pub use schema::scene_schema;
 
 use crate::camera::BOARD_MARKER_OFFSET;
 use crate::contact::ToolShape;
@@ -49,7 +52,7 @@ pub enum SceneError {
 }
 
 /// A whole scene. World frame: z up, metres, radians, seconds.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
     /// Seed of every random stream of the cell (sensor noise, …).
@@ -59,6 +62,7 @@ pub struct Scene {
     pub arm: ArmConfig,
     /// `tool: { rolling_pin: {…} }`, `tool: { knife: {…} }` or `tool: { disc_probe: {…} }`.
     #[serde(with = "serde_yaml::with::singleton_map")]
+    #[schemars(with = "ToolConfig")]
     pub tool: ToolConfig,
     /// The wrist force/torque sensor's noise and low-pass filter.
     pub ft_sensor: FtSensorSection,
@@ -77,6 +81,7 @@ pub struct Scene {
     pub camera: Option<CameraConfig>,
     /// Owned by the dough model: kept as YAML for it to parse with its own types.
     #[serde(default)]
+    #[schemars(with = "Option<crate::dough::config::DoughConfig>")]
     pub dough: Option<serde_yaml::Value>,
     /// Food items on the board (board frame); checked against the catalogue and the board
     /// when the scene loads.
@@ -88,7 +93,7 @@ pub struct Scene {
 }
 
 /// A pose as position plus roll–pitch–yaw (rad, applied about fixed x, y, z in that order).
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PoseConfig {
     /// Position x, y, z, world frame, m.
@@ -110,7 +115,7 @@ impl PoseConfig {
 }
 
 /// The arm: a Franka Panda under Cartesian impedance control.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ArmConfig {
     /// Pose of the arm base (DH frame 0) in the world.
@@ -128,7 +133,7 @@ pub struct ArmConfig {
 }
 
 /// Cartesian impedance gains; damping is `2·ζ·√K` per axis.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GainsConfig {
     /// Translational stiffness along world x, y, z, N/m, each in [0, 5000].
@@ -159,7 +164,7 @@ impl GainsConfig {
 
 /// The tool on the flange, with its mass (kg) and the TCP's distance below the flange (m).
 /// Tool frame: x the tool's long axis, z from the flange towards the work.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, rename_all = "snake_case")]
 pub enum ToolConfig {
     /// A rolling pin: a cylinder along the tool x axis, centred on the TCP.
@@ -263,7 +268,7 @@ impl ToolConfig {
 
 /// The force/torque sensor between flange and tool: white noise on each axis, then a
 /// low-pass filter.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FtSensorSection {
     /// Standard deviation of the force noise per axis, N, in [0, 10].
@@ -292,7 +297,7 @@ impl FtSensorSection {
 /// Safety limits, world frame: the running motion is stopped with a failure when the contact
 /// force, TCP speed or TCP position exceeds them; setpoints are clamped into the workspace box
 /// and, near a surface, slowed and kept from pressing deeper than `press_depth`.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LimitsSection {
     /// Largest contact force magnitude on the tool, N, in (0, 500].
@@ -336,7 +341,7 @@ fn default_press_depth() -> f64 {
 }
 
 /// An axis-aligned box in the world frame; `min` must be below `max` on every axis.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WorkspaceBox {
     /// Lower corner x, y, z, m.
@@ -360,7 +365,7 @@ impl LimitsSection {
 }
 
 /// The table: a fixed box whose top face is at `top_z`, axis-aligned in the world frame.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct TableConfig {
     /// Table top height above the world origin, m.
@@ -378,7 +383,7 @@ pub struct TableConfig {
 }
 
 /// The cutting board: a box lying on the table; `pose` is the centre of its top face.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct BoardConfig {
     /// Centre of the board's top face in the world; its axes are the board frame (x along
@@ -395,7 +400,7 @@ pub struct BoardConfig {
 
 /// The board's random offset: uniform in ±`position` (m) along world x and y and ±`yaw`
 /// (rad) about world z, drawn once per cell from the scene seed.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RandomPlacement {
     /// m, in [0, 0.3].
@@ -441,7 +446,7 @@ impl BoardConfig {
 
 /// A scripted disturbance: the board slides by `shift` (world, m) starting at `at` (s),
 /// at constant speed over `duration` (s).
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Disturbance {
     /// Time the push starts, s, in [0, 1e6].
@@ -460,7 +465,7 @@ fn default_duration() -> f64 {
 }
 
 /// Pinhole camera (owned by the vision side: kept as typed data for the renderer).
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CameraConfig {
     /// Image width, px, in [1, 8192].
@@ -500,7 +505,7 @@ pub struct CameraConfig {
 }
 
 /// Where the workspace markers lie: the square's centre on the table and its side, m.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct WorkspaceConfig {
     /// Centre of the square on the table, world x, y, m.

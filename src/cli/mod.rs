@@ -86,7 +86,7 @@ pub enum Command {
     Test(test::Args),
     /// Print a tree with its kinds, names and ports.
     Show(show::Args),
-    /// Print the JSON Schema of tree files (with every registered node) or tree tests.
+    /// Print the JSON Schema of tree files (with every registered node), tree tests or scenes.
     Schema(schema::Args),
     /// The node reference: every kind, or one, with its ports, types, ranges and an example.
     Nodes(nodes::Args),

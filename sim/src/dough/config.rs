@@ -102,7 +102,7 @@ pub(crate) fn check_range(
 }
 
 /// Initial outline of the dough on the table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum DoughShape {
     /// A spherical cap (a ball pressed onto the table); `thickness` is the cap height.
@@ -129,7 +129,7 @@ pub enum DoughShape {
 /// Feasibility of the reference mission: a 0.24 m disc 3.3 mm thick (seed 003's robot
 /// result) holds π·0.12²·0.0033 ≈ 1.49·10⁻⁴ m³, so a 150 cm³ ball can reach it; a 0.2 kg
 /// ball (≈ 182 cm³) would make a 0.24 m disc 4.0 mm thick, or a 3 mm sheet 0.28 m across.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct DoughConfig {
     /// Initial outline: `ball`, `disc`, `ellipse` or `blob`.
@@ -191,7 +191,7 @@ fn default_roughness() -> f64 {
 
 /// Rheology of the dough (`dough.law`). Every default is an order of magnitude, not a
 /// measurement of one dough: see [`crate::dough::DoughLaw`] for the sources.
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DoughLawConfig {
     /// Yield stress σ_y (Pa), in [0, 1e5]; default 500.

@@ -18,7 +18,7 @@ use serde::Deserialize;
 ///     position: [-0.1, 0.0]
 ///     material: { fracture_toughness: 300 }   # overrides of catalogue figures
 /// ```
-#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ItemConfig {
     /// Catalogue name (`apple`, `cucumber`, …).
@@ -38,7 +38,7 @@ pub struct ItemConfig {
 }
 
 /// Overrides of the catalogue's figures for one item (SI units, as in [`super::FoodMaterial`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialOverride {
     /// Young's modulus E, Pa, in (1e3, 1e9].
@@ -64,7 +64,7 @@ pub struct MaterialOverride {
 
 /// Size overrides, full lengths in metres. Which fields apply depends on the food's shape:
 /// box and ellipsoid take `length`/`width`/`height`, a lying cylinder `length`/`radius`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SizeOverride {
     /// Length along the item's long axis, m, in (0, 0.5].
