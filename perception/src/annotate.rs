@@ -29,8 +29,13 @@ fn to_point(p: [f64; 2]) -> Point {
 /// What to draw over a frame.
 #[derive(Default)]
 pub struct Annotation<'a> {
+    /// Markers to outline, with their ids.
     pub markers: &'a [DetectedMarker],
+    /// Dough to draw: its outline (red) and measuring axes (yellow), mapped from world xy back
+    /// into the frame.
     pub dough: Option<&'a DoughObservation>,
+    /// A planned rolling stroke, drawn as a green arrow from start to end; only drawn with
+    /// `dough` (its homography maps the stroke into the image).
     pub stroke: Option<&'a Stroke>,
     /// Text lines, top left (numbers, the failure reason).
     pub lines: Vec<String>,

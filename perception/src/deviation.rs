@@ -7,6 +7,7 @@ use crate::measure::{AxisExtent, DoughMeasurement};
 /// The dough against a target circle of `target_diameter` (m).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DoughDeviation {
+    /// Diameter of the desired circle, m.
     pub target_diameter: f64,
     /// (axis, extent − target) for each measuring axis (m; negative = too short).
     pub axes: Vec<(AxisExtent, f64)>,
@@ -14,8 +15,11 @@ pub struct DoughDeviation {
     pub shape_error: f64,
     /// Same over the seed's two perpendicular axes only.
     pub two_axis_error: f64,
+    /// Diameter of the circle with the dough's area, m (copied from the measurement).
     pub equivalent_diameter: f64,
+    /// 4π·area / perimeter² of the outline: 1 for a circle, smaller for any other shape.
     pub circularity: f64,
+    /// Outline centroid (x, y) on the table, world frame, m.
     pub centroid: [f64; 2],
 }
 

@@ -28,10 +28,12 @@ impl<'a> GreyView<'a> {
         })
     }
 
+    /// Image width, px (columns).
     pub fn width(&self) -> usize {
         self.width
     }
 
+    /// Image height, px (rows).
     pub fn height(&self) -> usize {
         self.height
     }

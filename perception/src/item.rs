@@ -47,7 +47,9 @@ pub struct LocatedItem {
     /// Unit vector along the outline's long side (horizontal), with a non-negative world x
     /// component, so that one item always gives the same axis.
     pub axis: Vector3<f64>,
+    /// Long side of the outline's minimum-area rectangle, m.
     pub length: f64,
+    /// Short side of that rectangle, m (the item's width seen from above).
     pub width: f64,
     /// The outline's corners on the plane, in order.
     pub corners: [Vector3<f64>; 4],

@@ -7,9 +7,13 @@
 /// the marker, which is the frame `solvePnP(SOLVEPNP_IPPE_SQUARE)` reports.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MarkerPlacement {
+    /// ArUco id (DICT_4X4_50).
     pub id: i32,
+    /// Centre of the marker, world frame, m.
     pub centre: [f64; 3],
+    /// Rotation about world z of the marker's local x from world x, rad.
     pub yaw: f64,
+    /// Side of the black square, m.
     pub side: f64,
 }
 
@@ -35,14 +39,21 @@ impl MarkerPlacement {
 /// near-right, near-left as seen from above with y pointing away), plus the board marker.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WorkspaceLayout {
+    /// Centre of the workspace square on the table (world x, y), m.
     pub centre: [f64; 2],
+    /// Side of the workspace square, m (axis-aligned with world x and y).
     pub size: f64,
+    /// Height of the table plane the markers lie on, world z, m.
     pub table_z: f64,
+    /// Side of each of the four workspace markers, m.
     pub marker_side: f64,
     /// Gap between the workspace edge and each marker's near edge (m).
     pub marker_gap: f64,
+    /// Ids of the workspace markers: far-left, far-right, near-right, near-left.
     pub marker_ids: [i32; 4],
+    /// Id of the marker on the cutting board.
     pub board_marker_id: i32,
+    /// Side of the board marker, m.
     pub board_marker_side: f64,
 }
 

@@ -1,6 +1,8 @@
 //! sous-perception: the OpenCV pipeline that turns camera frames into facts for the tree
 //! (marker poses, dough contour deviation, next stroke) and the vision nodes that use it.
 
+#![warn(missing_docs)]
+
 pub mod annotate;
 pub mod camera;
 pub mod deviation;

@@ -12,7 +12,10 @@ use crate::image::GreyView;
 /// bottom-right, bottom-left of the marker image), in image pixels.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DetectedMarker {
+    /// ArUco id (DICT_4X4_50).
     pub id: i32,
+    /// Corners (column, row) in px: top-left, top-right, bottom-right, bottom-left of the
+    /// marker image.
     pub corners: [[f64; 2]; 4],
 }
 

@@ -15,8 +15,11 @@ use crate::segment::DoughSegmentation;
 /// `plus` toward the angle, `minus` the opposite way, both from the centroid (m).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct AxisExtent {
+    /// Direction of the axis, rad from world x (counter-clockwise seen from above).
     pub angle: f64,
+    /// Centroid to the edge in the `angle` direction, m.
     pub plus: f64,
+    /// Centroid to the edge in the opposite direction, m.
     pub minus: f64,
 }
 
@@ -30,10 +33,13 @@ impl AxisExtent {
 /// What the camera can say about the dough's footprint (world frame, metres, on the table).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DoughMeasurement {
+    /// Area of the footprint, m².
     pub area: f64,
     /// Diameter of the circle of the same area.
     pub equivalent_diameter: f64,
+    /// Centroid of the footprint (world x, y), m.
     pub centroid: [f64; 2],
+    /// Length of the outline, m.
     pub perimeter: f64,
     /// 4πA/P²: 1 for a circle, smaller for anything else.
     pub circularity: f64,

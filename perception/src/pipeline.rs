@@ -18,16 +18,21 @@ use crate::segment::{segment_dough, SegmentationConfig};
 pub struct DoughObservation {
     /// Image → top-view homography.
     pub homography: Mat,
+    /// Where the top view lies in the world.
     pub geometry: TopViewGeometry,
+    /// The rectified, metric top view of the workspace (BGR).
     pub top_view: Mat,
+    /// The dough's footprint measured in the top view (world frame, m).
     pub measurement: DoughMeasurement,
 }
 
 /// The vision pipeline's settings and its marker detector.
 pub struct VisionPipeline {
+    /// ArUco detector, built once and reused for every frame.
     pub detector: MarkerDetector,
     /// Scale of the rectified top view (px/m).
     pub px_per_m: f64,
+    /// How dough is told from the table in the top view.
     pub segmentation: SegmentationConfig,
     /// Number of measuring axes through the centroid (2 is seed 003's Fig. 4).
     pub axis_count: usize,

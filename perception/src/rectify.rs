@@ -14,10 +14,15 @@ use crate::markers::{find_marker, DetectedMarker};
 /// (x_min + (u + ½)/s, y_max − (v + ½)/s) on the table plane, s = `px_per_m`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TopViewGeometry {
+    /// World x of the top view's left edge, m.
     pub x_min: f64,
+    /// World y of the top view's top edge, m (image rows run toward −y).
     pub y_max: f64,
+    /// Scale, px/m (the same along both axes).
     pub px_per_m: f64,
+    /// Top-view width, px.
     pub width: i32,
+    /// Top-view height, px.
     pub height: i32,
 }
 

@@ -10,8 +10,11 @@ use crate::measure::DoughMeasurement;
 /// The circle of dough a mission rolls towards (m; `centre` on the table plane, world frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoughTarget {
+    /// Diameter of the target circle, m.
     pub diameter: f64,
+    /// Thickness the dough should end at, m.
     pub thickness: f64,
+    /// Centre of the target circle (world x, y), m.
     pub centre: [f64; 2],
 }
 
@@ -31,9 +34,13 @@ impl DoughTarget {
 /// underside should pass: the table plus `gap`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Stroke {
+    /// Where the pin is set down (world, m), beyond the dough's edge behind the centroid.
     pub start: [f64; 3],
+    /// Where the pin rolls off (world, m), beyond the edge ahead.
     pub end: [f64; 3],
+    /// Yaw of end − start about world z, rad in [−π, π].
     pub direction: f64,
+    /// Distance from start to end, m (the dough's reach along the axis plus both overruns).
     pub length: f64,
     /// Half the axis's shortfall from the target diameter (m): what each of its two halves
     /// has to grow.
@@ -53,6 +60,8 @@ pub struct Stroke {
 /// the dough to, whichever is thinner. The vision loop corrects what the model gets wrong.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrokePlanner {
+    /// Fraction of the chosen axis's shortfall one stroke aims to close (0–1); halved or
+    /// quartered when the full growth would carry a neighbouring axis past the worst one.
     pub closing: f64,
     /// How far past the current edges the stroke starts and ends (m), so the dough carried
     /// ahead of the pin is laid down beyond the old rim instead of piling up inside it.

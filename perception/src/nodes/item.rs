@@ -22,12 +22,16 @@ pub struct LocateItem {
 }
 
 impl LocateItem {
+    /// The node with its own [`VisionPipeline`]; fails when OpenCV cannot build the marker
+    /// detector.
     pub fn new() -> Result<Self, VisionError> {
         Ok(LocateItem {
             pipeline: pipeline()?,
         })
     }
 
+    /// What `locate_item` is to the registry: name, category, ports (with units and defaults)
+    /// and the camera it needs.
     pub fn spec() -> NodeSpec {
         let defaults = ItemSearch::default();
         NodeSpec::new(

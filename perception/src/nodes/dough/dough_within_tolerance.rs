@@ -16,12 +16,16 @@ pub struct DoughWithinTolerance {
 }
 
 impl DoughWithinTolerance {
+    /// The node with its own [`VisionPipeline`]; fails when OpenCV cannot build the marker
+    /// detector.
     pub fn new() -> Result<Self, VisionError> {
         Ok(DoughWithinTolerance {
             pipeline: pipeline()?,
         })
     }
 
+    /// What `dough_within_tolerance` is to the registry: name, category, ports (with units and defaults)
+    /// and the camera it needs.
     pub fn spec() -> NodeSpec {
         NodeSpec::new(
             "dough_within_tolerance",

@@ -23,6 +23,8 @@ pub struct PlanStroke {
 }
 
 impl PlanStroke {
+    /// The node with its own [`VisionPipeline`]; fails when OpenCV cannot build the marker
+    /// detector.
     pub fn new() -> Result<Self, VisionError> {
         Ok(PlanStroke {
             pipeline: pipeline()?,
@@ -31,6 +33,8 @@ impl PlanStroke {
         })
     }
 
+    /// What `plan_stroke` is to the registry: name, category, ports (with units and defaults)
+    /// and the camera it needs.
     pub fn spec() -> NodeSpec {
         NodeSpec::new(
             "plan_stroke",

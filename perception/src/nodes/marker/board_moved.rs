@@ -28,6 +28,8 @@ enum Shown {
 }
 
 impl BoardMoved {
+    /// The node with its own [`VisionPipeline`]; fails when OpenCV cannot build the marker
+    /// detector.
     pub fn new() -> Result<Self, VisionError> {
         Ok(BoardMoved {
             pipeline: pipeline()?,
@@ -35,6 +37,8 @@ impl BoardMoved {
         })
     }
 
+    /// What `board_moved` is to the registry: name, category, ports (with units and defaults)
+    /// and the camera it needs.
     pub fn spec() -> NodeSpec {
         NodeSpec::new(
             "board_moved",

@@ -18,12 +18,16 @@ pub struct MarkerPose {
 }
 
 impl MarkerPose {
+    /// The node with its own [`VisionPipeline`]; fails when OpenCV cannot build the marker
+    /// detector.
     pub fn new() -> Result<Self, VisionError> {
         Ok(MarkerPose {
             pipeline: pipeline()?,
         })
     }
 
+    /// What `marker_pose` is to the registry: name, category, ports (with units and defaults)
+    /// and the camera it needs.
     pub fn spec() -> NodeSpec {
         NodeSpec::new(
             "marker_pose",

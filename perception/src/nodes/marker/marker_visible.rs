@@ -18,12 +18,16 @@ pub struct MarkerVisible {
 }
 
 impl MarkerVisible {
+    /// The node with its own [`VisionPipeline`]; fails when OpenCV cannot build the marker
+    /// detector.
     pub fn new() -> Result<Self, VisionError> {
         Ok(MarkerVisible {
             pipeline: pipeline()?,
         })
     }
 
+    /// What `marker_visible` is to the registry: name, category, ports (with units and defaults)
+    /// and the camera it needs.
     pub fn spec() -> NodeSpec {
         NodeSpec::new(
             "marker_visible",
