@@ -17,8 +17,10 @@ use crate::demo::Table;
 use crate::dmp::{DmpState, FitOptions, Reproduction, Samples, StepInput};
 
 /// Sensor noise of the benchmark's recording: position (m, per axis) and orientation (rad,
-/// per axis), the level of a teleoperated or kinesthetic demonstration.
+/// per axis), the level of a teleoperated or kinesthetic demonstration. This is the
+/// position part, 0.2 mm.
 pub const NOISE_M: f64 = 2e-4;
+/// Orientation part of the recording's sensor noise (see [`NOISE_M`]): 0.2°, in rad.
 pub const NOISE_RAD: f64 = 0.2 * std::f64::consts::PI / 180.0;
 
 /// What one implementation measured on one model class.
@@ -39,16 +41,23 @@ pub struct DmpFigures {
 /// sous and movement_primitives on one model class.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Comparison {
+    /// This crate's DMP on the recording.
     pub sous: DmpFigures,
+    /// movement_primitives on the same file; `None` when it was not run (see
+    /// [`DmpBenchReport::note`]).
     pub movement_primitives: Option<DmpFigures>,
 }
 
 /// The benchmark report.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct DmpBenchReport {
+    /// Rows of the recorded demonstration (10 s at 1 kHz).
     pub samples: usize,
+    /// Number of basis functions N per DMP dimension.
     pub basis: usize,
+    /// Position noise added to the recording, m per axis ([`NOISE_M`]).
     pub noise_m: f64,
+    /// Orientation noise added to the recording, degrees per axis ([`NOISE_RAD`]).
     pub noise_deg: f64,
     /// x, y, z only: `DMP` in movement_primitives.
     pub position: Comparison,

@@ -31,9 +31,11 @@ pub fn level_of(w: f64) -> u8 {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PolicyEntry {
+    /// The learned θ (see [`PolicyParameters`] for the units).
     pub theta: PolicyParameters,
-    /// The food it was learned on, and the reward it reached there (J, negative).
+    /// The food it was learned on.
     pub food: String,
+    /// The reward J it reached on that food (negative; nearer 0 is better).
     pub reward: f64,
 }
 
@@ -41,6 +43,7 @@ pub struct PolicyEntry {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PolicyTable {
+    /// Firmness level (1–10) → its learned policy.
     pub levels: BTreeMap<u8, PolicyEntry>,
 }
 
@@ -61,6 +64,8 @@ impl PolicyTable {
         Ok(table)
     }
 
+    /// The table as YAML with a header comment giving the policy's units, the file
+    /// [`PolicyTable::from_yaml`] reads back.
     pub fn to_yaml(&self) -> String {
         format!(
             "# Force policies learned per firmness level (seed 002 §III-D), written by\n\

@@ -1,6 +1,8 @@
 //! sous-skills: motion primitives (DMPs learned from one demonstration), the control laws
 //! that track them, and the skill nodes trees use. Knows robots through the `Robot` trait only.
 
+#![warn(missing_docs)]
+
 pub mod bench;
 pub mod control;
 pub mod demo;

@@ -23,15 +23,25 @@ pub const MAX_HEIGHT: f64 = 0.15;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Slicing {
     /// Sawing amplitude along the blade and downward height of one action, m.
-    Parameters { amplitude: f64, height: f64 },
+    Parameters {
+        /// Sawing amplitude along the blade, m (0 ≤ amplitude < [`MAX_AMPLITUDE`]).
+        amplitude: f64,
+        /// Downward travel of one slicing action, m (0 < height < [`MAX_HEIGHT`]).
+        height: f64,
+    },
     /// The material cannot be sliced, and why.
-    NotSliceable { reason: String },
+    NotSliceable {
+        /// Why, as the table gives it (free text).
+        reason: String,
+    },
 }
 
 /// One row of the table.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MaterialEntry {
+    /// Material name, the key under `materials:` (unique in a table).
     pub name: String,
+    /// Its slicing parameters, or why it has none.
     pub slicing: Slicing,
     /// Where the numbers come from (free text).
     pub source: String,
@@ -46,28 +56,49 @@ pub struct SlicingTable {
 /// A table file that failed to load.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MaterialsError {
+    /// The YAML is malformed or breaks the schema at a known place.
     #[error("{file}:{line}:{column}: {message}")]
     Invalid {
+        /// The file path, or [`EMBEDDED_NAME`] for the built-in copy.
         file: String,
+        /// 1-based line.
         line: usize,
+        /// 1-based column.
         column: usize,
+        /// What is wrong there.
         message: String,
     },
+    /// A failure with no position: the file cannot be read, the table is empty, or the
+    /// parser gave no location.
     #[error("{file}: {message}")]
-    Other { file: String, message: String },
+    Other {
+        /// The file path, or [`EMBEDDED_NAME`] for the built-in copy.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 /// Why a material has no slicing parameters. The display starts with the failure code a
 /// node reports (`not_sliceable`, `invalid_input`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SlicingLookupError {
+    /// The table lists the material as not sliceable.
     #[error("not_sliceable: {material}: {reason}")]
-    NotSliceable { material: String, reason: String },
+    NotSliceable {
+        /// The material asked for.
+        material: String,
+        /// The table's reason.
+        reason: String,
+    },
     /// `hint` is empty or " (did you mean …?)".
     #[error("invalid_input: unknown material `{material}`{hint} (known: {known})")]
     Unknown {
+        /// The material asked for.
         material: String,
+        /// Empty, or ` (did you mean …?)` naming the nearest known material.
         hint: String,
+        /// Every material in the table, comma-separated, in file order.
         known: String,
     },
 }
@@ -124,10 +155,12 @@ impl SlicingTable {
             .clone()
     }
 
+    /// Every row, in file order.
     pub fn entries(&self) -> &[MaterialEntry] {
         &self.entries
     }
 
+    /// The row named exactly `material` (case-sensitive), if any.
     pub fn get(&self, material: &str) -> Option<&MaterialEntry> {
         self.entries.iter().find(|e| e.name == material)
     }

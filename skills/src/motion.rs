@@ -44,6 +44,7 @@ pub struct Setpoint {
     /// Feed-forward wrench `[f; τ]` the robot exerts on the environment at the TCP, world
     /// frame (N, N·m). A pin pressed down with 10 N has `f.z = −10`.
     pub wrench: Vector6<f64>,
+    /// Impedance gains for this step.
     pub gains: Gains,
 }
 
@@ -63,7 +64,10 @@ impl Setpoint {
 #[derive(Clone, Debug, PartialEq)]
 pub enum MotionStatus {
     /// Still moving; `progress` in [0, 1] is for people (progress lines, telemetry).
-    Running { progress: f64 },
+    Running {
+        /// Fraction done, 0 to 1.
+        progress: f64,
+    },
     /// Reached its goal or termination condition.
     Succeeded,
     /// Gave up; the reason starts with a stable code (`timeout`, `no_contact`, `force_limit`,
@@ -72,6 +76,7 @@ pub enum MotionStatus {
 }
 
 impl MotionStatus {
+    /// True for [`MotionStatus::Running`].
     pub fn is_running(&self) -> bool {
         matches!(self, MotionStatus::Running { .. })
     }

@@ -9,6 +9,7 @@ use serde::Deserialize;
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeReference {
+    /// Material name, as the classifier reports it.
     pub material: String,
     /// Stiffness per metre of edge in contact, N/m².
     pub stiffness_per_m: f64,
@@ -24,10 +25,12 @@ pub struct ProbeReference {
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProbeReferences {
-    /// The press the references were measured with (depth m, speed m/s): a press of other
-    /// settings feels other forces, so the node refuses to compare across settings.
+    /// Probe depth the references were measured at, m: a press of another depth or speed
+    /// feels other forces, so the node refuses to compare across settings.
     pub depth: f64,
+    /// Probe speed the references were measured at, m/s (see `depth`).
     pub speed: f64,
+    /// One reference press per known material.
     pub materials: Vec<ProbeReference>,
 }
 

@@ -40,6 +40,8 @@ pub enum RobotError {
     /// The safety layer stopped the arm and it needs a reset before moving again.
     #[error("robot stopped by the safety layer: {0}")]
     Stopped(String),
+    /// Any other refusal (e.g. a robot that cannot recover from a safety stop); the message
+    /// says why. Nodes report it as `robot_error`.
     #[error("{0}")]
     Other(String),
 }

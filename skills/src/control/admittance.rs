@@ -10,15 +10,20 @@ use crate::motion::Setpoint;
 /// (N/m). Seed 000 uses M_d = 1, K_d = 5000, D_d = 2√(M_d K_d).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Admittance {
+    /// Desired inertia M_d per world axis, kg (≤ 0: massless, quasi-static K e = f_d − f_e).
     pub mass: Vector3<f64>,
+    /// Desired damping D_d per world axis, N·s/m.
     pub damping: Vector3<f64>,
+    /// Desired stiffness K_d per world axis, N/m.
     pub stiffness: Vector3<f64>,
 }
 
 /// The admittance's internal state: e = p_d − p (the reference offset, m) and its rate (m/s).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct AdmittanceState {
+    /// e = p_d − p, the offset added to the tracked reference, world frame, m.
     pub offset: Vector3<f64>,
+    /// ė, m/s.
     pub rate: Vector3<f64>,
 }
 

@@ -8,8 +8,11 @@ use crate::robot::RobotState;
 /// The world axis whose force is regulated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum HybridAxis {
+    /// World x.
     X,
+    /// World y.
     Y,
+    /// World z (seed 003: the rolling pin's pressing force).
     Z,
 }
 
@@ -28,6 +31,7 @@ impl HybridAxis {
 /// pressing down on a table is f_d < 0 along z) and f_r = −(measured wrench) along the axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HybridForcePosition {
+    /// The world axis whose force is regulated; the other two keep the impedance pose task.
     pub axis: HybridAxis,
     /// Proportional gain on the force error (dimensionless).
     pub proportional: f64,
@@ -42,6 +46,7 @@ pub struct HybridForcePosition {
 /// Integral of the force error, N·s.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HybridState {
+    /// ∫(f_d − f_r) dt so far, N·s.
     pub integral: f64,
 }
 

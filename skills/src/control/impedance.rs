@@ -17,11 +17,13 @@ pub type TcpJacobian = SMatrix<f64, 6, DOF>;
 /// What the control law needs to know about the arm at one control step. World frame.
 #[derive(Clone, Copy, Debug)]
 pub struct ArmMeasurement {
-    /// Joint positions (rad) and velocities (rad/s).
+    /// Joint positions, rad.
     pub q: JointVector,
+    /// Joint velocities, rad/s.
     pub dq: JointVector,
-    /// TCP pose and the TCP Jacobian at `q`.
+    /// TCP pose at `q`, world frame (m).
     pub tcp: Isometry3<f64>,
+    /// TCP Jacobian at `q` (rows `[v; ω]`, world frame).
     pub jacobian: TcpJacobian,
     /// Joint torques that hold the arm (with its tool) against gravity at `q`, N·m.
     pub gravity: JointVector,
@@ -64,6 +66,7 @@ fn rotation_vector(q: &UnitQuaternion<f64>) -> Vector3<f64> {
 /// across skills (limits, posture, pseudo-inverse damping) lives here.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CartesianImpedance {
+    /// Torque magnitude and rate limits the output is saturated to.
     pub limits: TorqueLimits,
     /// Joint posture the nullspace task pulls towards, rad.
     pub posture: JointVector,

@@ -112,6 +112,7 @@ impl Demonstration {
         Ok(Demonstration { table })
     }
 
+    /// The underlying columns ([`DEMO_COLUMNS`], in that order).
     pub fn table(&self) -> &Table {
         &self.table
     }
@@ -121,10 +122,12 @@ impl Demonstration {
         self.table.write(path)
     }
 
+    /// Number of samples (rows).
     pub fn len(&self) -> usize {
         self.table.rows()
     }
 
+    /// True when it holds no sample.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -143,6 +146,7 @@ impl Demonstration {
         self.table.column(name).unwrap_or(&[])
     }
 
+    /// Last timestamp minus first, s (0 when empty).
     pub fn duration(&self) -> f64 {
         let t = self.column("t");
         match (t.first(), t.last()) {
@@ -151,6 +155,7 @@ impl Demonstration {
         }
     }
 
+    /// TCP position of sample `k`, world frame, m. Panics when `k` is out of range.
     pub fn position(&self, k: usize) -> Vector3<f64> {
         Vector3::new(
             self.column("x")[k],
@@ -159,6 +164,7 @@ impl Demonstration {
         )
     }
 
+    /// TCP orientation of sample `k` (world frame), normalised. Panics when `k` is out of range.
     pub fn orientation(&self, k: usize) -> UnitQuaternion<f64> {
         quaternion([
             self.column("qw")[k],
@@ -168,10 +174,12 @@ impl Demonstration {
         ])
     }
 
+    /// TCP orientation of every sample, in order.
     pub fn orientations(&self) -> Vec<UnitQuaternion<f64>> {
         (0..self.len()).map(|k| self.orientation(k)).collect()
     }
 
+    /// TCP pose of sample `k`, world frame (m). Panics when `k` is out of range.
     pub fn pose(&self, k: usize) -> Isometry3<f64> {
         Isometry3::from_parts(Translation3::from(self.position(k)), self.orientation(k))
     }

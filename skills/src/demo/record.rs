@@ -11,10 +11,13 @@ use crate::robot::{Robot, RobotError};
 /// Why a recording failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RecordError {
+    /// The robot refused the motion or could not report its state.
     #[error(transparent)]
     Robot(#[from] RobotError),
+    /// Advancing the world failed (its message).
     #[error("the world stopped: {0}")]
     World(String),
+    /// The scripted motion reported `Failed` (its reason).
     #[error("the demonstration motion failed: {0}")]
     Motion(String),
 }

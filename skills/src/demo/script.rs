@@ -15,22 +15,34 @@ pub enum Segment {
     /// Minimum-jerk move to `to` while rotating by `rotate` (rotation vector, world frame,
     /// rad), pressing with `press` newtons along −z (0: none).
     MinJerk {
+        /// End position, world frame, m.
         to: Vector3<f64>,
+        /// Rotation over the segment, rotation vector in the world frame, rad.
         rotate: Vector3<f64>,
+        /// Feed-forward pressing force along world −z, N (0: none).
         press: f64,
+        /// Segment duration, s.
         duration: f64,
     },
     /// Back-and-forth sawing: `cycles` strokes of `stroke` (the vector from the start of a
     /// stroke to its far end) while the knife moves by `advance` with a minimum-jerk profile.
     Saw {
+        /// Start of a stroke to its far end, world frame, m.
         stroke: Vector3<f64>,
+        /// Number of back-and-forth strokes over the segment.
         cycles: u32,
+        /// Net displacement of the stroke's base over the segment (minimum-jerk), world, m.
         advance: Vector3<f64>,
+        /// Feed-forward pressing force along world −z, N (0: none).
         press: f64,
+        /// Segment duration, s.
         duration: f64,
     },
     /// Holds still (a person pausing before the next movement).
-    Pause { duration: f64 },
+    Pause {
+        /// How long, s.
+        duration: f64,
+    },
 }
 
 impl Segment {
@@ -56,8 +68,11 @@ fn min_jerk(u: f64) -> (f64, f64) {
 /// teleoperated arm uses.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DemoScript {
+    /// TCP pose the script starts from, world frame (m); the arm is expected there.
     pub start: Isometry3<f64>,
+    /// The pieces of motion, played in order.
     pub segments: Vec<Segment>,
+    /// Impedance gains of the teleoperated arm, held for the whole script.
     pub gains: Gains,
     /// Physiological tremor amplitude, m (≈ 0.1–0.2 mm at 8–12 Hz for a relaxed hand).
     pub tremor: f64,
@@ -68,7 +83,10 @@ pub struct DemoScript {
 /// Human variability applied to a script: durations ±`timing`, end points ±`placement` m.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variability {
+    /// Relative spread of durations (and saw-stroke lengths): each is scaled by 1 ± up to
+    /// this (0.05 = ±5 %), uniformly.
     pub timing: f64,
+    /// Spread of minimum-jerk end points per world axis, ± m, uniformly.
     pub placement: f64,
 }
 
@@ -224,9 +242,11 @@ pub struct DemoScene {
     pub board_top: f64,
     /// Centre of the lemon's footprint on the board, and its height (≈ 6 cm lemon).
     pub item: Vector3<f64>,
+    /// Height of the item above the board top, m.
     pub item_height: f64,
     /// Centre of the dough and its top surface height (≈ 1.5 cm thick before rolling).
     pub dough: Vector3<f64>,
+    /// Height of the dough's top surface, world z, m.
     pub dough_top: f64,
     /// Where every demonstration starts: above the workspace, tool pointing down.
     pub home: Isometry3<f64>,
@@ -278,17 +298,28 @@ impl DemoScene {
 /// The skills that ship a demonstration.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum SkillDemo {
+    /// Free-space move from the home pose to 2 cm above the item.
     Approach,
+    /// Rolling-pin stroke across the dough toward +x, pressing 8–12 N.
     RollForward,
+    /// The same stroke back toward −x.
     RollBack,
+    /// Free-space lift by 10 cm from above the item.
     Retract,
+    /// Seed 000's cutting off (y1): saw straight down through the item to the board.
     CutOff,
+    /// Seed 000's cutting in (y2): tilt the blade 20° and saw obliquely to half the item's
+    /// height.
     CutIn,
+    /// Seed 000's shearing (y3): dip 3 mm into the surface and slide along it.
     Shear,
+    /// Seed 001's learned slicing action: one ≈ 6.3 cm stroke along the edge while sinking
+    /// 1.5 cm.
     Slice,
 }
 
 impl SkillDemo {
+    /// Every skill with a demonstration, in declaration order.
     pub const ALL: [SkillDemo; 8] = [
         SkillDemo::Approach,
         SkillDemo::RollForward,
@@ -314,6 +345,7 @@ impl SkillDemo {
         }
     }
 
+    /// The skill whose [`SkillDemo::name`] is `name`; `None` for any other string.
     pub fn parse(name: &str) -> Option<SkillDemo> {
         SkillDemo::ALL.into_iter().find(|s| s.name() == name)
     }
@@ -508,6 +540,7 @@ pub struct ScriptedMotion {
 }
 
 impl ScriptedMotion {
+    /// Plays `script` from its start; the motion reports itself as `demo:<name>`.
     pub fn new(script: DemoScript, name: &str) -> Self {
         ScriptedMotion {
             script,

@@ -7,19 +7,34 @@ use std::path::Path;
 /// Why a table could not be read or written.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TableError {
+    /// The file could not be read or written.
     #[error("{path}: {message}")]
-    Io { path: String, message: String },
-    /// `line` is 1-based in the file (the header is line 1).
-    #[error("{source_name}:{line}: column `{column}`: {message}")]
-    Cell {
-        source_name: String,
-        line: usize,
-        column: String,
+    Io {
+        /// The file, as displayed.
+        path: String,
+        /// The operating system's error.
         message: String,
     },
+    /// One cell (or a row's cell count) is wrong. `line` is 1-based in the file (the header
+    /// is line 1).
+    #[error("{source_name}:{line}: column `{column}`: {message}")]
+    Cell {
+        /// The file path or the `source` name the table was given.
+        source_name: String,
+        /// 1-based file line of the row.
+        line: usize,
+        /// Column name of the cell.
+        column: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// The table as a whole is wrong: empty file, bad header, missing column, or a column
+    /// whose values fail a check.
     #[error("{source_name}: {message}")]
     Format {
+        /// The file path or the `source` name the table was given.
         source_name: String,
+        /// What is wrong.
         message: String,
     },
 }
@@ -46,6 +61,7 @@ impl Table {
         }
     }
 
+    /// Reads and parses the CSV file at `path` (see [`Table::parse`]); errors name the path.
     pub fn read(path: &Path) -> Result<Table, TableError> {
         let text = std::fs::read_to_string(path).map_err(|e| TableError::Io {
             path: path.display().to_string(),
@@ -130,14 +146,17 @@ impl Table {
         }
     }
 
+    /// Column names, in header order.
     pub fn names(&self) -> &[String] {
         &self.names
     }
 
+    /// Number of data rows.
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, Vec::len)
     }
 
+    /// The values of column `name`, `None` when there is none (see [`Table::require`]).
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.names
             .iter()

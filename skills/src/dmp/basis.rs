@@ -20,7 +20,10 @@ pub enum WidthRule {
 /// Centres and widths of N Gaussian kernels in phase space.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Basis {
+    /// Kernel centres `c_i` in phase (dimensionless): from 1 at the start down to `exp(−α_s)`
+    /// at the end of the movement.
     pub centres: Vec<f64>,
+    /// Kernel widths `h_i` (1/phase²), one per centre.
     pub widths: Vec<f64>,
 }
 
@@ -54,10 +57,12 @@ impl Basis {
         Ok(Basis { centres, widths })
     }
 
+    /// Number of kernels N.
     pub fn len(&self) -> usize {
         self.centres.len()
     }
 
+    /// True when there are no kernels (never for a basis from [`Basis::spread_over_time`]).
     pub fn is_empty(&self) -> bool {
         self.centres.is_empty()
     }

@@ -56,6 +56,8 @@ pub struct ForceCompensation {
 }
 
 impl ForceCompensation {
+    /// Compensation with nothing remembered yet; the first [`ForceCompensation::update`]
+    /// updates f̂_v.
     pub fn new(params: CompensationParams) -> Self {
         ForceCompensation {
             params,
@@ -67,6 +69,7 @@ impl ForceCompensation {
         }
     }
 
+    /// The parameters it was built with.
     pub fn params(&self) -> &CompensationParams {
         &self.params
     }
@@ -101,6 +104,8 @@ impl ForceCompensation {
         self.output
     }
 
+    /// The last f̂_v returned by [`ForceCompensation::update`] (zero before the first), N,
+    /// world frame.
     pub fn output(&self) -> Vector3<f64> {
         self.output
     }

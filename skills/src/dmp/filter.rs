@@ -53,7 +53,10 @@ pub enum Smoothing {
     /// No filtering: for synthetic, noise-free demonstrations.
     None,
     /// Zero-phase (forward–backward) 2nd-order Butterworth low-pass with this cut-off, Hz.
-    ZeroPhaseButterworth { cutoff_hz: f64 },
+    ZeroPhaseButterworth {
+        /// −3 dB cut-off frequency, Hz (at or above Nyquist: no filtering).
+        cutoff_hz: f64,
+    },
 }
 
 impl Default for Smoothing {

@@ -57,10 +57,15 @@ pub struct FitOptions {
     /// late kernels ~2 s wide on a 10 s demonstration, averaging away a sawing stroke in its
     /// last third (1–2.5 % of range on noise-free generated motions, 0.08 % with spacing).
     pub width_rule: WidthRule,
+    /// Transformation system the forcing term drives (Ijspeert 2013 by default).
     pub formulation: Formulation,
+    /// Spring–damper gains α_z, β_z of the transformation system.
     pub gains: TransformationGains,
+    /// Phase decay of the canonical system.
     pub canonical: CanonicalSystem,
+    /// What the weights are fitted against (positions by default).
     pub space: FitSpace,
+    /// Low-pass applied to the demonstration before fitting (10 Hz zero-phase by default).
     pub smoothing: Smoothing,
     /// Ridge factor λ relative to the mean diagonal of the normal matrix (dimensionless): it
     /// keeps the weights finite where neighbouring kernels' responses nearly coincide. 1e-8

@@ -29,6 +29,8 @@ use nalgebra::UnitQuaternion;
 /// Why a DMP could not be fitted or rolled out.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DmpError {
+    /// Bad input (too few samples or kernels, non-finite or mismatched data, a bad step);
+    /// the message says which.
     #[error("{0}")]
     Invalid(String),
 }
@@ -36,9 +38,11 @@ pub enum DmpError {
 /// A sampled rollout: times and, per step, the scalar dimensions and the orientation.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rollout {
+    /// Sample times, s, from the state's time at the start of the rollout.
     pub time: Vec<f64>,
     /// `positions[k]` holds every scalar dimension at `time[k]`, in model order.
     pub positions: Vec<Vec<f64>>,
+    /// Orientation at `time[k]` (identity for a DMP without one).
     pub orientations: Vec<UnitQuaternion<f64>>,
 }
 

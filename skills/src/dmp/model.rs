@@ -24,7 +24,9 @@ pub enum Formulation {
 /// Spring–damper gains of the transformation system (dimensionless, per unit of τ).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TransformationGains {
+    /// Damping gain α_z.
     pub alpha_z: f64,
+    /// Spring gain β_z (α_z/4 for critical damping).
     pub beta_z: f64,
 }
 
@@ -43,8 +45,9 @@ impl Default for TransformationGains {
 pub struct Dimension {
     /// Column name in the demonstration (`x`, `fz`, …).
     pub name: String,
-    /// Demonstrated start y₀_d and goal g_d, in the column's unit.
+    /// Demonstrated start y₀_d, in the column's unit.
     pub start: f64,
+    /// Demonstrated goal g_d, in the column's unit.
     pub goal: f64,
     /// Whether the Ijspeert forcing term scales with `(g − y₀)/(g_d − y₀_d)`. Off when the
     /// demonstration returns (nearly) to where it started: the ratio would be meaningless.
@@ -56,17 +59,21 @@ pub struct Dimension {
 /// The orientation part of a Cartesian DMP (Ude 2014): unit quaternions `[w, x, y, z]`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Orientation {
+    /// Demonstrated start orientation, `[w, x, y, z]`, world frame.
     pub start: [f64; 4],
+    /// Demonstrated goal orientation, `[w, x, y, z]`, world frame.
     pub goal: [f64; 4],
     /// Forcing-term weights about world x, y and z.
     pub weights: [Vec<f64>; 3],
 }
 
 impl Orientation {
+    /// [`Orientation::start`] as a unit quaternion (normalised).
     pub fn start_quaternion(&self) -> UnitQuaternion<f64> {
         quaternion(self.start)
     }
 
+    /// [`Orientation::goal`] as a unit quaternion (normalised).
     pub fn goal_quaternion(&self) -> UnitQuaternion<f64> {
         quaternion(self.goal)
     }
@@ -89,9 +96,13 @@ pub struct DmpModel {
     pub duration: f64,
     /// Sample period of the demonstration, s (the default rollout step).
     pub sample_period: f64,
+    /// Transformation system the forcing term drives.
     pub formulation: Formulation,
+    /// Spring–damper gains of the transformation system.
     pub gains: TransformationGains,
+    /// Phase decay of the canonical system.
     pub canonical: CanonicalSystem,
+    /// Kernels of the forcing term, shared by every dimension and the orientation.
     pub basis: Basis,
     /// Scalar degrees of freedom, in demonstration column order.
     pub dimensions: Vec<Dimension>,

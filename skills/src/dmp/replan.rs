@@ -39,6 +39,7 @@ pub struct GoalRefresh {
 }
 
 impl GoalRefresh {
+    /// Starts with the goal planned for `target` (world frame, m); `threshold` is δ, m.
     pub fn new(target: Vector3<f64>, threshold: f64) -> Self {
         GoalRefresh {
             reference: target,
@@ -64,9 +65,15 @@ pub enum ContactPhase {
     /// Reaching as demonstrated, before the demonstrated contact time t_s.
     Reaching,
     /// Past t_s without contact: the phase is held and the tool probes on (delayed touch).
-    Probing { extended: f64 },
+    Probing {
+        /// How far below the demonstrated path the tool has probed so far, m (along −z).
+        extended: f64,
+    },
     /// Contact found; the cutting phase runs shifted by `e_k`.
-    Cutting { shift: Vector3<f64> },
+    Cutting {
+        /// e_k = measured − planned TCP position at first contact, world frame, m.
+        shift: Vector3<f64>,
+    },
 }
 
 #[cfg(test)]

@@ -11,6 +11,7 @@ use super::{DmpError, DmpModel, DmpState};
 /// The error of one scalar dimension.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct AxisError {
+    /// The dimension's column name (`x`, `fz`, …).
     pub name: String,
     /// Root-mean-square error, in the column's unit.
     pub rmse: f64,
@@ -23,15 +24,20 @@ pub struct AxisError {
 /// The orientation's angle error, degrees.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct AngleError {
+    /// Root-mean-square angle between rollout and reference over the samples.
     pub rms_deg: f64,
+    /// Largest angle over the samples.
     pub max_deg: f64,
+    /// Angle at the last compared sample.
     pub end_deg: f64,
 }
 
 /// A DMP's rollout compared with a reference motion sampled like its demonstration.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Reproduction {
+    /// One entry per reference column, in the reference's order.
     pub axes: Vec<AxisError>,
+    /// Orientation error, when both the model and the reference have an orientation.
     pub orientation: Option<AngleError>,
 }
 

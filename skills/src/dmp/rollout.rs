@@ -101,6 +101,7 @@ impl DmpState {
         state
     }
 
+    /// The model being rolled out.
     pub fn model(&self) -> &DmpModel {
         &self.model
     }
@@ -114,6 +115,7 @@ impl DmpState {
         Ok(())
     }
 
+    /// Temporal scaling factor: 1 replays the demonstrated timing, 2 is twice as slow.
     pub fn tau_scale(&self) -> f64 {
         self.tau_scale
     }
@@ -186,6 +188,8 @@ impl DmpState {
         }
     }
 
+    /// Moves the orientation goal (world frame); like [`DmpState::set_goal`], from the next
+    /// step on. No effect on a model without orientation.
     pub fn set_orientation_goal(&mut self, goal: UnitQuaternion<f64>) {
         self.q_goal = goal;
     }
@@ -285,6 +289,8 @@ impl DmpState {
         (self.phase.ln() / -self.model.canonical.alpha).clamp(0.0, 1.0)
     }
 
+    /// Current value y of every scalar dimension, in model order and each in its column's
+    /// unit (m for `x`, `y`, `z`).
     pub fn position(&self) -> &[f64] {
         &self.y
     }
@@ -299,18 +305,22 @@ impl DmpState {
         self.acceleration[i]
     }
 
+    /// Current goal g per scalar dimension, in model order.
     pub fn goal(&self) -> &[f64] {
         &self.goal
     }
 
+    /// Current start y₀ of the forcing-term scaling per scalar dimension, in model order.
     pub fn start(&self) -> &[f64] {
         &self.start
     }
 
+    /// Current orientation (world frame); identity for a model without one.
     pub fn orientation(&self) -> UnitQuaternion<f64> {
         self.q
     }
 
+    /// Current orientation goal (world frame).
     pub fn orientation_goal(&self) -> UnitQuaternion<f64> {
         self.q_goal
     }

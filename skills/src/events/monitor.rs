@@ -323,6 +323,7 @@ impl EventMonitor {
         })
     }
 
+    /// The thresholds it was built with.
     pub fn config(&self) -> &EventMonitorConfig {
         &self.config
     }

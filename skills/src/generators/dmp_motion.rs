@@ -38,6 +38,7 @@ impl Method {
         }
     }
 
+    /// `p`, `f` or `cr`: the inverse of [`Method::parse`].
     pub fn as_str(self) -> &'static str {
         match self {
             Method::Position => "p",
@@ -62,6 +63,8 @@ impl Method {
 pub struct TargetHandle(Arc<Mutex<Option<Vector3<f64>>>>);
 
 impl TargetHandle {
+    /// Publishes the target's current position (world frame, m). Blocks only while the
+    /// generator reads.
     pub fn set(&self, target: Vector3<f64>) {
         if let Ok(mut t) = self.0.lock() {
             *t = Some(target);
@@ -77,14 +80,18 @@ impl TargetHandle {
 /// How a DMP motion runs. Defaults: p-DMP at the demonstrated speed, seed 000 parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DmpMotionConfig {
+    /// p-, f- or cr-DMP (seed 000's ablation).
     pub method: Method,
     /// Temporal scaling: 2 takes twice as long as the demonstration.
     pub tau: f64,
+    /// Force compensation with memory (eq. 7–8); used by f and cr.
     pub compensation: CompensationParams,
+    /// Re-planning thresholds δ, ε and the delayed-contact probe; used by cr only.
     pub replan: ReplanParams,
     /// Admittance of eq. 4 between the DMP path and the commanded pose (`None`: the robot's
     /// impedance alone, for free-space skills).
     pub admittance: Option<Admittance>,
+    /// Impedance gains sent with every setpoint.
     pub gains: Gains,
     /// Constant pressing force along −z, N (rolling).
     pub press: f64,
@@ -100,6 +107,8 @@ pub struct DmpMotionConfig {
     /// and it succeeds only on the board (within 1 mm above the goal's height), not
     /// anywhere within `tolerance` of it.
     pub keep_goal_depth: bool,
+    /// Slows the phase while the TCP lags the DMP path (Ijspeert 2013 eq. 2.11); `None`: the
+    /// phase runs on regardless.
     pub phase_stopping: Option<PhaseStopping>,
     /// Past τ, command the goal itself instead of rolling the DMP on. The forcing term fades
     /// with the phase, not at τ, and the fit constrains it only up to τ: rolled on, the late

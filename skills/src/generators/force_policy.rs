@@ -16,8 +16,11 @@ pub type PolicyParameters = [f64; 4];
 /// m/s² (seed 002 plots its parameters normalised; the paper gives no units).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct PolicyState {
+    /// Knife (TCP) height above the board surface, cm.
     pub height_cm: f64,
+    /// Vertical TCP velocity, world z, cm/s (positive up).
     pub velocity_cm_s: f64,
+    /// Vertical TCP acceleration over the last policy period, world z, m/s² (positive up).
     pub acceleration: f64,
 }
 
@@ -135,6 +138,7 @@ impl ForcePolicy {
         self.press
     }
 
+    /// Why the motion ended, `None` while it runs.
     pub fn end(&self) -> Option<PolicyEnd> {
         self.end
     }

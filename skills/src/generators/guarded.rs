@@ -25,6 +25,7 @@ pub struct ProbeResult {
 pub struct ProbeReading(Arc<Mutex<ProbeResult>>);
 
 impl ProbeReading {
+    /// A copy of the result so far (default, all `None`, if the lock is poisoned).
     pub fn get(&self) -> ProbeResult {
         self.0.lock().map(|r| *r).unwrap_or_default()
     }
@@ -52,6 +53,7 @@ pub struct GuardedMoveConfig {
     pub press: f64,
     /// After contact, press on by this depth and read the stiffness (0: stop at contact), m.
     pub indentation: f64,
+    /// Impedance gains of the moving and pressing setpoints.
     pub gains: Gains,
     /// Fails with `force_limit` above this force norm, N.
     pub max_force: f64,
@@ -100,6 +102,8 @@ pub struct GuardedMove {
 }
 
 impl GuardedMove {
+    /// A move from `start` (world frame) along `config.direction` (normalised here; −z when
+    /// zero), writing what it finds to `reading`; `name` is the motion's name in telemetry.
     pub fn new(
         start: Isometry3<f64>,
         config: GuardedMoveConfig,

@@ -39,6 +39,11 @@ impl Default for HeightHoldConfig {
     }
 }
 
+/// A motion generator wrapping `inner`: its setpoints' x, y and orientation pass through,
+/// their z is replaced by the held height (world z, m, zero z velocity), and a downward
+/// feed-forward force (integral of how far the TCP rides above that height, 0 to
+/// [`HeightHoldConfig::max_press`] N) is added while in contact. Status and name are
+/// `inner`'s.
 pub struct HeightHold<G> {
     inner: G,
     /// The TCP height held, m (world z).

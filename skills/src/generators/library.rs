@@ -15,16 +15,30 @@ pub const SKILL_COLUMNS: [&str; 6] = ["x", "y", "z", "fx", "fy", "fz"];
 /// Why a skill could not be loaded.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SkillError {
+    /// The demonstration file could not be read or is malformed.
     #[error("skill `{skill}`: {source}")]
-    Demo { skill: String, source: TableError },
+    Demo {
+        /// The skill's name (its file stem).
+        skill: String,
+        /// What reading the demonstration said.
+        source: TableError,
+    },
+    /// The demonstration was read but the DMP fit (or its nominal rollout) failed.
     #[error("skill `{skill}`: fitting its demonstration failed: {source}")]
-    Fit { skill: String, source: DmpError },
+    Fit {
+        /// The skill's name (its file stem).
+        skill: String,
+        /// What the fit said.
+        source: DmpError,
+    },
 }
 
 /// A skill's DMP and what its demonstration tells about it.
 #[derive(Debug)]
 pub struct FittedSkill {
+    /// The skill's name, its demonstration's file stem (`cut_off`).
     pub name: String,
+    /// The DMP fitted on [`SKILL_COLUMNS`] and the orientation.
     pub model: Arc<DmpModel>,
     /// Demonstrated time of first contact t_s (force norm above `contact_threshold`), s.
     pub contact_time: Option<f64>,
@@ -96,6 +110,8 @@ pub struct SkillLibrary {
 }
 
 impl SkillLibrary {
+    /// A library over the demonstrations `dir/SKILL.csv`, fitted with `options`; nothing is read
+    /// until [`SkillLibrary::get`].
     pub fn new(dir: impl Into<PathBuf>, options: FitOptions) -> Self {
         SkillLibrary {
             dir: dir.into(),
@@ -122,6 +138,7 @@ impl SkillLibrary {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("demos")
     }
 
+    /// The demonstrations directory.
     pub fn dir(&self) -> &Path {
         &self.dir
     }

@@ -29,6 +29,8 @@ pub fn local_pose(yaw: f64, world: &Isometry3<f64>) -> Isometry3<f64> {
 }
 
 impl<G: MotionGenerator> Turned<G> {
+    /// Runs `inner` in a frame turned by `yaw` (rad) about world z through the world origin:
+    /// its goals and starts must be given in that frame (see [`local_pose`]).
     pub fn new(inner: G, yaw: f64) -> Self {
         Turned {
             inner,

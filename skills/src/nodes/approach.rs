@@ -14,6 +14,8 @@ use crate::dmp::model::quaternion_array;
 use crate::generators::{DmpMotion, DmpMotionConfig};
 use crate::robot::Robot;
 
+/// What `approach` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     let home = DemoScene::default().home;
     let p = home.translation.vector;
@@ -29,6 +31,8 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `approach`: moves the tool to `to` (a pose, a point or `home`), `height` m above
+/// it, along the DMP learned from the approach demonstration.
 pub struct Approach {
     pub(crate) skills: SkillContext,
 }

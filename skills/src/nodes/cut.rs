@@ -55,6 +55,8 @@ pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
 /// 67 and 66 of 70, the rest within a run); seed 000's lemon demonstrations push 9 N at most.
 pub const MAX_PUSH: f64 = 10.0;
 
+/// What `cut` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("cut", Category::Action, "Cuts with a learned knife skill (cut_off | cut_in | shear) by p-, f- or cr-DMP (seed 000), ending at `target`; cr re-plans when the target moves.")
         .port(PortDecl::input("skill", ValueType::String, "`cut_off` (through to the board), `cut_in` (oblique, partway) or `shear` (along the surface)").default("cut_off").one_of(&["cut_off", "cut_in", "shear"]))
@@ -66,6 +68,9 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `cut`: one learned knife skill (`cut_off`, `cut_in` or `shear`) by p-, f- or cr-DMP
+/// (seed 000), ending at `target`; under cr the goal follows `target` when it moves by δ or
+/// more.
 pub struct Cut {
     pub(crate) skills: SkillContext,
     target: TargetHandle,

@@ -7,6 +7,7 @@ use sous_engine::{Action, Category, NodeSpec, PortDecl, Status, TickContext, Val
 use super::invalid;
 use crate::events::CutEvent;
 
+/// What `cut_event` is to the registry: name, category, ports (with units and defaults).
 pub fn spec() -> NodeSpec {
     NodeSpec::new("cut_event", Category::Condition, "Succeeds iff `event` (written by `monitor_cut`) is `is`, or one of its `|`-separated events; fails otherwise, and fails with `invalid_input` on a name that is no cut event.")
         .port(PortDecl::input("is", ValueType::String, "the event to wait for: in_air | on_item | slicing | slipping | on_board | through, or several joined by `|`").some_of(&CutEvent::NAMES))
@@ -20,6 +21,8 @@ pub fn parse_events(text: &str) -> Result<Vec<CutEvent>, String> {
         .collect()
 }
 
+/// Condition `cut_event`: succeeds iff the `event` written by `monitor_cut` is one of the
+/// events named in `is` (see [`parse_events`]).
 #[derive(Default)]
 pub struct CutEventCondition;
 

@@ -9,6 +9,8 @@ use super::{invalid, measured, or_fail, poll_motion, start_motion};
 use crate::generators::force_policy::{ForcePolicy, ForcePolicyConfig, PolicyParameters};
 use crate::robot::Robot;
 
+/// What `force_cut` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("force_cut", Category::Action, "Cuts down from the knife's pose with seed 002's force policy θ until the knife reaches the board; fails if it rises 20 cm or takes longer than `time_limit`.")
         .port(PortDecl::input("theta", ValueType::List, "the policy's four parameters: ΔF_z [N per 10 ms] = θ1·x [cm] + θ2·ẋ [cm/s] + θ3·ẍ [m/s²] + θ4"))
@@ -18,6 +20,8 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `force_cut`: presses the knife down from its pose with seed 002's force policy θ
+/// until it is on the board (see [`crate::generators::force_policy::ForcePolicy`]).
 #[derive(Default)]
 pub struct ForceCut;
 

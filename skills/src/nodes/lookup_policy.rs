@@ -10,6 +10,7 @@ use crate::firmness::{level_of, PolicyTable};
 /// The shipped table (`trees/materials/firmness.yaml`).
 pub const SHIPPED: &str = include_str!("../../../trees/materials/firmness.yaml");
 
+/// What `lookup_policy` is to the registry: name, category, ports (with units and defaults).
 pub fn spec() -> NodeSpec {
     NodeSpec::new("lookup_policy", Category::Action, "Writes the force policy θ learned for the item's firmness level (given, or from its reference hardness w), from the table of learned policies.")
         .port(PortDecl::input("firmness", ValueType::Int, "firmness level, 1 (softest) to 10").optional())
@@ -19,6 +20,9 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::output("level", ValueType::Int, "the table's level the policy comes from (the nearest one learned)").optional())
 }
 
+/// Action `lookup_policy`: writes the θ learned for the item's firmness level (seed 002
+/// §III-D; given, or from the reference hardness w), read from a
+/// [`crate::firmness::PolicyTable`].
 #[derive(Default)]
 pub struct LookupPolicy;
 

@@ -10,6 +10,8 @@ use super::{invalid, or_fail, poll_motion};
 use crate::generators::{GuardedMoveConfig, ProbeReading};
 use crate::robot::Robot;
 
+/// What `measure_thickness` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("measure_thickness", Category::Action, "Descends along −z with a small pressing force until contact and writes thickness = contact height − `table_height`.")
         .port(PortDecl::input("table_height", ValueType::Float, "height of the surface the material lies on, m, world z").default(0.0))
@@ -22,6 +24,8 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `measure_thickness`: a guarded descent along −z with a small press until contact;
+/// writes `thickness` = contact height − `table_height` and `contact_height` (m, world z).
 #[derive(Default)]
 pub struct MeasureThickness {
     reading: ProbeReading,

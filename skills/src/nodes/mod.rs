@@ -159,8 +159,13 @@ fn read_positive<W>(ctx: &TickContext<'_, W>, port: &str) -> Result<f64, String>
 /// the node names no table file of its own.
 #[derive(Clone, Debug)]
 pub struct SkillContext {
+    /// Where skill nodes get their fitted DMPs.
     pub library: std::sync::Arc<SkillLibrary>,
+    /// Motion settings each skill node starts from before applying its own ports (method,
+    /// τ, force limits, …).
     pub base: DmpMotionConfig,
+    /// Slicing-parameter table (seed 001, Table 6.1) a `slice` node reads when its
+    /// `materials` port is not given.
     pub materials: std::sync::Arc<crate::materials::SlicingTable>,
 }
 

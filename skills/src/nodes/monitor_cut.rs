@@ -10,6 +10,8 @@ use super::{invalid, measured, or_fail};
 use crate::events::{CutEvent, EventMonitor, EventMonitorConfig};
 use crate::robot::Robot;
 
+/// What `monitor_cut` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     let d = EventMonitorConfig::default();
     NodeSpec::new("monitor_cut", Category::Action, "Watches the knife from force and motion alone (seed 001 §5.3.2) and writes the current cut event to `event` whenever it changes; stays Running until halted (run it in a `parallel` beside the cut). It does not move the robot.")

@@ -9,6 +9,8 @@ use sous_engine::{
 use super::{invalid, measured};
 use crate::robot::Robot;
 
+/// What `near_surface` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("near_surface", Category::Condition, "Succeeds iff the TCP is less than `within` above the surface whose pose is `surface` (its height is the pose's z, e.g. the board marker's); fails otherwise.")
         .port(PortDecl::input("surface", ValueType::Pose, "a pose on the surface (only its height is used), m"))
@@ -16,6 +18,8 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Condition `near_surface`: succeeds iff the TCP is less than `within` (m) above the height
+/// of the pose `surface`.
 #[derive(Default)]
 pub struct NearSurface;
 

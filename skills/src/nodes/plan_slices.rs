@@ -19,6 +19,7 @@ const CLEARANCE_MARGIN: f64 = 0.02;
 /// far end, m.
 const FAR_END_MARGIN: f64 = 0.005;
 
+/// What `plan_slices` is to the registry: name, category, ports (with units and defaults).
 pub fn spec() -> NodeSpec {
     NodeSpec::new("plan_slices", Category::Action, "Plans the cuts that slice `item` (from locate_item) into `slices` slices of `thickness`: a first cut `heel` from the item's end, then one cut every `thickness`. Writes `cuts`, a list of knife poses (edge centre on the item's axis, blade across it, `down` turned about world z), and `count`, the number of cuts. Fails with slices_do_not_fit when the item is too short.")
         .port(PortDecl::input("item", ValueType::Map, "the item: { centre: [x, y, z], axis: [x, y, 0], length } (world, m)"))
@@ -82,6 +83,8 @@ pub fn blade_yaw(axis: &Vector3<f64>) -> f64 {
     yaw
 }
 
+/// Action `plan_slices`: plans the knife poses that cut `item` into `slices` slices of
+/// `thickness` (m); needs no robot.
 #[derive(Default)]
 pub struct PlanSlices;
 

@@ -14,6 +14,8 @@ use crate::materials::SlicingTable;
 use crate::probe_reference::{ProbeReferences, SHIPPED};
 use crate::robot::Robot;
 
+/// What `probe_material` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("probe_material", Category::Action, "Moves down to contact, presses `depth` further and writes the stiffness (N/m) and hardness (force at depth, N).")
         .port(PortDecl::input("depth", ValueType::Float, "indentation after contact, m (seed 000: 5 mm)").default(0.005).above(0.0))
@@ -31,6 +33,9 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `probe_material`: a guarded move down to contact and `depth` further; writes the
+/// stiffness (N/m) and hardness (force at depth, N) and, when `width` is given, the material
+/// the press feels most like with its slicing parameters (seed 001 Table 6.1).
 #[derive(Default)]
 pub struct ProbeMaterial {
     reading: ProbeReading,

@@ -9,6 +9,8 @@ use super::{invalid, measured, or_fail, poll_motion, start_motion, vector};
 use crate::generators::{GuardedMove, GuardedMoveConfig, ProbeReading};
 use crate::robot::Robot;
 
+/// What `reach_until_contact` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("reach_until_contact", Category::Action, "Moves along `direction` at `speed` until the resisting force exceeds `threshold`; fails with `no_contact` after `max_distance`.")
         .port(PortDecl::input("direction", ValueType::Vector3, "direction of motion, world frame (normalised)").default([0.0, 0.0, -1.0]))
@@ -19,6 +21,8 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `reach_until_contact`: a guarded move along `direction` at `speed` (m/s) until the
+/// resisting force exceeds `threshold` (N); fails with `no_contact` after `max_distance` (m).
 #[derive(Default)]
 pub struct ReachUntilContact {
     reading: ProbeReading,

@@ -9,12 +9,16 @@ use sous_engine::{
 use super::{invalid, robot_failure};
 use crate::robot::Robot;
 
+/// What `recover` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("recover", Category::Action, "Clears a safety stop once its cause has gone (the robot decides: the simulated cell waits for the contact force to fall below a fifth of its limit and the TCP to come to rest); succeeds at once when the arm is not stopped. Fails with the robot's reason after `timeout` seconds of refusals.")
         .port(PortDecl::input("timeout", ValueType::Float, "how long to keep asking, s").default(2.0))
         .needs(Capability::Robot)
 }
 
+/// Action `recover`: asks the robot to clear a safety stop every tick until it does or
+/// `timeout` (s) has passed.
 #[derive(Default)]
 pub struct Recover {
     deadline: f64,

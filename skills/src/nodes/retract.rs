@@ -12,6 +12,8 @@ use super::{
 use crate::generators::{DmpMotion, DmpMotionConfig};
 use crate::robot::Robot;
 
+/// What `retract` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("retract", Category::Action, "Lifts the tool `height` metres along world z with the learned retract motion, keeping its orientation.")
         .port(PortDecl::input("height", ValueType::Float, "lift along world z, m").default(0.1).at_least(0.0))
@@ -20,6 +22,8 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `retract`: lifts the tool `height` m along world z with the learned retract motion,
+/// keeping its orientation.
 pub struct Retract {
     pub(crate) skills: SkillContext,
 }

@@ -17,6 +17,8 @@ use crate::generators::{
 use crate::motion::Gains;
 use crate::robot::Robot;
 
+/// What `roll` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("roll", Category::Action, "Rolls along `stroke` ({start, end} or {start, direction, length}; m, world frame), forward to its end or back to its start, the pin's axis `height` above the stroke's points, stiffly held there.")
         .port(PortDecl::input("stroke", ValueType::Map, "{start: [x,y,z], end: [x,y,z]} or {start, direction: [dx,dy,dz], length}"))
@@ -105,6 +107,9 @@ pub(super) fn on_dough(base: &DmpMotionConfig, tau: f64) -> DmpMotionConfig {
     }
 }
 
+/// Action `roll`: rolls the pin along `stroke` (world frame, m), forward or back, with the
+/// learned roll motion turned onto the stroke, its axis held `height` above the stroke's
+/// points.
 pub struct Roll {
     pub(crate) skills: SkillContext,
 }

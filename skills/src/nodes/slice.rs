@@ -30,6 +30,8 @@ pub fn slicing_parameters(material: &str) -> Result<(f64, f64), String> {
         .map_err(|e| e.to_string())
 }
 
+/// What `slice` is to the registry: name, category, ports (with units and defaults)
+/// and the robot it needs.
 pub fn spec() -> NodeSpec {
     NodeSpec::new("slice", Category::Action, "One slicing action (seed 001): the learned sawing stroke with `amplitude` along x and `height` down, or the values of `material` from seed 001's Table 6.1.")
         .port(PortDecl::input("amplitude", ValueType::Float, "sawing stroke length along x, m (default: the demonstration's)").optional())
@@ -45,6 +47,8 @@ pub fn spec() -> NodeSpec {
         .needs(Capability::Robot)
 }
 
+/// Action `slice`: one slicing action of seed 001, the learned sawing stroke scaled to
+/// `amplitude` and `height` (m), or to `material`'s row of the slicing table (Table 6.1).
 pub struct Slice {
     pub(crate) skills: SkillContext,
 }

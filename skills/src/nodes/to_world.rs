@@ -7,6 +7,7 @@ use sous_engine::{Action, Category, NodeSpec, PortDecl, Pose, Status, TickContex
 use super::{invalid, isometry, or_fail};
 use crate::dmp::model::quaternion_array;
 
+/// What `to_world` is to the registry: name, category, ports (with units and defaults).
 pub fn spec() -> NodeSpec {
     NodeSpec::new("to_world", Category::Action, "Writes `world` = `frame` ∘ `pose`: `pose` given in the frame whose world pose is `frame` (e.g. a cut planned relative to the board's marker, and the marker's pose now).")
         .port(PortDecl::input("pose", ValueType::Pose, "the pose in the frame"))
@@ -14,6 +15,8 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::output("world", ValueType::Pose, "the pose in the world"))
 }
 
+/// Action `to_world`: writes `world` = `frame` ∘ `pose`, a pose given in another frame (e.g.
+/// the board marker's) expressed in the world frame.
 #[derive(Default)]
 pub struct ToWorld;
 
