@@ -133,6 +133,7 @@ impl DemoScript {
 
     /// The same script as a particular person on a particular day would do it: durations and
     /// end points perturbed, drawn from `seed` (same seed, same motion).
+    #[must_use]
     pub fn humanised(&self, seed: u64, variability: Variability) -> DemoScript {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut jitter = |scale: f64| (rng.random::<f64>() * 2.0 - 1.0) * scale;

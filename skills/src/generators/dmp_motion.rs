@@ -242,6 +242,7 @@ impl DmpMotion {
 
     /// Re-plans on `target` (CONDITION 1) when the method is cr: the goal follows the target's
     /// displacement from `initial` once it exceeds δ.
+    #[must_use]
     pub fn with_target(mut self, handle: TargetHandle, initial: Vector3<f64>) -> Self {
         self.target = Some((
             handle,
@@ -251,6 +252,7 @@ impl DmpMotion {
     }
 
     /// Scales the forcing term of dimension `name` (seed 001's slicing amplitude).
+    #[must_use]
     pub fn with_forcing_scale(mut self, name: &str, scale: f64) -> Self {
         if let Some(i) = self.skill.model.dimension_index(name) {
             self.dmp.set_forcing_scale(i, scale);

@@ -28,6 +28,7 @@ use crate::robot::Robot;
 /// a stiff UR3e). Across the blade and along its strokes, K_d stays 5000 N/m. Simulated
 /// cut_off (`tests/cutting_sim.rs`): 500–1500 N/m give about the same force shape; at
 /// 200 N/m and below the knife runs ahead of its path onto the board.
+#[must_use]
 pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
     let seed000 = Admittance::seed000();
     let admittance = if method.compensates() {
