@@ -10,7 +10,7 @@ pub enum TableError {
     /// The file could not be read or written.
     #[error("{path}: {message}")]
     Io {
-        /// The file, as displayed.
+        /// The file's path.
         path: String,
         /// The operating system's error.
         message: String,

@@ -54,7 +54,7 @@ pub enum Smoothing {
     None,
     /// Zero-phase (forward–backward) 2nd-order Butterworth low-pass with this cut-off, Hz.
     ZeroPhaseButterworth {
-        /// −3 dB cut-off frequency, Hz (at or above Nyquist: no filtering).
+        /// Cut-off frequency, Hz (at or above Nyquist: no filtering).
         cutoff_hz: f64,
     },
 }

@@ -29,8 +29,8 @@ use nalgebra::UnitQuaternion;
 /// Why a DMP could not be fitted or rolled out.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DmpError {
-    /// Bad input (too few samples or kernels, non-finite or mismatched data, a bad step);
-    /// the message says which.
+    /// Bad input: too few samples or kernels, non-finite or mismatched data, a non-positive
+    /// τ or step; the message says which.
     #[error("{0}")]
     Invalid(String),
 }
@@ -42,7 +42,7 @@ pub struct Rollout {
     pub time: Vec<f64>,
     /// `positions[k]` holds every scalar dimension at `time[k]`, in model order.
     pub positions: Vec<Vec<f64>>,
-    /// Orientation at `time[k]` (identity for a DMP without one).
+    /// Orientation at `time[k]` (constant for a DMP without one).
     pub orientations: Vec<UnitQuaternion<f64>>,
 }
 

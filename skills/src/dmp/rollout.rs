@@ -315,7 +315,8 @@ impl DmpState {
         &self.start
     }
 
-    /// Current orientation (world frame); identity for a model without one.
+    /// Current orientation (world frame). A model without one holds its start orientation
+    /// (identity unless [`DmpState::restart`] was given one).
     pub fn orientation(&self) -> UnitQuaternion<f64> {
         self.q
     }

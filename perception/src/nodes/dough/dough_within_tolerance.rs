@@ -24,8 +24,8 @@ impl DoughWithinTolerance {
         })
     }
 
-    /// What `dough_within_tolerance` is to the registry: name, category, ports (with units and defaults)
-    /// and the camera it needs.
+    /// What `dough_within_tolerance` is to the registry: name, category, ports (with units
+    /// and defaults) and the camera it needs.
     pub fn spec() -> NodeSpec {
         NodeSpec::new(
             "dough_within_tolerance",
