@@ -131,7 +131,7 @@ impl Furniture {
                 .insert(RigidBodyBuilder::kinematic_position_based().pose(to_pose(&pose)));
             let collider = world.colliders.insert_with_parent(
                 ColliderBuilder::cuboid(size.x / 2.0, size.y / 2.0, size.z / 2.0)
-                    .translation(rapier3d::math::Vector::new(0.0, 0.0, -size.z / 2.0))
+                    .translation(glam::DVec3::new(0.0, 0.0, -size.z / 2.0))
                     .friction(FURNITURE_FRICTION)
                     .collision_groups(furniture_groups())
                     .solver_groups(furniture_groups()),

@@ -2,12 +2,15 @@
 //! inertias as the kinematics: a fixed root at the base, one revolute joint per DH row, self
 //! contacts off. Joint torques enter as equal and opposite body torques on child and parent.
 
+// Rapier 0.36 speaks glam (its `math::Vector`, `Rotation` and `Matrix` are glam's `DVec3`,
+// `DQuat` and `DMat3`); the arm's own maths is nalgebra, converted here at the boundary.
+use glam::{DMat3, DQuat, DVec3};
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::dynamics::{
     GenericJointBuilder, JointAxesMask, JointAxis, MassProperties, MultibodyJointHandle,
     RigidBodyBuilder, RigidBodyHandle,
 };
-use rapier3d::math::{Pose, Rotation, Vector};
+use rapier3d::math::Pose;
 use rapier3d::pipeline::PhysicsWorld;
 use sous_skills::{JointVector, DOF};
 
@@ -19,8 +22,8 @@ pub fn to_pose(iso: &Isometry3<f64>) -> Pose {
     let t = iso.translation.vector;
     let q = iso.rotation.quaternion();
     Pose::from_parts(
-        Vector::new(t.x, t.y, t.z),
-        Rotation::from_xyzw(q.i, q.j, q.k, q.w),
+        DVec3::new(t.x, t.y, t.z),
+        DQuat::from_xyzw(q.i, q.j, q.k, q.w),
     )
 }
 
@@ -35,18 +38,18 @@ pub fn from_pose(pose: &Pose) -> Isometry3<f64> {
 }
 
 /// nalgebra vector → Rapier vector (glam).
-pub fn to_vector(v: &Vector3<f64>) -> Vector {
-    Vector::new(v.x, v.y, v.z)
+pub fn to_vector(v: &Vector3<f64>) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z)
 }
 
 /// Rapier vector (glam) → nalgebra vector.
-pub fn from_vector(v: Vector) -> Vector3<f64> {
+pub fn from_vector(v: DVec3) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
 }
 
 fn mass_properties(inertia: &LinkInertia) -> MassProperties {
     let i = &inertia.inertia;
-    let m = rapier3d::math::Matrix::from_cols_array(&[
+    let m = DMat3::from_cols_array(&[
         i[(0, 0)],
         i[(1, 0)],
         i[(2, 0)],
