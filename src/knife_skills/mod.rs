@@ -33,6 +33,7 @@ pub enum KnifeSkill {
 }
 
 impl KnifeSkill {
+    /// The three skills in the paper's order, y1–y3.
     pub const ALL: [KnifeSkill; 3] = [KnifeSkill::CutOff, KnifeSkill::CutIn, KnifeSkill::Shear];
 
     /// The name trees and demonstration files use (`cut_off`).
@@ -45,10 +46,13 @@ impl KnifeSkill {
         ["y1", "y2", "y3"][self.index()]
     }
 
+    /// Position in [`KnifeSkill::ALL`] (0 for y1): the skill's row within a method's block
+    /// of Table I.
     pub fn index(self) -> usize {
         self as usize
     }
 
+    /// The shipped demonstration the `cut` node fits this skill's DMPs to.
     pub fn demo(self) -> SkillDemo {
         match self {
             KnifeSkill::CutOff => SkillDemo::CutOff,
@@ -57,6 +61,8 @@ impl KnifeSkill {
         }
     }
 
+    /// The skill [`KnifeSkill::name`] gives `name` (`cut_off`, `cut_in`, `shear`); `None`
+    /// for any other.
     pub fn parse(name: &str) -> Option<KnifeSkill> {
         KnifeSkill::ALL.into_iter().find(|s| s.name() == name)
     }
@@ -72,17 +78,24 @@ pub const METHODS: [Method; 3] = [
 /// Which trials a matrix holds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MatrixSpec {
+    /// Catalogue food names, in the table's order.
     pub foods: Vec<String>,
+    /// Skills to run on every food, in the table's order.
     pub skills: Vec<KnifeSkill>,
+    /// Methods to run every trial with, in the table's order (normally [`METHODS`]).
     pub methods: Vec<Method>,
+    /// Trials per food and skill; each is run once by every method (seed 000: 5).
     pub trials: u32,
+    /// The matrix seed, from which every trial's seed is derived by [`trial_seed`].
     pub seed: u64,
 }
 
 /// The K-th (1-based) of N disjoint slices of a matrix's trials.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
+    /// K, 1-based: which slice.
     pub index: u32,
+    /// N: how many slices the matrix is dealt into.
     pub count: u32,
 }
 
@@ -175,9 +188,15 @@ pub fn demo_profiles(
 /// A matrix ready to run: its trials' shared setup, the demonstrations they are measured
 /// against, and what its table records of them.
 pub struct Bench {
+    /// The trials to run.
     pub spec: MatrixSpec,
+    /// The knife scene and board placement every trial starts from.
     pub setup: TrialSetup,
+    /// Each skill's demonstration profile, which its runs' e_f and start, entry and goal
+    /// come from.
     pub profiles: Vec<(KnifeSkill, DemoProfile)>,
+    /// What `table.json`'s `matrix` records of the run: the spec, the placement and the
+    /// input digests.
     pub matrix: MatrixInfo,
 }
 

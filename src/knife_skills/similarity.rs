@@ -7,7 +7,9 @@
 /// motion (m, N; the force is what the environment exerts on the tool, world frame).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ZSeries {
+    /// TCP height, world z, m.
     pub z: Vec<f64>,
+    /// z component of the force on the tool, N; as long as `z`.
     pub fz: Vec<f64>,
 }
 

@@ -19,47 +19,68 @@ pub const FORMAT: u32 = 1;
 /// What a matrix was run on: tables merge only when all of it agrees.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MatrixInfo {
+    /// Catalogue food names, in the table's order.
     pub foods: Vec<String>,
+    /// Skill names (`cut_off`, `cut_in`, `shear`), in the table's order.
     pub skills: Vec<String>,
+    /// Method labels (`p`, `f`, `cr`), in the table's order.
     pub methods: Vec<String>,
+    /// Trials per food and skill, each run by every method.
     pub trials: u32,
+    /// The matrix seed every trial's seed is derived from.
     pub seed: u64,
-    /// The board's random placement: ± m along x and y, ± degrees about z.
+    /// The board's random placement: up to ± this many m along x and y.
     pub placement_m: f64,
+    /// The board's random placement: up to ± this many degrees about z.
     pub placement_deg: f64,
-    /// FNV-1a digests of the scene file and of the demonstrations, so that shards run from
-    /// different inputs are not merged.
+    /// FNV-1a digest of the scene file, 16 hex digits, so that shards run from different
+    /// inputs are not merged.
     pub scene_digest: String,
+    /// FNV-1a digest of the skills' demonstration files (in the matrix's order) followed by
+    /// `approach.csv`, 16 hex digits.
     pub demos_digest: String,
 }
 
 /// One food × skill × method over its trials.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CellSummary {
+    /// Catalogue food name.
     pub food: String,
     /// Seed 000's id of the food (Fig. 6), if it is one of the paper's.
     pub food_id: Option<usize>,
+    /// Skill name (`cut_off`, `cut_in`, `shear`).
     pub skill: String,
+    /// Method label (`p`, `f`, `cr`).
     pub method: String,
+    /// Runs in the cell.
     pub trials: u32,
+    /// Runs among them that met every requirement of the skill (Fig. 9's count).
     pub successes: u32,
     /// Mean e_f over the trials (a run that never pressed counts 0).
     pub e_f: f64,
     /// Table I's value for the cell, where the paper gives one.
     pub paper_e_f: Option<f64>,
-    /// Means over the trials that define them.
+    /// Mean downward TCP speed while the blade is in the item, m/s, over the runs whose
+    /// blade entered it; `None` when none did.
     pub cut_speed_mps: Option<f64>,
+    /// Mean over the runs of their peak contact force, N.
     pub peak_force_n: f64,
+    /// Mean over the runs of the work the tool did on the world, J.
     pub energy_j: f64,
 }
 
 /// One skill × method over all foods.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SkillSummary {
+    /// Skill name (`cut_off`, `cut_in`, `shear`).
     pub skill: String,
+    /// Method label (`p`, `f`, `cr`).
     pub method: String,
+    /// Runs of this skill and method over all foods and trials.
     pub runs: u32,
+    /// Fraction of those runs that succeeded, in [0, 1].
     pub success_rate: f64,
+    /// Mean e_f over those runs (a run that never pressed counts 0).
     pub e_f: f64,
     /// Table I's mean over the paper's foods in this matrix, if any.
     pub paper_e_f: Option<f64>,
@@ -68,13 +89,21 @@ pub struct SkillSummary {
 /// `table.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Table {
+    /// The layout's version, [`FORMAT`]; tables of another are not merged.
     pub format: u32,
+    /// What the matrix was run on.
     pub matrix: MatrixInfo,
-    /// Set on a shard's partial table; a complete table has none.
+    /// Set on a shard's partial table (`{"index": K, "count": N}`); a complete table has
+    /// none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<Shard>,
+    /// One summary per skill × method over all foods (the table's first section), in the
+    /// matrix's order; combinations without runs are left out.
     pub skills: Vec<SkillSummary>,
+    /// One summary per food × skill × method (Table I and Fig. 9), in the matrix's order;
+    /// combinations without runs are left out.
     pub cells: Vec<CellSummary>,
+    /// Every run, in the matrix's order: food, skill, trial, method.
     pub runs: Vec<RunRecord>,
 }
 
@@ -220,6 +249,7 @@ impl Table {
         Ok(Table::new(matrix, None, runs))
     }
 
+    /// `table.json`'s text: pretty-printed JSON ending in a newline.
     pub fn to_json(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
         s.push('\n');
@@ -233,6 +263,7 @@ impl Table {
         Table::from_json(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
+    /// Parses `table.json`'s text (see [`Table::read`]).
     pub fn from_json(text: &str) -> Result<Table, String> {
         serde_json::from_str(text).map_err(|e| e.to_string())
     }

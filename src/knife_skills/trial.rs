@@ -33,9 +33,11 @@ pub const LINE_TOLERANCE: f64 = 0.005;
 /// cut_in must reach this fraction of the item's height at the cut without going through
 /// (the demonstration saws to half the lemon's height).
 pub const CUT_IN_DEPTH: f64 = 0.25;
-/// shear must leave a cut at least this deep (m) and shallower than this fraction of the
-/// item's height (the demonstration dips 3 mm below the lemon's top).
+/// shear must leave a cut at least this deep, m (the demonstration dips 3 mm below the
+/// lemon's top).
 pub const SHEAR_MIN_DEPTH: f64 = 0.001;
+/// shear must leave a cut no deeper than this fraction of the item's height at the cut, and
+/// not through.
 pub const SHEAR_MAX_FRACTION: f64 = 0.5;
 /// Simulated time allowed to each of the two trees, s.
 const TIME_LIMIT_S: f64 = 60.0;
@@ -45,10 +47,13 @@ const TIME_LIMIT_S: f64 = 60.0;
 pub struct DemoProfile {
     /// TCP z and z force every tick period from the demonstration's start.
     pub series: ZSeries,
-    /// Where it starts, first touches (force above ε) and ends: TCP positions relative to
-    /// its item's frame origin, world axes (m).
+    /// Where it starts: TCP position relative to its item's frame origin, world axes, m.
     pub start: Vector3<f64>,
+    /// Where it first touches (force norm above ε = 0.5 N), relative to its item's frame
+    /// origin, world axes, m: the blade's entry, which fixes the cut's intended line.
     pub entry: Vector3<f64>,
+    /// Where it ends, relative to its item's frame origin, world axes, m: the `cut` node's
+    /// target.
     pub goal: Vector3<f64>,
     /// Its item's height, m: the start is measured from the item's top.
     pub item_height: f64,
@@ -87,14 +92,19 @@ impl DemoProfile {
 pub struct TrialSetup {
     /// The knife scene; its disturbances are dropped and its board placed at random.
     pub scene: Scene,
+    /// Range of the board's random placement (± m along x and y, ± rad about z), drawn per
+    /// trial from its seed.
     pub placement: RandomPlacement,
 }
 
 /// One trial to run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TrialSpec {
+    /// Catalogue name of the item placed on the board.
     pub food: String,
+    /// The skill the `cut` node runs.
     pub skill: KnifeSkill,
+    /// The DMP variant it runs it with (p-, f- or cr-DMP).
     pub method: Method,
     /// 0-based trial number of this food and skill.
     pub trial: u32,
@@ -107,11 +117,19 @@ pub struct TrialSpec {
 /// to compare, the blade never in the item).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
+    /// Catalogue food name.
     pub food: String,
+    /// Skill name (`cut_off`, `cut_in`, `shear`).
     pub skill: String,
+    /// Method label (`p`, `f`, `cr`).
     pub method: String,
+    /// 0-based trial number of this food and skill.
     pub trial: u32,
+    /// The cell's seed ([`TrialSpec::seed`]): reruns the trial exactly.
     pub seed: u64,
+    /// No safety stop, the `cut` node succeeded, the deepest cut on its line and as deep as
+    /// the skill asks (`table.md` states the criteria; [`LINE_TOLERANCE`], [`CUT_IN_DEPTH`],
+    /// [`SHEAR_MIN_DEPTH`], [`SHEAR_MAX_FRACTION`]).
     pub success: bool,
     /// The first requirement the run missed; `None` on success.
     pub failure: Option<String>,
@@ -125,16 +143,20 @@ pub struct RunRecord {
     pub peak_force_n: f64,
     /// Work the tool did on the world, ∫F·v dt, J.
     pub energy_j: f64,
-    /// Depth of the deepest cut and the item's height there, m.
+    /// Depth of the deepest cut, m (0 without a cut).
     pub depth_m: f64,
+    /// The item's height at the deepest cut (its highest surface along it), m; the item's
+    /// height when there is no cut.
     pub height_m: f64,
+    /// Whether the item is cut through to the board (a slice separated).
     pub through: bool,
     /// Distance along the item from the deepest cut to its intended line, m.
     pub line_error_m: Option<f64>,
     /// Simulated duration of the cut, s.
     pub cut_time_s: f64,
-    /// Where the TCP ended relative to the skill's goal: across (x, y) and above it, m.
+    /// Horizontal (x, y) distance from where the TCP ended to the skill's goal, m.
     pub end_miss_xy_m: f64,
+    /// Height of the TCP's end above the skill's goal, m (negative: below it).
     pub end_above_m: f64,
 }
 

@@ -32,6 +32,7 @@ const TOUCH: f64 = 0.5;
 pub struct EpisodeSetup {
     /// The knife scene, its seed fixed (the placement and the sensor noise of every episode).
     pub scene: Scene,
+    /// Catalogue name of the item cut.
     pub food: String,
 }
 
@@ -40,14 +41,19 @@ pub struct EpisodeSetup {
 pub struct Episode {
     /// The skill's parameters (the force policy's θ1–θ4, or the saw's, see `saw.rs`).
     pub theta: Vec<f64>,
+    /// R, maximised: −[`Episode::energy_j`] (J) when the item was cut through without a
+    /// safety stop; otherwise [`NO_TOUCH_REWARD`] plus up to 50 by the depth reached when
+    /// the knife touched. The saw's episodes also lose a penalty for θ beyond its ranges.
     pub reward: f64,
     /// ∫F_z v_z dt of the press, J (the reward when the cut went through).
     pub energy_j: f64,
+    /// Whether the item was cut through to the board.
     pub through: bool,
     /// Whether the knife touched the item at all.
     pub touched: bool,
     /// How it ended: `through`, `on_board`, `rose`, `timeout` or the safety stop's reason.
     pub end: String,
+    /// Simulated time from the start above the item to the episode's end, s.
     pub duration_s: f64,
     /// Largest contact force magnitude (the model's), N.
     pub peak_force_n: f64,

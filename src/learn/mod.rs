@@ -18,9 +18,12 @@ use serde::{Deserialize, Serialize};
 pub struct LearnOptions {
     /// Episodes to run at least (whole generations: the last one may overshoot).
     pub episodes: usize,
+    /// Seed of CMA-ES's sampling; with the episodes deterministic, the whole run follows
+    /// from it.
     pub seed: u64,
-    /// Initial mean of the search and its step size σ0 (in θ's units: the skill's).
+    /// Initial mean of the search, θ0 (in θ's units: the skill's).
     pub initial: Vec<f64>,
+    /// Initial step size σ0, in θ's units; must be positive.
     pub sigma: f64,
     /// Episodes per generation; `None`: CMA-ES's default 4 + ⌊3 ln 4⌋ = 8.
     pub population: Option<usize>,
@@ -31,7 +34,9 @@ pub struct LearnOptions {
 pub struct LoggedEpisode {
     /// 0-based, in the order of the learning curve.
     pub index: usize,
+    /// 0-based CMA-ES generation it was sampled in.
     pub generation: usize,
+    /// What it did; its fields are flattened into the logged episode's JSON object.
     #[serde(flatten)]
     pub episode: Episode,
 }
@@ -39,12 +44,15 @@ pub struct LoggedEpisode {
 /// What a learning run found.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Learning {
+    /// Every episode that finished, in learning-curve order (by generation; within one, by
+    /// θ, so that thread timing does not reorder them).
     pub episodes: Vec<LoggedEpisode>,
     /// The search distribution's mean at the end: the learned policy (seed 002 takes the
     /// mean of the last episodes' parameters).
     pub learned: Vec<f64>,
     /// The best episode seen.
     pub best: LoggedEpisode,
+    /// Generations run, the interrupted one included.
     pub generations: usize,
     /// Why CMA-ES stopped before the budget, if it did.
     pub stopped_early: Option<String>,

@@ -23,7 +23,9 @@ const KEEP_ALIVE: Duration = Duration::from_secs(10);
 /// (`trace,telemetry`), so that a reconnecting page resumes where it was.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Offsets {
+    /// Bytes of `trace.jsonl` already sent.
     pub trace: u64,
+    /// Bytes of `telemetry.csv` already sent.
     pub telemetry: u64,
 }
 

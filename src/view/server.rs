@@ -24,12 +24,25 @@ const VIEWER_CSS: &str = include_str!("page/viewer.css");
 /// Requests served at once; more get 503 (each holds a thread, an event stream for its life).
 const MAX_REQUESTS: usize = 32;
 
+/// Why a viewer could not start.
 #[derive(Debug, thiserror::Error)]
 pub enum ViewError {
+    /// The directory cannot be opened or holds no `tree.json`.
     #[error("{dir} is not a run directory: {why}")]
-    NotARun { dir: PathBuf, why: String },
+    NotARun {
+        /// The directory as given.
+        dir: PathBuf,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// The server could not listen on the address asked for.
     #[error("cannot listen on {addr}: {why} (pass another --port, or --port 0 for a free one)")]
-    Bind { addr: SocketAddr, why: String },
+    Bind {
+        /// The address asked for (`--bind`, `--port`).
+        addr: SocketAddr,
+        /// The system's reason.
+        why: String,
+    },
 }
 
 /// A running viewer; dropping it stops the server (open event streams end within a poll).
