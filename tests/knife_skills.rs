@@ -35,12 +35,16 @@ fn one_or_two_threads_and_three_merged_shards_give_the_same_table() {
     let one = run(&bench, None, 1);
     assert_eq!(one.runs.len(), 12);
     let two = run(&bench, None, 2);
-    assert_eq!(one.to_json(), two.to_json(), "--jobs 1 and --jobs 2 differ");
+    assert_eq!(
+        one.to_json().expect("serialises"),
+        two.to_json().expect("serialises"),
+        "--jobs 1 and --jobs 2 differ"
+    );
     let shards: Vec<(String, Table)> = (1..=3)
         .map(|k| {
             let shard = Shard { index: k, count: 3 };
             // Through its JSON, as `merge` reads shards from their files.
-            let json = run(&bench, Some(shard), 2).to_json();
+            let json = run(&bench, Some(shard), 2).to_json().expect("serialises");
             (
                 format!("shard {k}"),
                 Table::from_json(&json).expect("reads back"),
@@ -49,7 +53,11 @@ fn one_or_two_threads_and_three_merged_shards_give_the_same_table() {
         .collect();
     assert!(shards.iter().all(|(_, t)| t.runs.len() == 4));
     let merged = Table::merge(shards).expect("merge");
-    assert_eq!(merged.to_json(), one.to_json(), "merged shards differ");
+    assert_eq!(
+        merged.to_json().expect("serialises"),
+        one.to_json().expect("serialises"),
+        "merged shards differ"
+    );
     // The board really moves between trials, and the methods of one trial share it.
     let seeds: std::collections::BTreeSet<u64> = one.runs.iter().map(|r| r.seed).collect();
     assert_eq!(seeds.len(), 4);

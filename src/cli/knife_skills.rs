@@ -285,7 +285,7 @@ fn write_outputs(table: &Table, out: &Path) -> Result<(), Box<dyn std::error::Er
         let path = out.join(name);
         std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
     };
-    write("table.json", &table.to_json())?;
+    write("table.json", &table.to_json()?)?;
     write("table.md", &table.markdown())?;
     successes_plot(table)
         .render()

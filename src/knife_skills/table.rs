@@ -250,10 +250,10 @@ impl Table {
     }
 
     /// `table.json`'s text: pretty-printed JSON ending in a newline.
-    pub fn to_json(&self) -> String {
-        let mut s = serde_json::to_string_pretty(self).unwrap_or_default();
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        let mut s = serde_json::to_string_pretty(self)?;
         s.push('\n');
-        s
+        Ok(s)
     }
 
     /// Reads `table.json`. Its floats read back to the bit (serde_json's exact float
@@ -571,7 +571,12 @@ mod tests {
             )
         };
         let merged = Table::merge(vec![shard(3), shard(1), shard(2)]).expect("merge");
-        assert_eq!(merged.to_json(), whole.to_json());
+        assert_eq!(
+            merged.to_json().ok(),
+            whole.to_json().ok(),
+            "merged shards differ"
+        );
+        assert!(whole.to_json().is_ok_and(|j| j.len() > 100));
         // Missing, doubled and foreign shards are refused.
         assert!(Table::merge(vec![shard(1), shard(2)])
             .unwrap_err()
