@@ -1,8 +1,8 @@
-//! What a built tree's nodes read and write besides their own slot: the board (time,
+//! What a built tree's nodes read and write besides their own slot: the port table (time,
 //! blackboard, observers, ids, port bindings) and how a port bound to a literal or an entry
 //! is read and written. Leaves reach it through [`NodePorts`]; built-ins through `NodeCx`.
 
-use crate::blackboard::{Blackboard, Slot as EntrySlot, TypeMismatch};
+use crate::blackboard::{Blackboard, EntryId, TypeMismatch};
 use crate::observer::{BlackboardWrite, Observer};
 use crate::ports::{PortDecl, PortDirection, PortError};
 use crate::value::Value;
@@ -21,7 +21,7 @@ pub(crate) enum Binding {
     Unset,
     Literal(Value),
     Entry {
-        slot: EntrySlot,
+        id: EntryId,
         fields: Box<[String]>,
     },
 }
@@ -58,17 +58,18 @@ impl Run {
     }
 }
 
-/// Where a node's rows are in the board's tables: what a leaf's context points to.
+/// Where a node's rows are in the port table: what a leaf's context points to.
 pub(crate) struct Place {
-    /// Position in pre-order: the node's row in [`Board::ids`], reported to observers.
+    /// Position in pre-order: the node's row in [`PortTable::ids`], reported to observers.
     pub(crate) index: u32,
-    /// The node's bindings in [`Board::ports`].
+    /// The node's bindings in [`PortTable::ports`].
     pub(crate) ports: Run,
 }
 
-/// What a leaf's context reaches, owned by the tree so that a context borrows all of it with
-/// one pointer.
-pub(crate) struct Board {
+/// The tree's port table: each node's id and port bindings by pre-order position, with what
+/// reading and writing a port reaches (time, blackboard, observers, the latest failure).
+/// Owned by the tree so that a context borrows all of it with one pointer.
+pub(crate) struct PortTable {
     /// Simulation time of the current tick or halt (s).
     pub(crate) time: f64,
     pub(crate) blackboard: Blackboard,
@@ -79,18 +80,14 @@ pub(crate) struct Board {
     pub(crate) ports: Vec<PortBinding>,
 }
 
-impl Board {
+impl PortTable {
     /// Writes an entry and tells the observers, if any.
-    pub(crate) fn write_entry(
-        &mut self,
-        slot: EntrySlot,
-        value: Value,
-    ) -> Result<(), TypeMismatch> {
+    pub(crate) fn write_entry(&mut self, id: EntryId, value: Value) -> Result<(), TypeMismatch> {
         write_entry(
             &mut self.blackboard,
             &mut self.observers,
             self.time,
-            slot,
+            id,
             value,
         )
     }
@@ -123,13 +120,13 @@ pub(crate) fn write_entry(
     blackboard: &mut Blackboard,
     observers: &mut [Box<dyn Observer>],
     time: f64,
-    slot: EntrySlot,
+    id: EntryId,
     value: Value,
 ) -> Result<(), TypeMismatch> {
-    blackboard.write(slot, value)?;
+    blackboard.write(id, value)?;
     if !observers.is_empty() {
-        let (scope, key) = blackboard.describe(slot);
-        if let Some(value) = blackboard.value(slot) {
+        let (scope, key) = blackboard.describe(id);
+        if let Some(value) = blackboard.value(id) {
             let write = BlackboardWrite {
                 time,
                 scope,
@@ -162,17 +159,17 @@ fn read_port(
     let value = match &bound.binding {
         Binding::Unset => return Ok(None),
         Binding::Literal(v) => v.clone(),
-        Binding::Entry { slot, fields } => {
+        Binding::Entry { id, fields } => {
             let missing = || PortError::Missing {
                 port: port.to_string(),
-                key: blackboard.describe(*slot).1.to_string(),
+                key: blackboard.describe(*id).1.to_string(),
             };
-            let whole = blackboard.value(*slot).ok_or_else(missing)?;
+            let whole = blackboard.value(*id).ok_or_else(missing)?;
             let mut value = whole.clone();
             for field in fields.iter() {
                 value = value.field(field).ok_or_else(|| PortError::Missing {
                     port: port.to_string(),
-                    key: format!("{}.{}", blackboard.describe(*slot).1, fields.join(".")),
+                    key: format!("{}.{}", blackboard.describe(*id).1, fields.join(".")),
                 })?;
             }
             value
@@ -210,7 +207,7 @@ fn write_port(
         Binding::Literal(_) => Err(PortError::NotWritable {
             port: port.to_string(),
         }),
-        Binding::Entry { slot, .. } => {
+        Binding::Entry { id, .. } => {
             let value = match value.coerce(bound.decl.ty) {
                 Some(v) => v,
                 None => {
@@ -221,49 +218,47 @@ fn write_port(
                     })
                 }
             };
-            write_entry(blackboard, observers, time, *slot, value).map_err(|e| {
-                PortError::WrongType {
-                    port: port.to_string(),
-                    expected: e.expected,
-                    found: e.found,
-                }
+            write_entry(blackboard, observers, time, *id, value).map_err(|e| PortError::WrongType {
+                port: port.to_string(),
+                expected: e.expected,
+                found: e.found,
             })
         }
     }
 }
 
 /// What a leaf's [`TickContext`](crate::TickContext) reaches in the tree during one call: the
-/// board, and where the node's name and bindings are in it (resolved only when used, which
+/// port table, and where the node's name and bindings are in it (resolved only when used, which
 /// most ticks do not).
 pub(crate) struct NodePorts<'a> {
-    board: &'a mut Board,
+    table: &'a mut PortTable,
     place: &'a Place,
 }
 
 impl<'a> NodePorts<'a> {
-    pub(crate) fn new(board: &'a mut Board, place: &'a Place) -> Self {
-        NodePorts { board, place }
+    pub(crate) fn new(table: &'a mut PortTable, place: &'a Place) -> Self {
+        NodePorts { table, place }
     }
 
     pub(crate) fn time(&self) -> f64 {
-        self.board.time
+        self.table.time
     }
 
     pub(crate) fn node_name(&self) -> &str {
-        &self.board.ids[self.place.index as usize]
+        &self.table.ids[self.place.index as usize]
     }
 
     pub(crate) fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
-        self.board.read_port(self.place.ports, port)
+        self.table.read_port(self.place.ports, port)
     }
 
     pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
-        let board = &mut *self.board;
+        let table = &mut *self.table;
         write_port(
-            self.place.ports.of(&board.ports),
-            &mut board.blackboard,
-            &mut board.observers,
-            board.time,
+            self.place.ports.of(&table.ports),
+            &mut table.blackboard,
+            &mut table.observers,
+            table.time,
             port,
             value,
         )
@@ -289,12 +284,12 @@ mod tests {
         }
     }
 
-    /// A board with one node whose ports are `gain` (in, float, literal 2), `target` (in,
+    /// A port table with one node whose ports are `gain` (in, float, literal 2), `target` (in,
     /// float, entry `t`), `out` (out, int, entry `o`) and `spare` (out, unset).
-    fn board() -> (Board, Place, Arc<Mutex<Vec<String>>>) {
+    fn table() -> (PortTable, Place, Arc<Mutex<Vec<String>>>) {
         let mut blackboard = Blackboard::new();
-        let t = blackboard.slot(0, "t");
-        let o = blackboard.slot(0, "o");
+        let t = blackboard.entry_id(0, "t");
+        let o = blackboard.entry_id(0, "o");
         let bind = |decl: PortDecl, binding| PortBinding { decl, binding };
         let ports = vec![
             bind(
@@ -304,14 +299,14 @@ mod tests {
             bind(
                 PortDecl::input("target", ValueType::Float, ""),
                 Binding::Entry {
-                    slot: t,
+                    id: t,
                     fields: Box::new([]),
                 },
             ),
             bind(
                 PortDecl::output("out", ValueType::Int, ""),
                 Binding::Entry {
-                    slot: o,
+                    id: o,
                     fields: Box::new([]),
                 },
             ),
@@ -325,7 +320,7 @@ mod tests {
             index: 0,
             ports: Run::at_end(&[] as &[u8], ports.len()),
         };
-        let board = Board {
+        let table = PortTable {
             time: 0.5,
             blackboard,
             observers: vec![Box::new(Writes(Arc::clone(&seen)))],
@@ -333,13 +328,13 @@ mod tests {
             ids: vec!["probe".into()],
             ports,
         };
-        (board, place, seen)
+        (table, place, seen)
     }
 
     #[test]
     fn a_port_reads_its_literal_coerced_or_its_entry_once_written() {
-        let (mut board, place, _) = board();
-        let node = NodePorts::new(&mut board, &place);
+        let (mut table, place, _) = table();
+        let node = NodePorts::new(&mut table, &place);
         assert_eq!((node.time(), node.node_name()), (0.5, "probe"));
         assert_eq!(node.read("gain"), Ok(Some(Value::Float(2.0))));
         assert!(matches!(node.read("target"), Err(PortError::Missing { key, .. }) if key == "t"));
@@ -348,18 +343,18 @@ mod tests {
             node.read("nope"),
             Err(PortError::Undeclared { .. })
         ));
-        let slot = board.blackboard.slot(0, "t");
-        board.write_entry(slot, Value::Float(0.25)).unwrap();
+        let id = table.blackboard.entry_id(0, "t");
+        table.write_entry(id, Value::Float(0.25)).unwrap();
         assert_eq!(
-            board.read_port(place.ports, "target"),
+            table.read_port(place.ports, "target"),
             Ok(Some(Value::Float(0.25)))
         );
     }
 
     #[test]
     fn a_port_write_reaches_its_entry_and_the_observers() {
-        let (mut board, place, seen) = board();
-        let mut node = NodePorts::new(&mut board, &place);
+        let (mut table, place, seen) = table();
+        let mut node = NodePorts::new(&mut table, &place);
         assert_eq!(node.write("out", Value::Int(3)), Ok(()));
         assert_eq!(node.write("spare", Value::Int(4)), Ok(()));
         assert!(matches!(
@@ -370,7 +365,7 @@ mod tests {
             node.write("out", Value::String("x".into())),
             Err(PortError::WrongType { .. })
         ));
-        assert_eq!(board.blackboard.get("o"), Some(&Value::Int(3)));
+        assert_eq!(table.blackboard.get("o"), Some(&Value::Int(3)));
         assert_eq!(*seen.lock().unwrap(), vec!["o=3"]);
     }
 }

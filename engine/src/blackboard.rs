@@ -1,12 +1,12 @@
 //! The typed blackboard: entries in scopes (the tree's root scope and one per subtree
-//! instance), resolved to slots when the tree is built so that ticking never looks up names.
+//! instance), resolved to entry ids when the tree is built so that ticking never looks up names.
 
 use std::collections::{BTreeMap, BTreeSet};
 
 use crate::value::{Value, ValueType};
 
-/// Index of an entry; a remapped subtree port shares the slot of the entry it aliases.
-pub(crate) type Slot = usize;
+/// Index of an entry; a remapped subtree port shares the id of the entry it aliases.
+pub(crate) type EntryId = usize;
 
 /// A write that did not fit the entry's type.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -30,7 +30,7 @@ struct Entry {
 #[derive(Clone, Debug)]
 struct Scope {
     name: String,
-    keys: BTreeMap<String, Slot>,
+    keys: BTreeMap<String, EntryId>,
     /// Keys remapped from the subtree's `in` ports: readable here, not writable.
     inputs: BTreeSet<String>,
 }
@@ -68,14 +68,14 @@ impl Blackboard {
     /// The value of `key` in the scope named `scope` (`""` is the root scope).
     pub fn get_in(&self, scope: &str, key: &str) -> Option<&Value> {
         let scope = self.scopes.iter().find(|s| s.name == scope)?;
-        let slot = *scope.keys.get(key)?;
-        self.entries[slot].value.as_ref()
+        let id = *scope.keys.get(key)?;
+        self.entries[id].value.as_ref()
     }
 
     /// The type an entry of the root scope is fixed to, once written.
     pub fn type_of(&self, key: &str) -> Option<ValueType> {
-        let slot = *self.scopes[0].keys.get(key)?;
-        self.entries[slot].ty
+        let id = *self.scopes[0].keys.get(key)?;
+        self.entries[id].ty
     }
 
     /// Every written entry as (scope, key, value), scopes in creation order and keys sorted.
@@ -85,8 +85,8 @@ impl Blackboard {
             .iter()
             .enumerate()
             .flat_map(move |(index, scope)| {
-                scope.keys.iter().filter_map(move |(key, &slot)| {
-                    let entry = &self.entries[slot];
+                scope.keys.iter().filter_map(move |(key, &id)| {
+                    let entry = &self.entries[id];
                     if entry.scope != index || entry.key != *key {
                         return None;
                     }
@@ -107,10 +107,10 @@ impl Blackboard {
         self.scopes.len() - 1
     }
 
-    /// The slot of `key` in `scope`, created empty when new.
-    pub(crate) fn slot(&mut self, scope: usize, key: &str) -> Slot {
-        if let Some(&slot) = self.scopes[scope].keys.get(key) {
-            return slot;
+    /// The id of `key` in `scope`, created empty when new.
+    pub(crate) fn entry_id(&mut self, scope: usize, key: &str) -> EntryId {
+        if let Some(&id) = self.scopes[scope].keys.get(key) {
+            return id;
         }
         self.entries.push(Entry {
             scope,
@@ -118,14 +118,14 @@ impl Blackboard {
             ty: None,
             value: None,
         });
-        let slot = self.entries.len() - 1;
-        self.scopes[scope].keys.insert(key.to_string(), slot);
-        slot
+        let id = self.entries.len() - 1;
+        self.scopes[scope].keys.insert(key.to_string(), id);
+        id
     }
 
     /// Makes `key` in `scope` an alias of `target` (a remapped subtree port); an input port
     /// is read-only inside the scope.
-    pub(crate) fn alias(&mut self, scope: usize, key: &str, target: Slot, input: bool) {
+    pub(crate) fn alias(&mut self, scope: usize, key: &str, target: EntryId, input: bool) {
         self.scopes[scope].keys.insert(key.to_string(), target);
         if input {
             self.scopes[scope].inputs.insert(key.to_string());
@@ -137,37 +137,37 @@ impl Blackboard {
         self.scopes[scope].inputs.contains(key)
     }
 
-    pub(crate) fn value(&self, slot: Slot) -> Option<&Value> {
-        self.entries[slot].value.as_ref()
+    pub(crate) fn value(&self, id: EntryId) -> Option<&Value> {
+        self.entries[id].value.as_ref()
     }
 
-    pub(crate) fn slot_type(&self, slot: Slot) -> Option<ValueType> {
-        self.entries[slot].ty
+    pub(crate) fn entry_type(&self, id: EntryId) -> Option<ValueType> {
+        self.entries[id].ty
     }
 
     /// Fixes the type of an entry that has none yet; returns the type it now has.
-    pub(crate) fn pin_type(&mut self, slot: Slot, ty: ValueType) -> Option<ValueType> {
-        let entry = &mut self.entries[slot];
+    pub(crate) fn pin_type(&mut self, id: EntryId, ty: ValueType) -> Option<ValueType> {
+        let entry = &mut self.entries[id];
         if entry.ty.is_none() && ty != ValueType::Any {
             entry.ty = Some(ty);
         }
         entry.ty
     }
 
-    /// (owning scope name, key) of a slot, for observers and messages.
-    pub(crate) fn describe(&self, slot: Slot) -> (&str, &str) {
-        let entry = &self.entries[slot];
+    /// (owning scope name, key) of a id, for observers and messages.
+    pub(crate) fn describe(&self, id: EntryId) -> (&str, &str) {
+        let entry = &self.entries[id];
         (self.scopes[entry.scope].name.as_str(), entry.key.as_str())
     }
 
     /// Removes an entry's value (`unset_blackboard`); its type stays fixed.
-    pub(crate) fn unset(&mut self, slot: Slot) {
-        self.entries[slot].value = None;
+    pub(crate) fn unset(&mut self, id: EntryId) {
+        self.entries[id].value = None;
     }
 
     /// Stores `value`, widened to the entry's type; the first write fixes the type.
-    pub(crate) fn write(&mut self, slot: Slot, value: Value) -> Result<&Value, TypeMismatch> {
-        let entry = &mut self.entries[slot];
+    pub(crate) fn write(&mut self, id: EntryId, value: Value) -> Result<&Value, TypeMismatch> {
+        let entry = &mut self.entries[id];
         let stored = match entry.ty {
             None => {
                 entry.ty = Some(value.value_type());
@@ -209,10 +209,10 @@ mod tests {
     #[test]
     fn first_write_fixes_the_type_and_widens_later_writes() {
         let mut bb = Blackboard::new();
-        let slot = bb.slot(0, "x");
-        bb.write(slot, Value::Float(1.5)).unwrap();
-        assert_eq!(bb.write(slot, Value::Int(2)).unwrap(), &Value::Float(2.0));
-        let err = bb.write(slot, Value::from("two")).unwrap_err();
+        let id = bb.entry_id(0, "x");
+        bb.write(id, Value::Float(1.5)).unwrap();
+        assert_eq!(bb.write(id, Value::Int(2)).unwrap(), &Value::Float(2.0));
+        let err = bb.write(id, Value::from("two")).unwrap_err();
         assert_eq!(err.expected, ValueType::Float);
         assert_eq!(bb.get("x"), Some(&Value::Float(2.0)));
     }
@@ -220,11 +220,11 @@ mod tests {
     #[test]
     fn aliases_share_the_entry_and_are_listed_once() {
         let mut bb = Blackboard::new();
-        let root = bb.slot(0, "stroke");
+        let root = bb.entry_id(0, "stroke");
         let scope = bb.add_scope("roll");
         bb.alias(scope, "s", root, true);
         assert!(bb.is_input(scope, "s") && !bb.is_input(0, "stroke"));
-        let inner = bb.slot(scope, "local");
+        let inner = bb.entry_id(scope, "local");
         bb.write(root, Value::Int(3)).unwrap();
         bb.write(inner, Value::Bool(true)).unwrap();
         assert_eq!(bb.get_in("roll", "s"), Some(&Value::Int(3)));

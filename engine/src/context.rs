@@ -24,7 +24,7 @@ pub struct TickContext<'a, W> {
     node: NodeIo<'a>,
     /// What the call leaves besides its status. Almost every call leaves nothing, so both
     /// kinds of leftover share one pointer, kept here so that the tree tests it right after
-    /// the call without going through the board.
+    /// the call without going through the port table.
     leftovers: Option<Box<Leftovers>>,
 }
 

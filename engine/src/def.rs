@@ -162,5 +162,45 @@ pub struct TreeDef {
     /// The file this tree was read from.
     pub source: PathBuf,
     /// What a run of this tree is judged by (`report:`), when the file says.
-    pub report: Option<crate::yaml::report::ReportDef>,
+    pub report: Option<ReportDef>,
+}
+
+/// A node whose successes are events of the run (a stroke done, a slice cut).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReportEvent {
+    /// The node's `name`.
+    pub node: String,
+    /// What one event is called (`stroke`): counted as `<label>s`, marked `<label> N`.
+    pub label: String,
+    pub span: Span,
+}
+
+/// A value the progress line shows while the mission runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ProgressItem {
+    pub label: String,
+    /// The blackboard reference shown (`$deviation.shape_error`).
+    pub key: String,
+    pub fields: Vec<String>,
+    /// How to show it: `percent`, `mm`, `n` (newtons), `s`, or `number`.
+    pub unit: String,
+    pub span: Span,
+}
+
+/// One metric the report computes and checks: a measure the world provides, with its
+/// parameters and criterion (`max`, `min`, `abs_max`, `target` + `tolerance` or
+/// `relative_tolerance`) as literals or blackboard references.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MetricDef {
+    pub measure: String,
+    pub params: BTreeMap<String, Param>,
+    pub span: Span,
+}
+
+/// The whole `report:` section.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReportDef {
+    pub events: Vec<ReportEvent>,
+    pub progress: Vec<ProgressItem>,
+    pub metrics: Vec<MetricDef>,
 }

@@ -19,6 +19,7 @@ pub mod status;
 pub mod testing;
 mod tick;
 pub mod tree;
+mod validate;
 pub mod value;
 pub mod world;
 pub mod yaml;

@@ -3,14 +3,19 @@
 //! ([`NodeCx`]). The three refer to each other, so they live in one module; the walk that
 //! ticks and halts children is in `tick`.
 
-use crate::bindings::{Board, Place, Run};
-use crate::blackboard::{Blackboard, Slot as EntrySlot, TypeMismatch};
+use crate::bindings::{Place, PortTable, Run};
+use crate::blackboard::{Blackboard, EntryId, TypeMismatch};
 use crate::def::Span;
 use crate::node::{Action, Category};
 use crate::nodes::conditions::Conditions;
 use crate::ports::{typed, PortError};
 use crate::status::Status;
 use crate::value::{FromValue, Value};
+
+/// The `forget` of a tick that forgets nothing: no tick leaves its node Idle (a node that
+/// answers Idle fails), so Idle never matches a status to forget. Here, not in `tick`, so
+/// that the composites that pass it need not import the walk that calls them.
+pub(crate) const FORGET_NOTHING: Status = Status::Idle;
 
 /// How the core ticks and halts a built-in node. The core does the bookkeeping common to all
 /// kinds: status transitions, resetting children when the node completes, halting running
@@ -26,10 +31,10 @@ pub(crate) trait Behavior<W>: Send {
 
 /// One node of the arena: what a tick touches, in one cache line (the arena of a large tree
 /// outgrows the L1 cache at two lines a node). What a tick only reads lives in tables of the
-/// tree (ids and ports in its [`Board`], child offsets beside it), reached through the counts
+/// tree (ids and ports in its [`PortTable`], child offsets beside it), reached through the counts
 /// and positions kept here.
 #[repr(align(64))]
-pub(crate) struct Slot<W> {
+pub(crate) struct NodeSlot<W> {
     pub(crate) status: Status,
     pub(crate) place: Place,
     /// The node's children, as offsets from this slot, in [`Env::offsets`].
@@ -40,13 +45,13 @@ pub(crate) struct Slot<W> {
 }
 
 const _: () = assert!(
-    std::mem::size_of::<Slot<()>>() == 64,
+    std::mem::size_of::<NodeSlot<()>>() == 64,
     "a slot is one cache line"
 );
 
-impl<W> Slot<W> {
-    pub(crate) fn id<'b>(&self, board: &'b Board) -> &'b str {
-        &board.ids[self.place.index as usize]
+impl<W> NodeSlot<W> {
+    pub(crate) fn id<'b>(&self, table: &'b PortTable) -> &'b str {
+        &table.ids[self.place.index as usize]
     }
 }
 
@@ -95,9 +100,9 @@ pub(crate) struct NodeMeta {
 /// Everything a tick needs besides the arena.
 pub(crate) struct Env<'e, W> {
     pub(crate) world: &'e mut W,
-    pub(crate) board: &'e mut Board,
+    pub(crate) table: &'e mut PortTable,
     /// Every composite's child offsets, in pre-order: read by the core while it ticks and
-    /// halts, so kept out of the board that leaves borrow mutably.
+    /// halts, so kept out of the port table that leaves borrow mutably.
     pub(crate) offsets: &'e [u32],
 }
 
@@ -108,7 +113,7 @@ pub(crate) struct NodeCx<'a, 'e, W> {
     pub(crate) prev: Status,
     pub(crate) ports: Run,
     pub(crate) offsets: &'a [u32],
-    pub(crate) children: &'a mut [Slot<W>],
+    pub(crate) children: &'a mut [NodeSlot<W>],
     pub(crate) env: &'a mut Env<'e, W>,
     /// The reason given to [`NodeCx::fail`], taken by the core when the call is over.
     pub(crate) reason: Option<String>,
@@ -131,22 +136,22 @@ impl<W> NodeCx<'_, '_, W> {
     /// Whether no observer hears transitions: then only where the children's statuses end
     /// up is seen, not the order in which they changed within the tick.
     pub(crate) fn unobserved(&self) -> bool {
-        self.env.board.observers.is_empty()
+        self.env.table.observers.is_empty()
     }
 
     /// Simulation time in seconds.
     pub(crate) fn time(&self) -> f64 {
-        self.env.board.time
+        self.env.table.time
     }
 
     /// Reads a port of this node as `T`; `None` when unset.
     pub(crate) fn input<T: FromValue>(&self, port: &str) -> Result<Option<T>, PortError> {
-        typed(port, self.env.board.read_port(self.ports, port)?)
+        typed(port, self.env.table.read_port(self.ports, port)?)
     }
 
     /// Writes an output port of this node.
     pub(crate) fn output(&mut self, port: &str, value: Value) -> Result<(), PortError> {
-        self.env.board.write_port(self.ports, port, value)
+        self.env.table.write_port(self.ports, port, value)
     }
 
     /// Records why this node fails and returns Failure, so that the reason reaches the trace
@@ -156,33 +161,29 @@ impl<W> NodeCx<'_, '_, W> {
         Status::Failure
     }
 
-    pub(crate) fn write_entry(
-        &mut self,
-        slot: EntrySlot,
-        value: Value,
-    ) -> Result<(), TypeMismatch> {
-        self.env.board.write_entry(slot, value)
+    pub(crate) fn write_entry(&mut self, id: EntryId, value: Value) -> Result<(), TypeMismatch> {
+        self.env.table.write_entry(id, value)
     }
 }
 
-/// Resolves names to blackboard slots while built-in nodes are built.
+/// Resolves names to blackboard entry ids while built-in nodes are built.
 pub(crate) struct BuildCx<'a> {
     pub(crate) blackboard: &'a mut Blackboard,
     pub(crate) scope: usize,
 }
 
 impl BuildCx<'_> {
-    /// The slot of `key` in the node's scope.
-    pub(crate) fn slot(&mut self, key: &str) -> EntrySlot {
-        self.blackboard.slot(self.scope, key)
+    /// The entry id of `key` in the node's scope.
+    pub(crate) fn entry_id(&mut self, key: &str) -> EntryId {
+        self.blackboard.entry_id(self.scope, key)
     }
 
-    /// The slot of `key` for a node that writes it; refused for a subtree's input port.
-    pub(crate) fn slot_for_write(&mut self, key: &str) -> Result<EntrySlot, String> {
+    /// The entry id of `key` for a node that writes it; refused for a subtree's input port.
+    pub(crate) fn entry_id_for_write(&mut self, key: &str) -> Result<EntryId, String> {
         if self.blackboard.is_input(self.scope, key) {
             return Err(input_port_message(key));
         }
-        Ok(self.slot(key))
+        Ok(self.entry_id(key))
     }
 }
 
@@ -198,18 +199,18 @@ mod tests {
     #[test]
     fn a_build_context_refuses_writes_to_a_subtree_input() {
         let mut blackboard = Blackboard::new();
-        let outer = blackboard.slot(0, "t");
+        let outer = blackboard.entry_id(0, "t");
         let inner = blackboard.add_scope("sub");
         blackboard.alias(inner, "target", outer, true);
         let mut cx = BuildCx {
             blackboard: &mut blackboard,
             scope: inner,
         };
-        assert_eq!(cx.slot("target"), outer);
+        assert_eq!(cx.entry_id("target"), outer);
         assert_eq!(
-            cx.slot_for_write("target"),
+            cx.entry_id_for_write("target"),
             Err(input_port_message("target"))
         );
-        assert!(cx.slot_for_write("other").is_ok());
+        assert!(cx.entry_id_for_write("other").is_ok());
     }
 }

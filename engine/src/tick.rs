@@ -6,14 +6,10 @@
 use crate::bindings::{NodePorts, Place};
 use crate::context::{Leftovers, TickContext};
 use crate::node::Action;
-use crate::node_cx::{Env, Guarded, Kind, NodeCx, Slot};
+use crate::node_cx::{Env, Guarded, Kind, NodeCx, NodeSlot, FORGET_NOTHING};
 use crate::nodes;
 use crate::observer::Transition;
 use crate::status::Status;
-
-/// The `forget` of a tick that forgets nothing: no tick leaves its node Idle (a node that
-/// answers Idle fails), so Idle never matches a status to forget.
-pub(crate) const FORGET_NOTHING: Status = Status::Idle;
 
 /// Ticks the node at `nodes[start]`, whose descendants follow it (the slice may go on past
 /// them: children are reached through the node's offsets). A node that returns `forget` is
@@ -21,7 +17,7 @@ pub(crate) const FORGET_NOTHING: Status = Status::Idle;
 /// that a leaf's tick costs no call of its own besides the action's.
 #[inline(always)]
 pub(crate) fn tick_at<W>(
-    nodes: &mut [Slot<W>],
+    nodes: &mut [NodeSlot<W>],
     start: usize,
     env: &mut Env<'_, W>,
     forget: Status,
@@ -60,7 +56,7 @@ pub(crate) fn tick_at<W>(
 
 /// Ticks the built-in node at `nodes[0]`, whose descendants follow it.
 #[inline(always)]
-fn tick_builtin<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Status) -> Status {
+fn tick_builtin<W>(nodes: &mut [NodeSlot<W>], env: &mut Env<'_, W>, forget: Status) -> Status {
     let Some((me, rest)) = nodes.split_first_mut() else {
         return Status::Failure;
     };
@@ -92,7 +88,7 @@ fn tick_builtin<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>, forget: Status) 
 
 /// Leaves a node that returned `status` in it, or Idle if it is the status to forget.
 #[inline(always)]
-fn store_status<W>(me: &mut Slot<W>, status: Status, env: &mut Env<'_, W>, forget: Status) {
+fn store_status<W>(me: &mut NodeSlot<W>, status: Status, env: &mut Env<'_, W>, forget: Status) {
     if status == forget {
         // Only an unobserved tick forgets: no transition to report.
         me.status = Status::Idle;
@@ -114,7 +110,7 @@ fn settled(status: Status, forget: Status) -> Status {
 /// A node ticked again after completing without a reset by its parent: a new activation.
 #[cold]
 #[inline(never)]
-fn restart<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
+fn restart<W>(nodes: &mut [NodeSlot<W>], env: &mut Env<'_, W>) {
     if let Some((me, rest)) = nodes.split_first_mut() {
         reset_children(me, rest, env);
         set_status(me, Status::Idle, None, env);
@@ -131,15 +127,15 @@ fn idle_reason(id: &str) -> String {
 #[cold]
 #[inline(never)]
 fn finish<W>(
-    me: &mut Slot<W>,
-    rest: &mut [Slot<W>],
+    me: &mut NodeSlot<W>,
+    rest: &mut [NodeSlot<W>],
     mut status: Status,
     mut reason: Option<String>,
     env: &mut Env<'_, W>,
     forget: Status,
 ) -> Status {
     if status == Status::Idle {
-        reason = Some(idle_reason(me.id(env.board)));
+        reason = Some(idle_reason(me.id(env.table)));
         status = Status::Failure;
     }
     if status != Status::Running {
@@ -155,7 +151,7 @@ fn finish<W>(
 #[cold]
 #[inline(never)]
 fn settle_action<W>(
-    me: &mut Slot<W>,
+    me: &mut NodeSlot<W>,
     mut status: Status,
     leftovers: Option<Box<Leftovers>>,
     env: &mut Env<'_, W>,
@@ -185,7 +181,7 @@ fn settle_action<W>(
         status = Status::Failure;
     }
     if status == Status::Idle {
-        reason = Some(idle_reason(me.id(env.board)));
+        reason = Some(idle_reason(me.id(env.table)));
         status = Status::Failure;
     }
     set_status(me, status, reason, env);
@@ -198,7 +194,7 @@ fn settle_action<W>(
 /// halting idempotent. Most halts (a reactive composite resetting its other children) find
 /// an Idle node or a completed leaf, so those two are settled inline.
 #[inline]
-pub(crate) fn halt_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
+pub(crate) fn halt_at<W>(nodes: &mut [NodeSlot<W>], env: &mut Env<'_, W>) {
     let Some(me) = nodes.first_mut() else {
         return;
     };
@@ -212,7 +208,7 @@ pub(crate) fn halt_at<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
 
 /// Halts or resets the node at `nodes[0]` and its descendants (all but the common cases of
 /// [`halt_at`]).
-fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
+fn halt_active<W>(nodes: &mut [NodeSlot<W>], env: &mut Env<'_, W>) {
     let Some((me, rest)) = nodes.split_first_mut() else {
         return;
     };
@@ -230,7 +226,7 @@ fn halt_active<W>(nodes: &mut [Slot<W>], env: &mut Env<'_, W>) {
 
 /// Halts a running node's own behaviour, its children already halted. A halted node goes
 /// Idle whatever its call reports: a reason it gives is not kept.
-fn halt_own<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+fn halt_own<W>(me: &mut NodeSlot<W>, rest: &mut [NodeSlot<W>], env: &mut Env<'_, W>) {
     match &mut me.behavior {
         Kind::Builtin(behavior) => behavior.halt(&mut NodeCx {
             prev: Status::Running,
@@ -255,7 +251,7 @@ fn halt_own<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
 #[cold]
 #[inline(never)]
 fn tick_guarded<W>(
-    nodes: &mut [Slot<W>],
+    nodes: &mut [NodeSlot<W>],
     start: usize,
     env: &mut Env<'_, W>,
     forget: Status,
@@ -265,11 +261,11 @@ fn tick_guarded<W>(
     };
     let conditions = &mut guarded.conditions;
     let prev = nodes[start].status;
-    let decided = conditions.before(prev, &env.board.blackboard);
+    let decided = conditions.before(prev, &env.table.blackboard);
     let (status, reason) = match decided {
         Ok(None) => {
             let status = tick_at(nodes, start, env, forget);
-            match conditions.after(status, env.board) {
+            match conditions.after(status, env.table) {
                 Ok(()) => (status, None),
                 Err(reason) => (Status::Failure, Some(reason)),
             }
@@ -278,9 +274,9 @@ fn tick_guarded<W>(
             if prev == Status::Running {
                 halt_at(&mut nodes[start..], env);
                 // A halted node goes Idle: a reason its script gives is not kept.
-                let _ = conditions.halted(env.board);
+                let _ = conditions.halted(env.table);
             }
-            match conditions.after(status, env.board) {
+            match conditions.after(status, env.table) {
                 Ok(()) if status == Status::Failure => {
                     (status, Some("`_failure_if` held".to_string()))
                 }
@@ -308,17 +304,17 @@ fn tick_guarded<W>(
 /// behaviour as for any node, then its `_on_halted`.
 #[cold]
 #[inline(never)]
-fn halt_guarded<W>(me: &mut Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+fn halt_guarded<W>(me: &mut NodeSlot<W>, rest: &mut [NodeSlot<W>], env: &mut Env<'_, W>) {
     let Some(mut guarded) = unwrap_guard(me) else {
         return;
     };
     halt_own(me, rest, env);
-    let _ = guarded.conditions.halted(env.board);
+    let _ = guarded.conditions.halted(env.table);
     rewrap_guard(me, guarded);
 }
 
 /// Puts a guarded node's own behaviour in its slot and gives back the guard.
-fn unwrap_guard<W>(me: &mut Slot<W>) -> Option<Box<Guarded<W>>> {
+fn unwrap_guard<W>(me: &mut NodeSlot<W>) -> Option<Box<Guarded<W>>> {
     match std::mem::replace(&mut me.behavior, Kind::Builtin(nodes::invalid())) {
         Kind::Guarded(mut guarded) => {
             std::mem::swap(&mut me.behavior, &mut guarded.inner);
@@ -332,12 +328,12 @@ fn unwrap_guard<W>(me: &mut Slot<W>) -> Option<Box<Guarded<W>>> {
 }
 
 /// Undoes [`unwrap_guard`].
-fn rewrap_guard<W>(me: &mut Slot<W>, mut guarded: Box<Guarded<W>>) {
+fn rewrap_guard<W>(me: &mut NodeSlot<W>, mut guarded: Box<Guarded<W>>) {
     std::mem::swap(&mut me.behavior, &mut guarded.inner);
     me.behavior = Kind::Guarded(guarded);
 }
 
-fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
+fn reset_children<W>(me: &NodeSlot<W>, rest: &mut [NodeSlot<W>], env: &mut Env<'_, W>) {
     let offsets = env.offsets;
     for &offset in me.offsets.of(offsets) {
         halt_at(&mut rest[offset as usize - 1..], env);
@@ -347,13 +343,18 @@ fn reset_children<W>(me: &Slot<W>, rest: &mut [Slot<W>], env: &mut Env<'_, W>) {
 /// Changes a node's status; observers hear about it only if there are any, and the cold
 /// work (building the transition, keeping a failure reason) stays out of the tick path.
 #[inline]
-fn set_status<W>(me: &mut Slot<W>, status: Status, reason: Option<String>, env: &mut Env<'_, W>) {
+fn set_status<W>(
+    me: &mut NodeSlot<W>,
+    status: Status,
+    reason: Option<String>,
+    env: &mut Env<'_, W>,
+) {
     let previous = me.status;
     if previous == status {
         return;
     }
     me.status = status;
-    if !env.board.observers.is_empty() || reason.is_some() {
+    if !env.table.observers.is_empty() || reason.is_some() {
         report_transition(me, previous, reason, env);
     }
 }
@@ -361,15 +362,15 @@ fn set_status<W>(me: &mut Slot<W>, status: Status, reason: Option<String>, env: 
 #[cold]
 #[inline(never)]
 fn report_transition<W>(
-    me: &Slot<W>,
+    me: &NodeSlot<W>,
     previous: Status,
     reason: Option<String>,
     env: &mut Env<'_, W>,
 ) {
-    let board = &mut *env.board;
-    let node = &board.ids[me.place.index as usize];
+    let table = &mut *env.table;
+    let node = &table.ids[me.place.index as usize];
     let transition = Transition {
-        time: board.time,
+        time: table.time,
         index: me.place.index as usize,
         node,
         kind: &me.meta.kind,
@@ -377,11 +378,11 @@ fn report_transition<W>(
         status: me.status,
         reason: reason.as_deref(),
     };
-    for observer in board.observers.iter_mut() {
+    for observer in table.observers.iter_mut() {
         observer.on_transition(&transition);
     }
     if let (Status::Failure, Some(reason)) = (me.status, reason) {
-        board.failure = Some(crate::bindings::Failure {
+        table.failure = Some(crate::bindings::Failure {
             node: node.to_string(),
             reason,
         });
@@ -441,7 +442,7 @@ fn call_action<W>(
     place: &Place,
     env: &mut Env<'_, W>,
 ) -> (Status, Option<Box<Leftovers>>) {
-    let node = NodePorts::new(&mut *env.board, place);
+    let node = NodePorts::new(&mut *env.table, place);
     let mut ctx = TickContext::for_node(&mut *env.world, node);
     let status = match call {
         ActionCall::Start => action.on_start(&mut ctx),

@@ -143,14 +143,15 @@ fn a_literal_bound_to_an_output_port_is_a_build_error() {
     let def = tree(node("probe").param("out", 3i64)).build();
     let errors = Tree::build(&def, &reg).err().unwrap();
     assert!(
-        errors[0].message.contains("must be a `$key` reference"),
+        errors[0].message
+            == "port `out` of `probe` is an output port and needs a blackboard reference; found the number `3`",
         "{}",
         errors[0]
     );
     let def = tree(node("probe").param("nope", 3i64)).build();
     let errors = Tree::build(&def, &reg).err().unwrap();
     assert!(
-        errors[0].message.contains("has no port `nope`"),
+        errors[0].message == "unknown port `nope` of `probe`",
         "{}",
         errors[0]
     );
@@ -226,7 +227,9 @@ fn a_subtree_that_includes_itself_is_a_build_error() {
         .build();
     let errors = Tree::build(&def, &reg).err().unwrap();
     assert!(
-        errors.iter().any(|e| e.message.contains("includes itself")),
+        errors
+            .iter()
+            .any(|e| e.message == "recursive subtree: loop → loop"),
         "{errors:?}"
     );
 }

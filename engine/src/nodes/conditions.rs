@@ -3,7 +3,7 @@
 //! after the node's own tick (`tick::tick_guarded`); a node without any is never wrapped, so
 //! it pays nothing for them.
 
-use crate::bindings::Board;
+use crate::bindings::PortTable;
 use crate::blackboard::Blackboard;
 use crate::def::{ConditionKind, NodeDef};
 use crate::node_cx::BuildCx;
@@ -74,29 +74,29 @@ impl Conditions {
 
     /// Runs the post-conditions for a node that returned `status`: `_on_success` or
     /// `_on_failure`, then `_post`; nothing for Running or Skipped.
-    pub(crate) fn after(&mut self, status: Status, board: &mut Board) -> Result<(), String> {
+    pub(crate) fn after(&mut self, status: Status, table: &mut PortTable) -> Result<(), String> {
         let wanted = match status {
             Status::Success => ConditionKind::OnSuccess,
             Status::Failure => ConditionKind::OnFailure,
             _ => return Ok(()),
         };
-        self.run(|k| k == wanted || k == ConditionKind::Post, board)
+        self.run(|k| k == wanted || k == ConditionKind::Post, table)
     }
 
     /// Runs `_on_halted` for a node that was halted while running.
-    pub(crate) fn halted(&mut self, board: &mut Board) -> Result<(), String> {
-        self.run(|k| k == ConditionKind::OnHalted, board)
+    pub(crate) fn halted(&mut self, table: &mut PortTable) -> Result<(), String> {
+        self.run(|k| k == ConditionKind::OnHalted, table)
     }
 
     fn run(
         &mut self,
         which: impl Fn(ConditionKind) -> bool,
-        board: &mut Board,
+        table: &mut PortTable,
     ) -> Result<(), String> {
         for (kind, script) in &mut self.post {
             if which(*kind) {
                 script
-                    .run(board)
+                    .run(table)
                     .map_err(|e| format!("`{}`: {e}", kind.key()))?;
             }
         }

@@ -1,7 +1,7 @@
 //! Boolean expressions over blackboard entries (`check`, `precondition`, the `_skip_if`
 //! family of pre-conditions), via evalexpr.
 //! Compiled once when the tree is built; identifiers (`force`, `stroke.start.x`) are resolved
-//! to blackboard slots then, so a tick only converts the values the expression names. The
+//! to blackboard entry ids then, so a tick only converts the values the expression names. The
 //! expressions are pure, so the result is kept and evalexpr (which allocates while
 //! evaluating) runs again only when one of those values changed.
 
@@ -10,16 +10,16 @@ use evalexpr::{
     Value as EvalValue,
 };
 
-use crate::blackboard::{Blackboard, Slot};
+use crate::blackboard::{Blackboard, EntryId};
 use crate::node_cx::BuildCx;
 use crate::value::Value;
 
 /// An identifier of an expression or a script (`force`, `stroke.start.x`), resolved to its
-/// blackboard slot when the tree is built.
+/// blackboard id when the tree is built.
 pub(crate) struct Binding {
     /// The identifier as written.
     pub(crate) identifier: String,
-    pub(crate) slot: Slot,
+    pub(crate) id: EntryId,
     /// Dotted fields after the entry name.
     fields: Vec<String>,
 }
@@ -36,7 +36,7 @@ impl Binding {
             let key = parts.next().unwrap_or(identifier);
             bindings.push(Binding {
                 identifier: identifier.to_string(),
-                slot: cx.slot(key),
+                id: cx.entry_id(key),
                 fields: parts.map(str::to_string).collect(),
             });
         }
@@ -50,7 +50,7 @@ impl Binding {
         blackboard: &Blackboard,
         what: impl Fn() -> String,
     ) -> Result<Option<EvalValue>, String> {
-        let Some(entry) = blackboard.value(self.slot) else {
+        let Some(entry) = blackboard.value(self.id) else {
             return Ok(None);
         };
         if self.fields.is_empty() {
@@ -191,7 +191,7 @@ impl Expression {
                 return Err(format!(
                     "expression `{}`: blackboard entry `{}` was never written",
                     self.source,
-                    blackboard.describe(variable.binding.slot).1
+                    blackboard.describe(variable.binding.id).1
                 ));
             };
             if variable.value != converted {

@@ -1,6 +1,6 @@
 //! Scripts: evalexpr code that assigns blackboard entries (`x = 1; y = x + 2`), as run by the
 //! `script` and `script_condition` leaves and the `_on_success` family of post-conditions.
-//! Entries are resolved to slots when the tree is built; the assignments of one run are
+//! Entries are resolved to entry ids when the tree is built; the assignments of one run are
 //! written back to the blackboard after the code has run without error, so a failing script
 //! leaves the blackboard as it was.
 
@@ -9,7 +9,7 @@ use evalexpr::{
     EvalexprResult, Node, Operator, Value as EvalValue,
 };
 
-use crate::bindings::Board;
+use crate::bindings::PortTable;
 use crate::node_cx::BuildCx;
 use crate::nodes::expr::{check_operands, Binding};
 use crate::value::Value;
@@ -101,7 +101,7 @@ impl Script {
             })
             .collect();
         for identifier in tree.iter_write_variable_identifiers() {
-            cx.slot_for_write(identifier)?;
+            cx.entry_id_for_write(identifier)?;
         }
         Ok(Script {
             source: source.to_string(),
@@ -117,11 +117,11 @@ impl Script {
 
     /// Runs the script against the blackboard and writes what it assigned; gives the value
     /// of its last expression (`Empty` after an assignment).
-    pub(crate) fn run(&mut self, board: &mut Board) -> Result<EvalValue, String> {
+    pub(crate) fn run(&mut self, table: &mut PortTable) -> Result<EvalValue, String> {
         for variable in &mut self.variables {
             variable.assigned = false;
             let what = || format!("script `{}`", self.source);
-            variable.value = variable.binding.read(&board.blackboard, what)?;
+            variable.value = variable.binding.read(&table.blackboard, what)?;
         }
         let mut scope = Variables(&mut self.variables);
         let result = self
@@ -145,8 +145,8 @@ impl Script {
                     self.source, variable.binding.identifier
                 ));
             };
-            board
-                .write_entry(variable.binding.slot, value)
+            table
+                .write_entry(variable.binding.id, value)
                 .map_err(|e| format!("script `{}`: {e}", self.source))?;
         }
         Ok(result)

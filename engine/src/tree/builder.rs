@@ -1,18 +1,21 @@
 //! Builds a tree's arena from a `TreeDef`: one slot per node in pre-order, ports bound to
-//! literals or blackboard slots, subtrees instantiated in their own scopes, and test doubles
+//! literals or blackboard entries, subtrees instantiated in their own scopes, and test doubles
 //! standing in for nodes by id.
 
-use crate::bindings::{Binding, Board, Place, PortBinding, Run};
+use std::collections::BTreeMap;
+
+use crate::bindings::{Binding, Place, PortBinding, PortTable, Run};
 use crate::blackboard::{types_compatible, Blackboard};
-use crate::def::{NodeDef, ParamValue, Span, TreeDef};
+use crate::def::{NodeDef, Param, ParamValue, Span, TreeDef};
 use crate::node::{Action, Category, NodeSpec};
-use crate::node_cx::{input_port_message, BuildCx, Guarded, Kind, NodeMeta, Slot};
+use crate::node_cx::{input_port_message, BuildCx, Guarded, Kind, NodeMeta, NodeSlot};
 use crate::nodes;
 use crate::nodes::conditions::Conditions;
 use crate::ports::PortDirection;
 use crate::registry::{Maker, Registry};
 use crate::status::Status;
-use crate::value::Value;
+use crate::validate::{self, PortTarget, Problem, SUBTREE_KIND};
+use crate::value::{Value, ValueType};
 
 /// An error found while building a tree, at the place in the file it comes from.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -20,17 +23,29 @@ use crate::value::Value;
 pub struct BuildError {
     pub span: Span,
     pub message: String,
+    /// How to fix it, in the loader's words when the rule is one the loader checks too.
+    pub hint: Option<String>,
+}
+
+impl BuildError {
+    fn problem(span: &Span, problem: Problem) -> Self {
+        BuildError {
+            span: span.clone(),
+            message: problem.message,
+            hint: problem.hint,
+        }
+    }
 }
 
 /// Replaces the behaviour of a node while a tree is built (test doubles): given the node's id
 /// and definition, `Some(action)` stands in for the node, which keeps its declared ports.
 pub type Override<'a, W> = dyn FnMut(&str, &NodeDef) -> Option<Box<dyn Action<W>>> + 'a;
 
-/// What a build gives the tree: the arena, every composite's child offsets and the board.
+/// What a build gives the tree: the arena, every composite's child offsets and the port table.
 pub(crate) struct Built<W> {
-    pub(crate) nodes: Vec<Slot<W>>,
+    pub(crate) nodes: Vec<NodeSlot<W>>,
     pub(crate) offsets: Vec<u32>,
-    pub(crate) board: Board,
+    pub(crate) table: PortTable,
 }
 
 /// Builds `def`, letting `overrides` replace nodes by id (see [`Override`]).
@@ -39,6 +54,14 @@ pub(crate) fn build<W: 'static>(
     registry: &Registry<W>,
     overrides: &mut Override<'_, W>,
 ) -> Result<Built<W>, Vec<BuildError>> {
+    // Instantiating a recursive subtree would never end: refuse it before building anything.
+    let recursive = validate::recursion(&subtree_uses(def));
+    if !recursive.is_empty() {
+        return Err(recursive
+            .into_iter()
+            .map(|(span, problem)| BuildError::problem(&span, problem))
+            .collect());
+    }
     let mut builder = Builder {
         registry,
         def,
@@ -49,14 +72,14 @@ pub(crate) fn build<W: 'static>(
         blackboard: Blackboard::new(),
         errors: Vec::new(),
         overrides,
-        stack: Vec::new(),
     };
     for (key, value) in &def.blackboard {
-        let slot = builder.blackboard.slot(0, key);
-        if let Err(e) = builder.blackboard.write(slot, value.clone()) {
+        let id = builder.blackboard.entry_id(0, key);
+        if let Err(e) = builder.blackboard.write(id, value.clone()) {
             builder.errors.push(BuildError {
                 span: def.root.span.clone(),
                 message: e.to_string(),
+                hint: None,
             });
         }
     }
@@ -67,7 +90,7 @@ pub(crate) fn build<W: 'static>(
     Ok(Built {
         nodes: builder.nodes,
         offsets: builder.offsets,
-        board: Board {
+        table: PortTable {
             time: 0.0,
             blackboard: builder.blackboard,
             observers: Vec::new(),
@@ -81,15 +104,40 @@ pub(crate) fn build<W: 'static>(
 struct Builder<'a, 'o, W> {
     registry: &'a Registry<W>,
     def: &'a TreeDef,
-    nodes: Vec<Slot<W>>,
+    nodes: Vec<NodeSlot<W>>,
     ids: Vec<Box<str>>,
     ports: Vec<PortBinding>,
     offsets: Vec<u32>,
     blackboard: Blackboard,
     errors: Vec<BuildError>,
     overrides: &'a mut Override<'o, W>,
-    /// Subtrees being instantiated, to refuse recursion.
-    stack: Vec<String>,
+}
+
+/// Each subtree's `subtree` nodes, as the subtrees they name and the place of the name: the
+/// graph [`validate::recursion`] searches.
+fn subtree_uses(def: &TreeDef) -> BTreeMap<String, Vec<(String, Span)>> {
+    fn walk(node: &NodeDef, out: &mut Vec<(String, Span)>) {
+        if node.kind == SUBTREE_KIND {
+            if let Some(Param {
+                value: ParamValue::Literal(Value::String(name)),
+                span,
+            }) = node.params.get("tree")
+            {
+                out.push((name.clone(), span.clone()));
+            }
+        }
+        for child in &node.children {
+            walk(child, out);
+        }
+    }
+    def.subtrees
+        .iter()
+        .map(|(name, sub)| {
+            let mut uses = Vec::new();
+            walk(&sub.root, &mut uses);
+            (name.clone(), uses)
+        })
+        .collect()
 }
 
 impl<'a, W: 'static> Builder<'a, '_, W> {
@@ -97,7 +145,12 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         self.errors.push(BuildError {
             span: span.clone(),
             message: message.into(),
+            hint: None,
         });
+    }
+
+    fn problem(&mut self, span: &Span, problem: Problem) {
+        self.errors.push(BuildError::problem(span, problem));
     }
 
     /// Builds `def` and its descendants; `prefix` is the id of the subtree node when inside
@@ -109,21 +162,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
             (None, None) => def.path.clone(),
         };
         let Some((spec, maker)) = self.registry.entry(&def.kind) else {
-            let mut known: Vec<_> = self
-                .registry
-                .kinds()
-                .map(|k| (strsim::levenshtein(k, &def.kind), k))
-                .collect();
-            known.sort_unstable();
-            let hint: Vec<_> = known.iter().take(3).map(|(_, k)| *k).collect();
-            self.error(
-                &def.span,
-                format!(
-                    "unknown node kind `{}` (closest known: {})",
-                    def.kind,
-                    hint.join(", ")
-                ),
-            );
+            self.problem(&def.span, validate::unknown_kind(self.registry, &def.kind));
             return;
         };
         let spec = spec.clone();
@@ -198,7 +237,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                 behavior
             }
         };
-        self.nodes.push(Slot {
+        self.nodes.push(NodeSlot {
             status: Status::Idle,
             offsets: Run::default(),
             behavior,
@@ -219,9 +258,6 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
             }),
         });
         self.ids.push(id.as_str().into());
-        if let Some(name) = &subtree_name {
-            self.stack.push(name.clone());
-        }
         let child_prefix = if subtree_name.is_some() {
             Some(id.as_str())
         } else {
@@ -231,9 +267,6 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         for child in child_defs {
             offsets.push((self.nodes.len() - index) as u32);
             self.node(child, child_scope, depth + 1, child_prefix);
-        }
-        if subtree_name.is_some() {
-            self.stack.pop();
         }
         let len = (self.nodes.len() - index) as u32;
         let slot = &mut self.nodes[index];
@@ -253,60 +286,45 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
         let tree_def: &'a TreeDef = self.def;
         let name = match def.params.get("tree").map(|p| &p.value) {
             Some(ParamValue::Literal(Value::String(name))) => name.clone(),
-            _ => {
-                self.error(&def.span, "`subtree` needs `tree: <name of a subtree>`");
+            Some(ParamValue::Literal(other)) => {
+                let problem = validate::subtree_name_type(&validate::describe(other));
+                self.problem(&def.span, problem);
+                return None;
+            }
+            Some(ParamValue::Ref { .. }) => {
+                let problem = validate::subtree_name_type("a blackboard reference");
+                self.problem(&def.span, problem);
+                return None;
+            }
+            None => {
+                self.problem(&def.span, validate::missing_subtree_name());
                 return None;
             }
         };
-        let Some(sub) = tree_def.subtrees.get(&name) else {
-            let known: Vec<_> = tree_def.subtrees.keys().map(String::as_str).collect();
-            self.error(
-                &def.span,
-                format!(
-                    "unknown subtree `{name}` (declared: {})",
-                    if known.is_empty() {
-                        "none".to_string()
-                    } else {
-                        known.join(", ")
-                    }
-                ),
-            );
-            return None;
+        let sub = match validate::subtree(&tree_def.subtrees, &name) {
+            Ok(sub) => sub,
+            Err(problem) => {
+                let span = def.params.get("tree").map_or(&def.span, |p| &p.span);
+                self.problem(span, problem);
+                return None;
+            }
         };
-        if self.stack.contains(&name) {
-            self.error(
-                &def.span,
-                format!(
-                    "subtree `{name}` includes itself ({} -> {name})",
-                    self.stack.join(" -> ")
-                ),
-            );
-            return None;
-        }
         let inner = self.blackboard.add_scope(id);
         for (port, param) in &def.params {
             if port == "tree" {
                 continue;
             }
-            if !sub.ports.contains_key(port) {
-                let known: Vec<_> = sub.ports.keys().map(String::as_str).collect();
-                self.error(
-                    &param.span,
-                    format!(
-                        "subtree `{name}` has no port `{port}` (its ports: {})",
-                        if known.is_empty() {
-                            "none".to_string()
-                        } else {
-                            known.join(", ")
-                        }
-                    ),
-                );
-                continue;
-            }
-            let input = sub.ports.get(port) == Some(&PortDirection::In);
+            let direction = match validate::subtree_port(&name, &sub.ports, port) {
+                Ok(direction) => direction,
+                Err(problem) => {
+                    self.problem(&param.span, problem);
+                    continue;
+                }
+            };
+            let input = direction == PortDirection::In;
             match &param.value {
                 ParamValue::Ref { key, fields } if fields.is_empty() => {
-                    let outer = self.blackboard.slot(scope, key);
+                    let outer = self.blackboard.entry_id(scope, key);
                     self.blackboard.alias(inner, port, outer, input);
                 }
                 ParamValue::Ref { .. } => self.error(
@@ -314,8 +332,20 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                     format!("port `{port}` of subtree `{name}` must be remapped to a whole entry (`$key`), not a field"),
                 ),
                 ParamValue::Literal(v) => {
-                    let slot = self.blackboard.slot(inner, port);
-                    if let Err(e) = self.blackboard.write(slot, v.clone()) {
+                    let owner = format!("subtree `{name}`");
+                    let target = PortTarget {
+                        name: port,
+                        direction,
+                        ty: ValueType::Any,
+                        owner: &owner,
+                        decl: None,
+                    };
+                    if let Err(problem) = validate::literal_direction(&target, &validate::describe(v)) {
+                        self.problem(&param.span, problem);
+                        continue;
+                    }
+                    let id = self.blackboard.entry_id(inner, port);
+                    if let Err(e) = self.blackboard.write(id, v.clone()) {
                         self.error(&param.span, e.to_string());
                     }
                 }
@@ -333,68 +363,45 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
     ) -> Vec<PortBinding> {
         if !is_subtree {
             for (name, param) in &def.params {
-                if spec.find_port(name).is_none() {
-                    let mut known: Vec<_> = spec.ports.iter().map(|p| p.name).collect();
-                    known.sort_unstable();
-                    self.error(
-                        &param.span,
-                        format!(
-                            "`{}` has no port `{name}` (its ports: {})",
-                            def.kind,
-                            if known.is_empty() {
-                                "none".to_string()
-                            } else {
-                                known.join(", ")
-                            }
-                        ),
-                    );
+                if let Err(problem) = validate::port(spec, name) {
+                    self.problem(&param.span, problem);
                 }
             }
         }
         let mut bound = Vec::with_capacity(spec.ports.len());
         for decl in &spec.ports {
             let binding = match def.params.get(decl.name) {
-                None => match (&decl.default, decl.required) {
+                None => match (&decl.default, validate::missing_port(&def.kind, decl)) {
                     (Some(v), _) => Binding::Literal(v.clone()),
-                    (None, false) => Binding::Unset,
-                    (None, true) => {
-                        self.error(
-                            &def.span,
-                            format!(
-                                "`{}` is missing its required port `{}`",
-                                def.kind, decl.name
-                            ),
-                        );
+                    (None, None) => Binding::Unset,
+                    (None, Some(problem)) => {
+                        self.problem(&def.span, problem);
                         Binding::Unset
                     }
                 },
                 Some(param) => match &param.value {
                     ParamValue::Literal(v) => {
-                        if decl.direction != PortDirection::In {
-                            self.error(
-                                &param.span,
-                                format!(
-                                    "port `{}` of `{}` is an output and must be a `$key` reference",
-                                    decl.name, def.kind
-                                ),
-                            );
-                        }
-                        match v.coerce(decl.ty) {
-                            Some(v) => Binding::Literal(v),
-                            None => {
-                                self.error(
-                                    &param.span,
-                                    format!(
-                                        "port `{}` of `{}` expects {}, found {v}",
-                                        decl.name, def.kind, decl.ty
-                                    ),
-                                );
+                        let owner = format!("`{}`", def.kind);
+                        let target = PortTarget {
+                            name: decl.name,
+                            direction: decl.direction,
+                            ty: decl.ty,
+                            owner: &owner,
+                            decl: Some(decl),
+                        };
+                        let found = validate::describe(v);
+                        let checked = validate::literal_direction(&target, &found)
+                            .and_then(|()| validate::literal_type(v, &target, &found));
+                        match checked {
+                            Ok(v) => Binding::Literal(v),
+                            Err(problem) => {
+                                self.problem(&param.span, problem);
                                 Binding::Unset
                             }
                         }
                     }
                     ParamValue::Ref { key, fields } => {
-                        let slot = self.blackboard.slot(scope, key);
+                        let id = self.blackboard.entry_id(scope, key);
                         if decl.direction != PortDirection::In
                             && self.blackboard.is_input(scope, key)
                         {
@@ -418,7 +425,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                                     ),
                                 );
                             }
-                            if let Some(ty) = self.blackboard.pin_type(slot, decl.ty) {
+                            if let Some(ty) = self.blackboard.pin_type(id, decl.ty) {
                                 if !types_compatible(decl.ty, ty) {
                                     self.error(
                                         &param.span,
@@ -430,7 +437,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                                 }
                             }
                         } else if let (Some(ty), true) =
-                            (self.blackboard.slot_type(slot), fields.is_empty())
+                            (self.blackboard.entry_type(id), fields.is_empty())
                         {
                             if !types_compatible(ty, decl.ty) {
                                 self.error(
@@ -443,7 +450,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                             }
                         }
                         Binding::Entry {
-                            slot,
+                            id,
                             fields: fields.clone().into_boxed_slice(),
                         }
                     }

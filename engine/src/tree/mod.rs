@@ -4,14 +4,14 @@
 
 mod builder;
 
-use crate::bindings::{write_entry, Board};
+use crate::bindings::{write_entry, PortTable};
 use crate::blackboard::{Blackboard, TypeMismatch};
 use crate::def::{Span, TreeDef};
-use crate::node_cx::{Env, Slot};
+use crate::node_cx::{Env, NodeSlot, FORGET_NOTHING};
 use crate::observer::Observer;
 use crate::registry::Registry;
 use crate::status::Status;
-use crate::tick::{halt_at, tick_at, FORGET_NOTHING};
+use crate::tick::{halt_at, tick_at};
 use crate::value::Value;
 
 pub use crate::bindings::Failure;
@@ -60,9 +60,9 @@ pub struct NodeView<'a> {
 /// assert_eq!(tree.blackboard().get("done"), Some(&Value::Bool(true)));
 /// ```
 pub struct Tree<W> {
-    nodes: Vec<Slot<W>>,
+    nodes: Vec<NodeSlot<W>>,
     offsets: Vec<u32>,
-    board: Board,
+    table: PortTable,
 }
 
 impl<W: 'static> Tree<W> {
@@ -81,7 +81,7 @@ impl<W: 'static> Tree<W> {
         Ok(Tree {
             nodes: built.nodes,
             offsets: built.offsets,
-            board: built.board,
+            table: built.table,
         })
     }
 }
@@ -91,12 +91,12 @@ impl<W> Tree<W> {
     /// previous tick starts a new activation.
     pub fn tick(&mut self, world: &mut W, time: f64) -> Status {
         if self.nodes.first().map(|n| n.status) != Some(Status::Running) {
-            self.board.failure = None;
+            self.table.failure = None;
         }
-        self.board.time = time;
+        self.table.time = time;
         let mut env = Env {
             world,
-            board: &mut self.board,
+            table: &mut self.table,
             offsets: &self.offsets,
         };
         tick_at(&mut self.nodes, 0, &mut env, FORGET_NOTHING)
@@ -104,10 +104,10 @@ impl<W> Tree<W> {
 
     /// Halts the tree: every running node is halted, children before parents, once.
     pub fn halt(&mut self, world: &mut W, time: f64) {
-        self.board.time = time;
+        self.table.time = time;
         let mut env = Env {
             world,
-            board: &mut self.board,
+            table: &mut self.table,
             offsets: &self.offsets,
         };
         halt_at(&mut self.nodes, &mut env);
@@ -120,20 +120,20 @@ impl<W> Tree<W> {
 
     /// The leaf failure (node id and reason) of the current or latest root activation.
     pub fn failure(&self) -> Option<&Failure> {
-        self.board.failure.as_ref()
+        self.table.failure.as_ref()
     }
 
     pub fn add_observer(&mut self, observer: Box<dyn Observer>) {
-        self.board.observers.push(observer);
+        self.table.observers.push(observer);
     }
 
     /// Removes and returns the observers (e.g. to read what a recorder saw).
     pub fn take_observers(&mut self) -> Vec<Box<dyn Observer>> {
-        std::mem::take(&mut self.board.observers)
+        std::mem::take(&mut self.table.observers)
     }
 
     pub fn blackboard(&self) -> &Blackboard {
-        &self.board.blackboard
+        &self.table.blackboard
     }
 
     /// Writes `key` of the root scope, as a node would (observers see it).
@@ -143,15 +143,9 @@ impl<W> Tree<W> {
         value: Value,
         time: f64,
     ) -> Result<(), TypeMismatch> {
-        let board = &mut self.board;
-        let slot = board.blackboard.slot(0, key);
-        write_entry(
-            &mut board.blackboard,
-            &mut board.observers,
-            time,
-            slot,
-            value,
-        )
+        let table = &mut self.table;
+        let id = table.blackboard.entry_id(0, key);
+        write_entry(&mut table.blackboard, &mut table.observers, time, id, value)
     }
 
     pub fn len(&self) -> usize {
@@ -192,7 +186,7 @@ impl<W> Tree<W> {
         let n = &self.nodes[index];
         NodeView {
             index,
-            id: &self.board.ids[index],
+            id: &self.table.ids[index],
             kind: &n.meta.kind,
             name: n.meta.name.as_deref(),
             path: &n.meta.path,

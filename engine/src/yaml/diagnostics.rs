@@ -6,6 +6,9 @@ use std::fmt;
 use std::sync::Arc;
 
 use crate::def::Span;
+use crate::validate::Problem;
+
+pub use crate::validate::suggest::{closest, did_you_mean};
 
 /// How bad a diagnostic is: errors stop a tree from loading, warnings do not.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,6 +53,14 @@ impl Diagnostic {
         Diagnostic {
             severity: Severity::Warning,
             ..Diagnostic::error(span, message)
+        }
+    }
+
+    /// An error at `span` breaking one of the rules of `crate::validate`.
+    pub(crate) fn problem(span: &Span, problem: Problem) -> Self {
+        Diagnostic {
+            hint: problem.hint,
+            ..Diagnostic::error(span, problem.message)
         }
     }
 
@@ -193,31 +204,6 @@ impl fmt::Display for LoadFailure {
 }
 
 impl std::error::Error for LoadFailure {}
-
-/// The closest known names to `unknown` (normalised Damerau-Levenshtein similarity ≥ 0.6, so
-/// one typo in a short word still matches; best first, at most three), for "did you mean".
-pub fn closest<'a>(unknown: &str, known: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
-    let mut scored: Vec<(f64, &str)> = known
-        .into_iter()
-        .map(|k| (strsim::normalized_damerau_levenshtein(unknown, k), k))
-        .filter(|(score, _)| *score >= 0.6)
-        .collect();
-    scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(b.1)));
-    scored.into_iter().take(3).map(|(_, k)| k).collect()
-}
-
-/// "did you mean `a` or `b`?" or `None` when nothing is close.
-pub fn did_you_mean<'a>(unknown: &str, known: impl IntoIterator<Item = &'a str>) -> Option<String> {
-    let near = closest(unknown, known);
-    match near.as_slice() {
-        [] => None,
-        [one] => Some(format!("did you mean `{one}`?")),
-        many => {
-            let quoted: Vec<String> = many.iter().map(|k| format!("`{k}`")).collect();
-            Some(format!("did you mean {}?", quoted.join(" or ")))
-        }
-    }
-}
 
 #[cfg(test)]
 mod tests {

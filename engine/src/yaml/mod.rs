@@ -35,11 +35,10 @@ pub fn load_tree<W: 'static>(
 /// The builder's errors, with the loaded files for rendering.
 pub fn build_failure(errors: Vec<BuildError>, loaded: Loaded) -> LoadFailure {
     let mut diagnostics = loaded.warnings;
-    diagnostics.extend(
-        errors
-            .into_iter()
-            .map(|e| Diagnostic::error(&e.span, e.message)),
-    );
+    diagnostics.extend(errors.into_iter().map(|e| Diagnostic {
+        hint: e.hint,
+        ..Diagnostic::error(&e.span, e.message)
+    }));
     LoadFailure {
         diagnostics,
         sources: loaded.sources,

@@ -16,48 +16,10 @@ use std::collections::{BTreeMap, BTreeSet};
 use super::diagnostics::Diagnostic;
 use super::loader::{is_identifier, literal, parse_ref};
 use super::spanned::{Yaml, YamlData};
-use crate::def::{NodeDef, Param, ParamValue, Span, TreeDef};
+pub use crate::def::{MetricDef, ProgressItem, ReportDef, ReportEvent};
+
+use crate::def::{NodeDef, Param, ParamValue, TreeDef};
 use crate::value::Value;
-
-/// A node whose successes are events of the run (a stroke done, a slice cut).
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReportEvent {
-    /// The node's `name`.
-    pub node: String,
-    /// What one event is called (`stroke`): counted as `<label>s`, marked `<label> N`.
-    pub label: String,
-    pub span: Span,
-}
-
-/// A value the progress line shows while the mission runs.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ProgressItem {
-    pub label: String,
-    /// The blackboard reference shown (`$deviation.shape_error`).
-    pub key: String,
-    pub fields: Vec<String>,
-    /// How to show it: `percent`, `mm`, `n` (newtons), `s`, or `number`.
-    pub unit: String,
-    pub span: Span,
-}
-
-/// One metric the report computes and checks: a measure the world provides, with its
-/// parameters and criterion (`max`, `min`, `abs_max`, `target` + `tolerance` or
-/// `relative_tolerance`) as literals or blackboard references.
-#[derive(Clone, Debug, PartialEq)]
-pub struct MetricDef {
-    pub measure: String,
-    pub params: BTreeMap<String, Param>,
-    pub span: Span,
-}
-
-/// The whole `report:` section.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct ReportDef {
-    pub events: Vec<ReportEvent>,
-    pub progress: Vec<ProgressItem>,
-    pub metrics: Vec<MetricDef>,
-}
 
 const REPORT_KEYS: [&str; 3] = ["events", "progress", "metrics"];
 const PROGRESS_UNITS: [&str; 5] = ["percent", "mm", "n", "s", "number"];

@@ -4,8 +4,8 @@
 
 use crate::node_cx::Behavior;
 use crate::node_cx::NodeCx;
+use crate::node_cx::FORGET_NOTHING;
 use crate::status::Status;
-use crate::tick::FORGET_NOTHING;
 
 /// Which child outcome lets an ordered composite go on: a sequence goes on after a success,
 /// a fallback after a failure. A child left Idle counts as a failure.

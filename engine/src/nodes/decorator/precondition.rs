@@ -77,7 +77,7 @@ impl<W> Behavior<W> for Precondition {
         if cx.child_status(0) == Status::Running {
             return cx.tick_child(0);
         }
-        match self.condition.eval(&cx.env.board.blackboard) {
+        match self.condition.eval(&cx.env.table.blackboard) {
             Ok(true) => cx.tick_child(0),
             Ok(false) => self.otherwise,
             Err(reason) => cx.fail(reason),

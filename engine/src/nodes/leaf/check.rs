@@ -48,7 +48,7 @@ struct Check {
 
 impl<W> Behavior<W> for Check {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
-        match self.expression.eval(&cx.env.board.blackboard) {
+        match self.expression.eval(&cx.env.table.blackboard) {
             Ok(true) => Status::Success,
             Ok(false) => Status::Failure,
             Err(reason) => cx.fail(reason),

@@ -53,7 +53,7 @@ struct ScriptNode {
 
 impl<W> Behavior<W> for ScriptNode {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
-        match self.script.run(cx.env.board) {
+        match self.script.run(cx.env.table) {
             Ok(_) => Status::Success,
             Err(reason) => cx.fail(reason),
         }

@@ -37,7 +37,7 @@ struct ScriptCondition {
 
 impl<W> Behavior<W> for ScriptCondition {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
-        match self.script.run(cx.env.board) {
+        match self.script.run(cx.env.table) {
             Ok(EvalValue::Boolean(true)) => Status::Success,
             Ok(EvalValue::Boolean(false)) => Status::Failure,
             Ok(other) => cx.fail(format!(

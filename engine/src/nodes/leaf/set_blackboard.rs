@@ -1,6 +1,6 @@
 //! `set_blackboard`: writes `value` (a literal or a `$ref`) to the entry named `key`.
 
-use crate::blackboard::Slot;
+use crate::blackboard::EntryId;
 use crate::def::{NodeDef, ParamValue};
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
@@ -38,21 +38,21 @@ pub(crate) fn build<W>(
 ) -> Result<Box<dyn Behavior<W>>, String> {
     expect_children(def, 0, 0)?;
     Ok(Box::new(SetBlackboard {
-        slot: key_slot(def, cx)?,
+        id: key_entry(def, cx)?,
     }))
 }
 
-/// The slot of the entry a node's literal `key` names, writable in its scope
+/// The id of the entry a node's literal `key` names, writable in its scope
 /// (`set_blackboard`, `unset_blackboard`).
-pub(crate) fn key_slot(def: &NodeDef, cx: &mut BuildCx<'_>) -> Result<Slot, String> {
+pub(crate) fn key_entry(def: &NodeDef, cx: &mut BuildCx<'_>) -> Result<EntryId, String> {
     match def.params.get("key").map(|p| &p.value) {
-        Some(ParamValue::Literal(Value::String(key))) => cx.slot_for_write(key),
+        Some(ParamValue::Literal(Value::String(key))) => cx.entry_id_for_write(key),
         _ => Err("`key` must be the entry's name written in the tree, without `$`".into()),
     }
 }
 
 struct SetBlackboard {
-    slot: Slot,
+    id: EntryId,
 }
 
 impl<W> Behavior<W> for SetBlackboard {
@@ -62,7 +62,7 @@ impl<W> Behavior<W> for SetBlackboard {
             Ok(None) => return cx.fail("`value` is not set"),
             Err(e) => return cx.fail(e.to_string()),
         };
-        match cx.write_entry(self.slot, value) {
+        match cx.write_entry(self.id, value) {
             Ok(()) => Status::Success,
             Err(e) => cx.fail(e.to_string()),
         }

@@ -2,12 +2,12 @@
 //! `UnsetBlackboard`). The entry keeps its type; a node reading it before it is written again
 //! fails with the reason that it was never written, as for an entry nobody wrote.
 
-use crate::blackboard::Slot;
+use crate::blackboard::EntryId;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::{Behavior, BuildCx, NodeCx};
 use crate::nodes::expect_children;
-use crate::nodes::leaf::set_blackboard::key_slot;
+use crate::nodes::leaf::set_blackboard::key_entry;
 use crate::ports::PortDecl;
 use crate::status::Status;
 use crate::value::ValueType;
@@ -31,17 +31,17 @@ pub(crate) fn build<W>(
 ) -> Result<Box<dyn Behavior<W>>, String> {
     expect_children(def, 0, 0)?;
     Ok(Box::new(Unset {
-        slot: key_slot(def, cx)?,
+        id: key_entry(def, cx)?,
     }))
 }
 
 struct Unset {
-    slot: Slot,
+    id: EntryId,
 }
 
 impl<W> Behavior<W> for Unset {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
-        cx.env.board.blackboard.unset(self.slot);
+        cx.env.table.blackboard.unset(self.id);
         Status::Success
     }
 }

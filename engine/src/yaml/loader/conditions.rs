@@ -2,11 +2,11 @@
 //! checked as an expression or a script where it is written, the entries it reads and writes
 //! recorded like a port's.
 
-use super::words::quoted;
 use super::{Loader, TreeCx};
 use crate::def::{Condition, ConditionKind, NodeDef};
 use crate::nodes::expr::entries_read;
 use crate::nodes::script::entries_used;
+use crate::validate::suggest::quoted;
 use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
 use crate::yaml::spanned::{Key, Yaml};
 

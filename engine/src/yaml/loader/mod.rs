@@ -4,7 +4,8 @@
 //!
 //! The reading is split by what is read: `node` (one node and its parameters), `subtrees`
 //! (subtree headers, `subtree` nodes and recursion) and `words` (the shared phrasing of
-//! literals, references and hints).
+//! literals, references and hints). The rules a programmatic `TreeDef` is held to as well
+//! (kinds, ports, literal types, subtrees, recursion) are `crate::validate`'s, words included.
 
 mod conditions;
 mod node;
@@ -15,27 +16,17 @@ use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
 use crate::def::{Span, SubtreeDef, TreeDef};
-use crate::node::NodeSpec;
 use crate::ports::PortDirection;
+use crate::validate::suggest::quoted;
 use crate::value::Value;
 use crate::yaml::diagnostics::{did_you_mean, Diagnostic, LoadFailure, Sources};
 use crate::yaml::include::{FileReader, Includes};
 use crate::yaml::spanned::{Key, Yaml, YamlData};
-use words::{invalid_name, quoted};
+use words::invalid_name;
 
+pub use crate::validate::{Catalog, SUBTREE_KIND};
 pub use crate::yaml::include::SourceDoc;
 pub use words::{is_identifier, literal, parse_ref};
-
-/// The node kinds a loader checks trees against. The engine's `Registry` is one; anything
-/// that can describe node kinds by their [`NodeSpec`] can be.
-pub trait Catalog {
-    fn spec(&self, kind: &str) -> Option<&NodeSpec>;
-    /// Every kind, sorted.
-    fn kinds(&self) -> Vec<&str>;
-}
-
-/// The kind of the node that instantiates a subtree (`subtree: { tree: NAME, port: $ref }`).
-pub const SUBTREE_KIND: &str = "subtree";
 
 const TOP_KEYS: [&str; 7] = [
     "name",
@@ -242,7 +233,9 @@ impl Loader<'_> {
         };
         cx.writes.extend(blackboard.keys().cloned());
         self.check_reads(&cx, "the tree");
-        self.check_recursion(&uses);
+        for (span, problem) in crate::validate::recursion(&uses) {
+            self.error(Diagnostic::problem(&span, problem));
+        }
         let report = main
             .doc
             .get("report")
@@ -387,16 +380,6 @@ impl Loader<'_> {
             }
         }
         out
-    }
-}
-
-impl<W> Catalog for crate::registry::Registry<W> {
-    fn spec(&self, kind: &str) -> Option<&NodeSpec> {
-        crate::registry::Registry::spec(self, kind)
-    }
-
-    fn kinds(&self) -> Vec<&str> {
-        crate::registry::Registry::kinds(self).collect()
     }
 }
 

@@ -3,30 +3,18 @@
 
 use std::collections::BTreeMap;
 
-use super::words::{
-    example, invalid_ref, literal, parse_ref, quoted, shape, type_hint, type_words,
-};
+use super::words::{example, invalid_ref, literal, parse_ref, shape};
 use super::{Loader, TreeCx, SUBTREE_KIND};
 use crate::def::{NodeDef, Param, ParamValue, Span};
 use crate::node::{Category, NodeSpec};
 use crate::nodes::expr::entries_read;
 use crate::nodes::script::entries_used;
 use crate::ports::{LiteralKind, PortDecl, PortDirection};
-use crate::value::{Value, ValueType};
-use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
+use crate::validate::suggest::quoted;
+use crate::validate::{self, type_words, PortTarget};
+use crate::value::Value;
+use crate::yaml::diagnostics::Diagnostic;
 use crate::yaml::spanned::{Key, Yaml, YamlData};
-
-/// The port a parameter binds, as the checks of its value need it.
-pub(super) struct PortTarget<'a> {
-    pub(super) name: &'a str,
-    pub(super) direction: PortDirection,
-    pub(super) ty: ValueType,
-    /// How messages name the node: `` `roll` `` or ``subtree `roll_stroke` ``.
-    pub(super) owner: &'a str,
-    /// The node's declaration of the port (`None` for a subtree's ports): its bounds,
-    /// choices and what its literal is.
-    pub(super) decl: Option<&'a PortDecl>,
-}
 
 impl Loader<'_> {
     /// Reads one node at `path`; `None` when it is too broken to describe.
@@ -67,21 +55,23 @@ impl Loader<'_> {
         if kind == SUBTREE_KIND {
             return self.subtree_node(&key, value, path, cx);
         }
-        let Some(spec) = self.catalog.spec(&kind) else {
-            self.unknown_kind(&key);
-            // It may write what its `$key` parameters name: one error for the unknown kind,
-            // not one more for every later read of its outputs (`sous import` keeps nodes it
-            // cannot map this way).
-            if let Some(entries) = value.and_then(Yaml::as_map) {
-                for (_, v) in entries {
-                    if let Some((key, _)) = v.as_str().and_then(parse_ref) {
-                        cx.writes.insert(key);
+        let spec = match validate::node_spec(self.catalog, &kind) {
+            Ok(spec) => spec.clone(),
+            Err(problem) => {
+                self.error(Diagnostic::problem(&key.span, problem));
+                // It may write what its `$key` parameters name: one error for the unknown kind,
+                // not one more for every later read of its outputs (`sous import` keeps nodes it
+                // cannot map this way).
+                if let Some(entries) = value.and_then(Yaml::as_map) {
+                    for (_, v) in entries {
+                        if let Some((key, _)) = v.as_str().and_then(parse_ref) {
+                            cx.writes.insert(key);
+                        }
                     }
                 }
+                return None;
             }
-            return None;
         };
-        let spec = spec.clone();
         let mut def = NodeDef {
             kind: kind.clone(),
             name: None,
@@ -235,18 +225,11 @@ impl Loader<'_> {
             }
         }
         for port in &spec.ports {
-            if port.required && port.default.is_none() && !given.contains(&port.name) {
-                let d = Diagnostic::error(
-                    &key.span,
-                    format!("`{kind}` is missing its port `{}`", port.name),
-                );
-                self.error(d.with_hint(format!(
-                    "`{}` ({}, {}): {}",
-                    port.name,
-                    port.direction.as_str(),
-                    port.ty,
-                    port.doc
-                )));
+            if given.contains(&port.name) {
+                continue;
+            }
+            if let Some(problem) = validate::missing_port(&kind, port) {
+                self.error(Diagnostic::problem(&key.span, problem));
             }
         }
         Some(def)
@@ -288,19 +271,6 @@ impl Loader<'_> {
         );
     }
 
-    fn unknown_kind(&mut self, key: &Key) {
-        let mut kinds = self.catalog.kinds();
-        if !kinds.contains(&SUBTREE_KIND) {
-            kinds.push(SUBTREE_KIND);
-        }
-        let hint = did_you_mean(&key.text, kinds.iter().copied())
-            .unwrap_or_else(|| "`sous schema` lists every node kind and its ports".to_string());
-        self.error(
-            Diagnostic::error(&key.span, format!("unknown node kind `{}`", key.text))
-                .with_hint(hint),
-        );
-    }
-
     pub(super) fn node_name(&mut self, v: &Yaml, cx: &mut TreeCx<'_>) -> Option<String> {
         let Some(name) = v.as_str() else {
             self.error(Diagnostic::error(
@@ -337,23 +307,12 @@ impl Loader<'_> {
         v: &Yaml,
         cx: &mut TreeCx<'_>,
     ) {
-        let Some(port) = spec.find_port(&key.text) else {
-            let names = spec.ports.iter().map(|p| p.name);
-            let hint = did_you_mean(&key.text, names.clone()).unwrap_or_else(|| {
-                if spec.ports.is_empty() {
-                    format!("`{}` has no ports", spec.kind)
-                } else {
-                    format!("`{}` has the ports {}", spec.kind, quoted(names))
-                }
-            });
-            self.error(
-                Diagnostic::error(
-                    &key.span,
-                    format!("unknown port `{}` of `{}`", key.text, spec.kind),
-                )
-                .with_hint(hint),
-            );
-            return;
+        let port = match validate::port(spec, &key.text) {
+            Ok(port) => port,
+            Err(problem) => {
+                self.error(Diagnostic::problem(&key.span, problem));
+                return;
+            }
         };
         let owner = format!("`{}`", spec.kind);
         let target = PortTarget {
@@ -382,13 +341,11 @@ impl Loader<'_> {
         cx: &mut TreeCx<'_>,
     ) -> Option<ParamValue> {
         let PortTarget {
-            name: port,
             direction,
-            ty,
             owner,
             decl,
+            ..
         } = *target;
-        let bounds = decl.and_then(|d| d.bounds);
         if let Some(s) = v.as_str() {
             if s.starts_with('$') && !s.starts_with("$$") {
                 return match parse_ref(s) {
@@ -410,18 +367,8 @@ impl Loader<'_> {
                 };
             }
         }
-        if direction != PortDirection::In {
-            self.error(
-                Diagnostic::error(
-                    &v.span,
-                    format!(
-                        "port `{port}` of {owner} is an {} port and needs a blackboard reference; found {}",
-                        if direction == PortDirection::Out { "output" } else { "in-out" },
-                        v.describe()
-                    ),
-                )
-                .with_hint(format!("write `{port}: ${port}` to name the entry it writes")),
-            );
+        if let Err(problem) = validate::literal_direction(target, &v.describe()) {
+            self.error(Diagnostic::problem(&v.span, problem));
             return None;
         }
         let value = match literal(v) {
@@ -431,52 +378,23 @@ impl Loader<'_> {
                 return None;
             }
         };
-        match value.coerce(ty) {
-            Some(coerced) => {
-                let number = match &coerced {
-                    Value::Float(x) => Some(*x),
-                    Value::Int(i) => Some(*i as f64),
-                    _ => None,
-                };
-                if let Some(x) = number {
-                    let refused = if x.is_nan() {
-                        Some("a number, not NaN".to_string())
-                    } else {
-                        bounds.filter(|b| !b.admits(x)).map(|b| b.words())
-                    };
-                    if let Some(wanted) = refused {
-                        self.error(Diagnostic::error(
-                            &v.span,
-                            format!(
-                                "port `{port}` of {owner} must be {wanted}; found {}",
-                                v.describe()
-                            ),
-                        ));
-                        return None;
-                    }
-                }
-                if let (Value::String(text), Some(decl)) = (&coerced, decl) {
-                    if !self.string_literal(v, text, decl, owner, cx) {
-                        return None;
-                    }
-                }
-                Some(ParamValue::Literal(coerced))
+        let checked = validate::literal_type(&value, target, &v.describe()).and_then(|coerced| {
+            validate::literal_bounds(&coerced, target, &v.describe())?;
+            Ok(coerced)
+        });
+        let coerced = match checked {
+            Ok(coerced) => coerced,
+            Err(problem) => {
+                self.error(Diagnostic::problem(&v.span, problem));
+                return None;
             }
-            None => {
-                self.error(
-                    Diagnostic::error(
-                        &v.span,
-                        format!(
-                            "port `{port}` of {owner} expects {}; found {}",
-                            type_words(ty),
-                            v.describe()
-                        ),
-                    )
-                    .with_hint(type_hint(ty)),
-                );
-                None
+        };
+        if let (Value::String(text), Some(decl)) = (&coerced, decl) {
+            if !self.string_literal(v, text, decl, owner, cx) {
+                return None;
             }
         }
+        Some(ParamValue::Literal(coerced))
     }
 
     /// Checks a literal string against what its port says it is; records the entries an
@@ -489,35 +407,9 @@ impl Loader<'_> {
         owner: &str,
         cx: &mut TreeCx<'_>,
     ) -> bool {
-        let port = decl.name;
-        if let Some(choices) = decl.choices {
-            let unknown = choices.unknown(text);
-            if let Some(word) = unknown.first() {
-                let hint =
-                    did_you_mean(word, choices.values.iter().copied()).unwrap_or_else(|| {
-                        format!(
-                            "{} {}",
-                            if choices.joined {
-                                "one or several of"
-                            } else {
-                                "one of"
-                            },
-                            quoted(choices.values.iter().copied())
-                        ) + if choices.joined {
-                            ", joined by `|`"
-                        } else {
-                            ""
-                        }
-                    });
-                self.error(
-                    Diagnostic::error(
-                        &v.span,
-                        format!("port `{port}` of {owner} does not take `{word}`"),
-                    )
-                    .with_hint(hint),
-                );
-                return false;
-            }
+        if let Err(problem) = validate::literal_choice(text, decl, owner) {
+            self.error(Diagnostic::problem(&v.span, problem));
+            return false;
         }
         match decl.literal {
             LiteralKind::Text => {}

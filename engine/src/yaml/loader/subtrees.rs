@@ -1,15 +1,15 @@
 //! Subtrees: the headers under `subtrees:` (read before any body, so that nodes can check
-//! references to them), `subtree` nodes with their port remapping, and refusing recursion.
+//! references to them) and `subtree` nodes with their port remapping.
 
 use std::collections::BTreeMap;
 
-use super::node::PortTarget;
-use super::words::{invalid_name, is_identifier, quoted};
+use super::words::{invalid_name, is_identifier};
 use super::{Loader, TreeCx, SUBTREE_KIND};
 use crate::def::{NodeDef, Param, ParamValue, Span};
 use crate::ports::PortDirection;
+use crate::validate::PortTarget;
 use crate::value::{Value, ValueType};
-use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
+use crate::yaml::diagnostics::Diagnostic;
 use crate::yaml::spanned::{Key, Yaml, YamlData};
 
 /// A subtree's header, known before any body is read so nodes can check references to it.
@@ -166,52 +166,37 @@ impl Loader<'_> {
             .map(|(_, v)| v);
         let ports = match target {
             None => {
-                self.error(
-                    Diagnostic::error(&key.span, "`subtree` is missing `tree: NAME`")
-                        .with_hint("name the subtree to run, declared under `subtrees:`"),
-                );
+                self.error(Diagnostic::problem(
+                    &key.span,
+                    crate::validate::missing_subtree_name(),
+                ));
                 None
             }
-            Some(t) => {
-                match t.as_str() {
-                    Some(name) => match self.subtree_ports.get(name) {
-                        Some(ports) => {
-                            cx.uses.push((name.to_string(), t.span.clone()));
-                            def.params.insert(
-                                "tree".to_string(),
-                                Param {
-                                    value: ParamValue::Literal(Value::String(name.to_string())),
-                                    span: t.span.clone(),
-                                },
-                            );
-                            Some(ports.clone())
-                        }
-                        None => {
-                            let known: Vec<String> = self.subtree_ports.keys().cloned().collect();
-                            let hint = did_you_mean(name, known.iter().map(String::as_str))
-                            .unwrap_or_else(|| {
-                                if known.is_empty() {
-                                    "declare it under `subtrees:` (or `include:` a file that does)".to_string()
-                                } else {
-                                    format!("the subtrees are {}", quoted(known.iter().map(String::as_str)))
-                                }
-                            });
-                            self.error(
-                                Diagnostic::error(&t.span, format!("unknown subtree `{name}`"))
-                                    .with_hint(hint),
-                            );
-                            None
-                        }
-                    },
-                    None => {
-                        self.error(Diagnostic::error(
-                            &t.span,
-                            format!("`tree` must be a subtree name; found {}", t.describe()),
-                        ));
+            Some(t) => match t.as_str() {
+                Some(name) => match crate::validate::subtree(&self.subtree_ports, name) {
+                    Ok(ports) => {
+                        let ports = ports.clone();
+                        cx.uses.push((name.to_string(), t.span.clone()));
+                        def.params.insert(
+                            "tree".to_string(),
+                            Param {
+                                value: ParamValue::Literal(Value::String(name.to_string())),
+                                span: t.span.clone(),
+                            },
+                        );
+                        Some(ports)
+                    }
+                    Err(problem) => {
+                        self.error(Diagnostic::problem(&t.span, problem));
                         None
                     }
+                },
+                None => {
+                    let problem = crate::validate::subtree_name_type(&t.describe());
+                    self.error(Diagnostic::problem(&t.span, problem));
+                    None
                 }
-            }
+            },
         };
         let target_name = target.and_then(Yaml::as_str).unwrap_or("");
         for (k, v) in entries {
@@ -228,24 +213,12 @@ impl Loader<'_> {
                 text if text.starts_with('_') => self.condition(&mut def, k, v, cx),
                 port => {
                     let Some(ports) = &ports else { continue };
-                    let Some(direction) = ports.get(port).copied() else {
-                        let hint = did_you_mean(port, ports.keys().map(String::as_str)).unwrap_or_else(|| {
-                            if ports.is_empty() {
-                                format!("declare it: `{target_name}: {{ ports: {{ {port}: in }} }}`")
-                            } else {
-                                format!("its ports are {}", quoted(ports.keys().map(String::as_str)))
-                            }
-                        });
-                        self.error(
-                            Diagnostic::error(
-                                &k.span,
-                                format!(
-                                    "subtree `{target_name}` does not declare the port `{port}`"
-                                ),
-                            )
-                            .with_hint(hint),
-                        );
-                        continue;
+                    let direction = match crate::validate::subtree_port(target_name, ports, port) {
+                        Ok(direction) => direction,
+                        Err(problem) => {
+                            self.error(Diagnostic::problem(&k.span, problem));
+                            continue;
+                        }
                     };
                     let owner = format!("subtree `{target_name}`");
                     let target = PortTarget {
@@ -286,51 +259,5 @@ impl Loader<'_> {
             }
         }
         Some(def)
-    }
-
-    /// A subtree that reaches itself through `subtree` nodes would instantiate forever. One
-    /// depth-first search over the subtree graph; each edge back onto the search path closes a
-    /// cycle and is reported at the `subtree` node that closes it.
-    pub(super) fn check_recursion(&mut self, uses: &BTreeMap<String, Vec<(String, Span)>>) {
-        #[derive(Clone, Copy, PartialEq)]
-        enum Mark {
-            OnPath,
-            Done,
-        }
-        let mut marks: BTreeMap<&str, Mark> = BTreeMap::new();
-        for start in uses.keys() {
-            if marks.contains_key(start.as_str()) {
-                continue;
-            }
-            let mut path: Vec<(&str, usize)> = vec![(start, 0)];
-            marks.insert(start, Mark::OnPath);
-            while let Some((current, next)) = path.last().copied() {
-                let edges = uses.get(current).map(Vec::as_slice).unwrap_or(&[]);
-                let Some((target, span)) = edges.get(next) else {
-                    marks.insert(current, Mark::Done);
-                    path.pop();
-                    continue;
-                };
-                if let Some(last) = path.last_mut() {
-                    last.1 += 1;
-                }
-                match marks.get(target.as_str()) {
-                    Some(Mark::OnPath) => {
-                        let from = path.iter().position(|(n, _)| *n == target).unwrap_or(0);
-                        let mut cycle: Vec<&str> = path[from..].iter().map(|(n, _)| *n).collect();
-                        cycle.push(target);
-                        self.error(
-                            Diagnostic::error(span, format!("recursive subtree: {}", cycle.join(" → ")))
-                                .with_hint("a subtree cannot contain itself; loop with `repeat` or `retry` instead"),
-                        );
-                    }
-                    Some(Mark::Done) => {}
-                    None => {
-                        marks.insert(target, Mark::OnPath);
-                        path.push((target, 0));
-                    }
-                }
-            }
-        }
     }
 }

@@ -1,9 +1,10 @@
 //! The loader's shared phrasing and literal reading: `$` references, identifiers, literals,
-//! and the words of its messages and hints (types, shapes, examples).
+//! and the words of its YAML-only hints (shapes, examples). The words of the rules a
+//! programmatic tree shares are in `crate::validate`.
 
 use crate::def::Span;
 use crate::node::{Category, NodeSpec};
-use crate::value::{Value, ValueType};
+use crate::value::Value;
 use crate::yaml::diagnostics::Diagnostic;
 use crate::yaml::spanned::{Yaml, YamlData};
 
@@ -74,14 +75,6 @@ pub fn literal(v: &Yaml) -> Result<Value, Diagnostic> {
     })
 }
 
-pub(super) fn quoted<'a>(names: impl IntoIterator<Item = &'a str>) -> String {
-    names
-        .into_iter()
-        .map(|n| format!("`{n}`"))
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 pub(super) fn shape(category: Category) -> &'static str {
     match category {
         Category::Control => "a list of children or a map with `children`",
@@ -109,35 +102,5 @@ pub(super) fn example(spec: &NodeSpec) -> String {
         Category::Decorator => format!("write `{kind}: {{ {}, child: NODE }}`", params.join(", ")),
         _ if params.is_empty() => format!("write `{kind}` or `{kind}: {{ name: … }}`"),
         _ => format!("write `{kind}: {{ {} }}`", params.join(", ")),
-    }
-}
-
-pub(super) fn type_words(ty: ValueType) -> &'static str {
-    match ty {
-        ValueType::Any => "any value",
-        ValueType::Bool => "a boolean",
-        ValueType::Int => "an integer",
-        ValueType::Float => "a number",
-        ValueType::String => "a string",
-        ValueType::Vector3 => "a vector3",
-        ValueType::Pose => "a pose",
-        ValueType::List => "a list",
-        ValueType::Map => "a map",
-    }
-}
-
-pub(super) fn type_hint(ty: ValueType) -> String {
-    match ty {
-        ValueType::Bool => "write `true` or `false`".into(),
-        ValueType::Int => {
-            "write a whole number such as `3` (-1 means forever where allowed)".into()
-        }
-        ValueType::Float => "write a number in SI units, such as `0.05`".into(),
-        ValueType::String => "quote it to make it a string: `\"…\"`".into(),
-        ValueType::Vector3 => "write three numbers in metres: `[x, y, z]`".into(),
-        ValueType::Pose => "write `{ position: [x, y, z], orientation: [w, x, y, z] }`".into(),
-        ValueType::List => "write a list: `[a, b]`".into(),
-        ValueType::Map => "write a map: `{ key: value }`".into(),
-        ValueType::Any => "a `$key` reference or a literal".into(),
     }
 }
