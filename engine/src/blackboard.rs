@@ -1,5 +1,6 @@
 //! The typed blackboard: entries in scopes (the tree's root scope and one per subtree
-//! instance), resolved to entry ids when the tree is built so that ticking never looks up names.
+//! instance), resolved to entry ids when the tree is built so that ticking never looks up
+//! names ([`BuildCx`] is that resolution, as built-in nodes see it).
 
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -202,9 +203,53 @@ pub(crate) fn types_compatible(from: ValueType, to: ValueType) -> bool {
         )
 }
 
+/// Resolves names to blackboard entry ids while built-in nodes are built.
+pub(crate) struct BuildCx<'a> {
+    pub(crate) blackboard: &'a mut Blackboard,
+    pub(crate) scope: usize,
+}
+
+impl BuildCx<'_> {
+    /// The entry id of `key` in the node's scope.
+    pub(crate) fn entry_id(&mut self, key: &str) -> EntryId {
+        self.blackboard.entry_id(self.scope, key)
+    }
+
+    /// The entry id of `key` for a node that writes it; refused for a subtree's input port.
+    pub(crate) fn entry_id_for_write(&mut self, key: &str) -> Result<EntryId, String> {
+        if self.blackboard.is_input(self.scope, key) {
+            return Err(input_port_message(key));
+        }
+        Ok(self.entry_id(key))
+    }
+}
+
+/// Why a node may not write `key` inside a subtree.
+pub(crate) fn input_port_message(key: &str) -> String {
+    format!("`{key}` is an input port of this subtree: it can be read here, not written")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_build_context_refuses_writes_to_a_subtree_input() {
+        let mut blackboard = Blackboard::new();
+        let outer = blackboard.entry_id(0, "t");
+        let inner = blackboard.add_scope("sub");
+        blackboard.alias(inner, "target", outer, true);
+        let mut cx = BuildCx {
+            blackboard: &mut blackboard,
+            scope: inner,
+        };
+        assert_eq!(cx.entry_id("target"), outer);
+        assert_eq!(
+            cx.entry_id_for_write("target"),
+            Err(input_port_message("target"))
+        );
+        assert!(cx.entry_id_for_write("other").is_ok());
+    }
 
     #[test]
     fn first_write_fixes_the_type_and_widens_later_writes() {

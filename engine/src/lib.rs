@@ -8,6 +8,7 @@ pub mod btcpp;
 pub mod clock;
 pub mod context;
 pub mod def;
+mod expr;
 pub mod node;
 mod node_cx;
 mod nodes;

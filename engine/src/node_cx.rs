@@ -1,13 +1,13 @@
 //! A built-in node's context: the arena slot a node lives in, the [`Behavior`] the core drives
-//! built-ins through, and what a built-in sees while it is built ([`BuildCx`]) and ticked
-//! ([`NodeCx`]). The three refer to each other, so they live in one module; the walk that
-//! ticks and halts children is in `tick`.
+//! built-ins through, and what a built-in sees while it is ticked ([`NodeCx`]). The three
+//! refer to each other, so they live in one module; the walk that ticks and halts children
+//! is in `tick`, and what a built-in sees while it is built is `blackboard::BuildCx`.
 
 use crate::bindings::{Place, PortTable, Run};
-use crate::blackboard::{Blackboard, EntryId, TypeMismatch};
+use crate::blackboard::{EntryId, TypeMismatch};
 use crate::def::Span;
+use crate::expr::conditions::Conditions;
 use crate::node::{Action, Category};
-use crate::nodes::conditions::Conditions;
 use crate::ports::{typed, PortError};
 use crate::status::Status;
 use crate::value::{FromValue, Value};
@@ -163,54 +163,5 @@ impl<W> NodeCx<'_, '_, W> {
 
     pub(crate) fn write_entry(&mut self, id: EntryId, value: Value) -> Result<(), TypeMismatch> {
         self.env.table.write_entry(id, value)
-    }
-}
-
-/// Resolves names to blackboard entry ids while built-in nodes are built.
-pub(crate) struct BuildCx<'a> {
-    pub(crate) blackboard: &'a mut Blackboard,
-    pub(crate) scope: usize,
-}
-
-impl BuildCx<'_> {
-    /// The entry id of `key` in the node's scope.
-    pub(crate) fn entry_id(&mut self, key: &str) -> EntryId {
-        self.blackboard.entry_id(self.scope, key)
-    }
-
-    /// The entry id of `key` for a node that writes it; refused for a subtree's input port.
-    pub(crate) fn entry_id_for_write(&mut self, key: &str) -> Result<EntryId, String> {
-        if self.blackboard.is_input(self.scope, key) {
-            return Err(input_port_message(key));
-        }
-        Ok(self.entry_id(key))
-    }
-}
-
-/// Why a node may not write `key` inside a subtree.
-pub(crate) fn input_port_message(key: &str) -> String {
-    format!("`{key}` is an input port of this subtree: it can be read here, not written")
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_build_context_refuses_writes_to_a_subtree_input() {
-        let mut blackboard = Blackboard::new();
-        let outer = blackboard.entry_id(0, "t");
-        let inner = blackboard.add_scope("sub");
-        blackboard.alias(inner, "target", outer, true);
-        let mut cx = BuildCx {
-            blackboard: &mut blackboard,
-            scope: inner,
-        };
-        assert_eq!(cx.entry_id("target"), outer);
-        assert_eq!(
-            cx.entry_id_for_write("target"),
-            Err(input_port_message("target"))
-        );
-        assert!(cx.entry_id_for_write("other").is_ok());
     }
 }

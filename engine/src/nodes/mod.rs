@@ -13,17 +13,15 @@
 //! Beyond BT.CPP, the core (not each node) guarantees that a completed node's descendants are
 //! back to Idle and that halting reaches every running descendant once, children first.
 
-pub(crate) mod conditions;
 pub(crate) mod control;
 pub(crate) mod decorator;
-pub(crate) mod expr;
 pub(crate) mod leaf;
-pub(crate) mod script;
 pub(crate) mod subtree;
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::NodeSpec;
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::status::Status;
 
 pub(crate) type BuiltinBuilder<W> =

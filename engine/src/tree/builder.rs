@@ -5,12 +5,13 @@
 use std::collections::BTreeMap;
 
 use crate::bindings::{Binding, Place, PortBinding, PortTable, Run};
+use crate::blackboard::{input_port_message, BuildCx};
 use crate::blackboard::{types_compatible, Blackboard};
 use crate::def::{NodeDef, Param, ParamValue, Span, TreeDef};
+use crate::expr::conditions::Conditions;
 use crate::node::{Action, Category, NodeSpec};
-use crate::node_cx::{input_port_message, BuildCx, Guarded, Kind, NodeMeta, NodeSlot};
+use crate::node_cx::{Guarded, Kind, NodeMeta, NodeSlot};
 use crate::nodes;
-use crate::nodes::conditions::Conditions;
 use crate::ports::PortDirection;
 use crate::registry::{Maker, Registry};
 use crate::status::Status;

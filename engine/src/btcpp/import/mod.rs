@@ -9,8 +9,8 @@ use std::sync::Arc;
 
 use super::{by_xml, script_from_btcpp, snake_case, Conv, Note, MAX_SWITCH_CASES};
 use crate::def::{Condition, ConditionKind, NodeDef, Param, ParamValue, Span, SubtreeDef, TreeDef};
+use crate::expr::script::entries_used;
 use crate::node::Category;
-use crate::nodes::script::entries_used;
 use crate::ports::PortDirection;
 use crate::value::{Value, ValueType};
 use crate::yaml::include::FileReader;

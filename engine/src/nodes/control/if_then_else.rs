@@ -2,10 +2,11 @@
 //! completes, then the chosen branch runs to completion without re-checking it
 //! (BT.CPP v4 `IfThenElse`).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::expect_children;
 use crate::status::Status;
 

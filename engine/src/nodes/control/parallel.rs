@@ -2,10 +2,11 @@
 //! succeeded, fails when `failure_count` failed or success became impossible, and halts the
 //! rest when decided (BT.CPP v4 `Parallel`, thresholds checked after each child).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::expect_children;
 use crate::ports::PortDecl;
 use crate::status::Status;

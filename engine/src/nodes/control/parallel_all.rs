@@ -2,9 +2,10 @@
 //! fails if `max_failures` or more of them failed, else succeeds (BT.CPP v4 `ParallelAll`).
 //! Unlike `parallel` it never stops early.
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::control::parallel::threshold;
 use crate::nodes::expect_children;
 use crate::ports::PortDecl;

@@ -2,10 +2,10 @@
 //! condition that fails halts the running later child (BT.CPP v4 `ReactiveSequence`).
 
 use super::ordered::{Order, Reactive};
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::BuildCx;
 use crate::nodes::expect_children;
 
 pub(crate) fn spec() -> NodeSpec {

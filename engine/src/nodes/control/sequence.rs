@@ -2,10 +2,10 @@
 //! starts again from the first child after a failure (BT.CPP v4 `Sequence`).
 
 use super::ordered::{Order, Ordered};
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::BuildCx;
 use crate::nodes::expect_children;
 
 pub(crate) fn spec() -> NodeSpec {

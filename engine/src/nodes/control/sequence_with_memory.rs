@@ -3,10 +3,10 @@
 //! until the whole sequence succeeds.
 
 use super::ordered::{Order, Ordered};
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::BuildCx;
 use crate::nodes::expect_children;
 
 pub(crate) fn spec() -> NodeSpec {

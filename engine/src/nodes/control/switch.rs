@@ -2,10 +2,11 @@
 //! child; a running child of another case is halted when the variable changes
 //! (BT.CPP v4 `Switch`, with the cases as one list instead of `case_1`…`case_N` ports).
 
+use crate::blackboard::BuildCx;
 use crate::def::{NodeDef, ParamValue};
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::ports::PortDecl;
 use crate::status::Status;
 use crate::value::{Value, ValueType};

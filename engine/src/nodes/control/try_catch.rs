@@ -2,9 +2,10 @@
 //! child runs as the catch block and the node then fails, whatever the catch block returned
 //! (BT.CPP 4.10 `TryCatch`). BT.CPP's `catch_on_halt` is not offered: a halt runs no child.
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::expect_children;
 use crate::status::Status;
 

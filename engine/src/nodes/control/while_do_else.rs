@@ -1,10 +1,11 @@
 //! `while_do_else`: children condition, do, [else]. The condition is re-ticked every tick;
 //! when its answer changes, the branch that was running is halted (BT.CPP v4 `WhileDoElse`).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::expect_children;
 use crate::status::Status;
 

@@ -1,10 +1,11 @@
 //! `delay`: waits `seconds` of simulation time, then ticks its child and passes its status on
 //! (BT.CPP v4 `Delay`, on the simulation clock).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::{expect_child, seconds_param};
 use crate::nodes::TIME_EPSILON;
 use crate::ports::PortDecl;

@@ -1,10 +1,11 @@
 //! `force_failure`: fails whenever its child completes, whether it succeeded or failed.
 //! (BT.CPP v4 `ForceFailure`).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::expect_child;
 use crate::status::Status;
 

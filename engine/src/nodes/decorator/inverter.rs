@@ -1,10 +1,11 @@
 //! `inverter`: inverts its child: success becomes failure and failure success; running and skipped pass through.
 //! (BT.CPP v4 `Inverter`).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::expect_child;
 use crate::status::Status;
 

@@ -1,10 +1,11 @@
 //! `keep_running_until_failure`: restarts its child every time it succeeds and stays Running;
 //! fails when the child fails (BT.CPP v4 `KeepRunningUntilFailure`).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::expect_child;
 use crate::status::Status;
 

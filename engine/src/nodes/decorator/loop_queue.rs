@@ -5,9 +5,10 @@
 
 use std::collections::VecDeque;
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::decorator::expect_child;
 use crate::ports::PortDecl;
 use crate::status::Status;

@@ -2,12 +2,13 @@
 //! status (BT.CPP v4 `Precondition`): the expression is checked before the child starts, not
 //! while it runs. A guard that must hold throughout is a condition in a `reactive_sequence`.
 
+use crate::blackboard::BuildCx;
 use crate::def::{NodeDef, ParamValue};
+use crate::expr::Expression;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::expect_child;
-use crate::nodes::expr::Expression;
 use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;
 use crate::value::{Value, ValueType};

@@ -3,10 +3,11 @@
 //! differ: with `count: -1` (forever) each repetition waits for the next tick, so that a
 //! synchronous child cannot hang the tree.
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::{count_param, expect_child};
 use crate::ports::PortDecl;
 use crate::status::Status;

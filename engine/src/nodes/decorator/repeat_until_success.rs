@@ -2,10 +2,11 @@
 //! the node Running and the child is re-run on the next tick, so the world advances between
 //! attempts (the "roll until the dough is round" loop of the dough mission).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::{count_param, expect_child};
 use crate::ports::PortDecl;
 use crate::status::Status;

@@ -3,10 +3,11 @@
 //! differ: with `attempts: -1` (forever) each retry waits for the next tick, because looping
 //! forever inside one tick on a child that always fails would hang the tree.
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::{count_param, expect_child};
 use crate::ports::PortDecl;
 use crate::status::Status;

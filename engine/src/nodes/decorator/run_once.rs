@@ -2,10 +2,11 @@
 //! `then_skip: false`, the status the child finished with) without ticking it
 //! (BT.CPP v4 `RunOnce`).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::expect_child;
 use crate::ports::PortDecl;
 use crate::status::Status;

@@ -2,10 +2,11 @@
 //! after it started (BT.CPP v4 `Timeout`, on the simulation clock instead of a timer thread).
 //! The child is always ticked on the first tick; the deadline is checked before each later one.
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::{expect_child, seconds_param};
 use crate::nodes::TIME_EPSILON;
 use crate::ports::PortDecl;

@@ -1,9 +1,10 @@
 //! `always_success` and `always_failure`: leaves that complete at once with a fixed status.
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::expect_children;
 use crate::status::Status;
 

@@ -1,12 +1,13 @@
 //! `check`: a condition that succeeds when a boolean expression over blackboard entries holds
 //! (`deviation < tolerance`); entries are named without `$`.
 
+use crate::blackboard::BuildCx;
 use crate::def::{NodeDef, ParamValue};
+use crate::expr::Expression;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::expect_children;
-use crate::nodes::expr::Expression;
 use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;
 use crate::value::{Value, ValueType};

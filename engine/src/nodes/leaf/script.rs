@@ -2,11 +2,12 @@
 //! writing the entries it assigns, and succeeds (BT.CPP v4 `Script`). BT.CPP's `:=` and
 //! single-quoted strings are written `=` and `"…"` here; `sous import` translates them.
 
+use crate::blackboard::BuildCx;
 use crate::def::{NodeDef, ParamValue};
+use crate::expr::script::Script;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::expect_children;
-use crate::nodes::script::Script;
 use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;
 use crate::value::{Value, ValueType};

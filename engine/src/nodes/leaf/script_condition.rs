@@ -3,11 +3,12 @@
 
 use evalexpr::Value as EvalValue;
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
+use crate::expr::script::Script;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::leaf::script::{code_port, compile_code};
-use crate::nodes::script::Script;
 use crate::status::Status;
 
 pub(crate) fn spec() -> NodeSpec {

@@ -1,10 +1,11 @@
 //! `set_blackboard`: writes `value` (a literal or a `$ref`) to the entry named `key`.
 
+use crate::blackboard::BuildCx;
 use crate::blackboard::EntryId;
 use crate::def::{NodeDef, ParamValue};
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::expect_children;
 use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;

@@ -2,10 +2,11 @@
 //! `UnsetBlackboard`). The entry keeps its type; a node reading it before it is written again
 //! fails with the reason that it was never written, as for an entry nobody wrote.
 
+use crate::blackboard::BuildCx;
 use crate::blackboard::EntryId;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::expect_children;
 use crate::nodes::leaf::set_blackboard::key_entry;
 use crate::ports::PortDecl;

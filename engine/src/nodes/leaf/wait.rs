@@ -1,9 +1,10 @@
 //! `wait`: stays Running for `seconds` of simulation time, then succeeds (BT.CPP v4 `Sleep`).
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
 use crate::node_cx::Behavior;
-use crate::node_cx::{BuildCx, NodeCx};
+use crate::node_cx::NodeCx;
 use crate::nodes::decorator::seconds_param;
 use crate::nodes::{expect_children, TIME_EPSILON};
 use crate::ports::PortDecl;

@@ -4,8 +4,8 @@
 
 use super::{Loader, TreeCx};
 use crate::def::{Condition, ConditionKind, NodeDef};
-use crate::nodes::expr::entries_read;
-use crate::nodes::script::entries_used;
+use crate::expr::entries_read;
+use crate::expr::script::entries_used;
 use crate::validate::suggest::quoted;
 use crate::yaml::diagnostics::{did_you_mean, Diagnostic};
 use crate::yaml::spanned::{Key, Yaml};

@@ -1,17 +1,21 @@
 //! Boolean expressions over blackboard entries (`check`, `precondition`, the `_skip_if`
-//! family of pre-conditions), via evalexpr.
+//! family of pre-conditions), via evalexpr; the scripts that assign entries (`script`) and
+//! a node's pre- and post-conditions built from both (`conditions`) are submodules.
 //! Compiled once when the tree is built; identifiers (`force`, `stroke.start.x`) are resolved
 //! to blackboard entry ids then, so a tick only converts the values the expression names. The
 //! expressions are pure, so the result is kept and evalexpr (which allocates while
 //! evaluating) runs again only when one of those values changed.
+
+pub(crate) mod conditions;
+pub(crate) mod script;
 
 use evalexpr::{
     build_operator_tree, Context, DefaultNumericTypes, EvalexprError, EvalexprResult, Node,
     Value as EvalValue,
 };
 
+use crate::blackboard::BuildCx;
 use crate::blackboard::{Blackboard, EntryId};
-use crate::node_cx::BuildCx;
 use crate::value::Value;
 
 /// An identifier of an expression or a script (`force`, `stroke.start.x`), resolved to its

@@ -5,10 +5,10 @@
 
 use crate::bindings::PortTable;
 use crate::blackboard::Blackboard;
+use crate::blackboard::BuildCx;
 use crate::def::{ConditionKind, NodeDef};
-use crate::node_cx::BuildCx;
-use crate::nodes::expr::Expression;
-use crate::nodes::script::Script;
+use crate::expr::script::Script;
+use crate::expr::Expression;
 use crate::status::Status;
 
 pub(crate) struct Conditions {

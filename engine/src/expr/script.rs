@@ -10,8 +10,8 @@ use evalexpr::{
 };
 
 use crate::bindings::PortTable;
-use crate::node_cx::BuildCx;
-use crate::nodes::expr::{check_operands, Binding};
+use crate::blackboard::BuildCx;
+use crate::expr::{check_operands, Binding};
 use crate::value::Value;
 
 /// Parses `source` as a script: assignments to whole entries and `;` sequences allowed, every
