@@ -51,11 +51,13 @@ impl NodeSpec {
         }
     }
 
+    #[must_use]
     pub fn port(mut self, port: PortDecl) -> Self {
         self.ports.push(port);
         self
     }
 
+    #[must_use]
     pub fn needs(mut self, capability: Capability) -> Self {
         self.needs.push(capability);
         self

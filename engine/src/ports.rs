@@ -180,6 +180,7 @@ impl PortDecl {
     }
 
     /// Gives the port a default value, which also makes it optional.
+    #[must_use]
     pub fn default(mut self, value: impl Into<Value>) -> Self {
         self.default = Some(value.into());
         self.required = false;
@@ -187,23 +188,27 @@ impl PortDecl {
     }
 
     /// Makes the port optional without a default (the node handles absence).
+    #[must_use]
     pub fn optional(mut self) -> Self {
         self.required = false;
         self
     }
 
     /// Makes the port required.
+    #[must_use]
     pub fn required(mut self) -> Self {
         self.required = true;
         self
     }
 
     /// Literals must be at least `min`.
+    #[must_use]
     pub fn at_least(self, min: f64) -> Self {
         self.lower_bound(min, true)
     }
 
     /// Literals must be greater than `min`.
+    #[must_use]
     pub fn above(self, min: f64) -> Self {
         self.lower_bound(min, false)
     }
@@ -218,6 +223,7 @@ impl PortDecl {
     }
 
     /// Literals must be one of `values`.
+    #[must_use]
     pub fn one_of(mut self, values: &'static [&'static str]) -> Self {
         self.choices = Some(Choices {
             values,
@@ -227,6 +233,7 @@ impl PortDecl {
     }
 
     /// Literals must be one or several of `values`, joined by `|`.
+    #[must_use]
     pub fn some_of(mut self, values: &'static [&'static str]) -> Self {
         self.choices = Some(Choices {
             values,
@@ -236,12 +243,14 @@ impl PortDecl {
     }
 
     /// Says what a literal string of this port is, for the loader to check.
+    #[must_use]
     pub fn literal(mut self, kind: LiteralKind) -> Self {
         self.literal = kind;
         self
     }
 
     /// `value` is also allowed, outside the bounds (call after `at_least` or `above`).
+    #[must_use]
     pub fn or_exactly(mut self, value: f64) -> Self {
         if let Some(b) = self.bounds.as_mut() {
             b.sentinel = Some(value);

@@ -78,6 +78,7 @@ impl Runner {
         Ok(self)
     }
 
+    #[must_use]
     pub fn max_ticks(mut self, ticks: u64) -> Self {
         self.max_ticks = Some(ticks);
         self

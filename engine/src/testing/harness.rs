@@ -358,6 +358,7 @@ impl<'r, W: World + 'static> Harness<'r, W> {
     }
 
     /// Replaces the node named `target` (or every node of kind `target`) by a script.
+    #[must_use]
     pub fn mock(self, target: &str, script: &[Status]) -> Self {
         let span = self.def.root.span.clone();
         self.mock_spec(MockSpec {
@@ -369,23 +370,27 @@ impl<'r, W: World + 'static> Harness<'r, W> {
         })
     }
 
+    #[must_use]
     pub fn mock_spec(mut self, mock: MockSpec) -> Self {
         self.mocks.push(mock);
         self
     }
 
     /// Overrides an initial blackboard entry.
+    #[must_use]
     pub fn entry(mut self, key: &str, value: impl Into<Value>) -> Self {
         self.def.blackboard.insert(key.to_string(), value.into());
         self
     }
 
+    #[must_use]
     pub fn max_ticks(mut self, max_ticks: u64) -> Self {
         self.max_ticks = max_ticks;
         self
     }
 
     /// Allows unmocked nodes that need the robot or camera (the world provides them).
+    #[must_use]
     pub fn world_sim(mut self, world_sim: bool) -> Self {
         self.world_sim = world_sim;
         self

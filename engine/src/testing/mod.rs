@@ -40,12 +40,14 @@ pub fn node(kind: &str) -> NodeBuilder {
 }
 
 impl NodeBuilder {
+    #[must_use]
     pub fn name(mut self, name: &str) -> Self {
         self.name = Some(name.to_string());
         self
     }
 
     /// A literal parameter.
+    #[must_use]
     pub fn param(mut self, key: &str, value: impl Into<Value>) -> Self {
         self.params
             .insert(key.to_string(), ParamValue::Literal(value.into()));
@@ -53,6 +55,7 @@ impl NodeBuilder {
     }
 
     /// A blackboard reference, written as in YAML without the `$`: `"stroke.start"`.
+    #[must_use]
     pub fn reference(mut self, key: &str, entry: &str) -> Self {
         let mut parts = entry.split('.').map(str::to_string);
         let entry_key = parts.next().unwrap_or_default();
@@ -66,11 +69,13 @@ impl NodeBuilder {
         self
     }
 
+    #[must_use]
     pub fn child(mut self, child: NodeBuilder) -> Self {
         self.children.push(child);
         self
     }
 
+    #[must_use]
     pub fn children(mut self, children: impl IntoIterator<Item = NodeBuilder>) -> Self {
         self.children.extend(children);
         self
@@ -143,6 +148,7 @@ pub fn tree(root: NodeBuilder) -> TreeBuilder {
 
 impl TreeBuilder {
     /// An initial blackboard entry.
+    #[must_use]
     pub fn entry(mut self, key: &str, value: impl Into<Value>) -> Self {
         self.blackboard.insert(key.to_string(), value.into());
         self

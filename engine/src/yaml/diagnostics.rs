@@ -64,11 +64,13 @@ impl Diagnostic {
         }
     }
 
+    #[must_use]
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
         self.hint = Some(hint.into());
         self
     }
 
+    #[must_use]
     pub fn with_note(mut self, span: &Span, note: impl Into<String>) -> Self {
         self.note = Some(Box::new((span.clone(), note.into())));
         self
