@@ -2,11 +2,12 @@
 //! writing the entries it assigns, and succeeds (BT.CPP v4 `Script`). BT.CPP's `:=` and
 //! single-quoted strings are written `=` and `"…"` here; `sous import` translates them.
 
+use crate::blackboard::BuildCx;
 use crate::def::{NodeDef, ParamValue};
+use crate::expr::script::Script;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::expect_children;
-use crate::nodes::script::Script;
 use crate::ports::{LiteralKind, PortDecl};
 use crate::status::Status;
 use crate::value::{Value, ValueType};
@@ -53,7 +54,7 @@ struct ScriptNode {
 
 impl<W> Behavior<W> for ScriptNode {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
-        match self.script.run(cx.env.board) {
+        match self.script.run(cx.env.table) {
             Ok(_) => Status::Success,
             Err(reason) => cx.fail(reason),
         }

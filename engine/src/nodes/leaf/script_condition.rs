@@ -3,11 +3,12 @@
 
 use evalexpr::Value as EvalValue;
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
+use crate::expr::script::Script;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::leaf::script::{code_port, compile_code};
-use crate::nodes::script::Script;
 use crate::status::Status;
 
 pub(crate) fn spec() -> NodeSpec {
@@ -37,7 +38,7 @@ struct ScriptCondition {
 
 impl<W> Behavior<W> for ScriptCondition {
     fn tick(&mut self, cx: &mut NodeCx<'_, '_, W>) -> Status {
-        match self.script.run(cx.env.board) {
+        match self.script.run(cx.env.table) {
             Ok(EvalValue::Boolean(true)) => Status::Success,
             Ok(EvalValue::Boolean(false)) => Status::Failure,
             Ok(other) => cx.fail(format!(
