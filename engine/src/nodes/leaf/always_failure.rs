@@ -1,9 +1,11 @@
-//! `always_failure`: a leaf that fails at once (BT.CPP's AlwaysFailure).
+//! `always_failure`: a leaf that fails at once (BT.CPP's AlwaysFailure), on the fixed-status
+//! behaviour of `always_success`.
 
+use super::always_success::fixed;
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
-use crate::nodes::expect_children;
+use crate::node_cx::Behavior;
 use crate::status::Status;
 
 pub(crate) fn spec() -> NodeSpec {
@@ -11,14 +13,5 @@ pub(crate) fn spec() -> NodeSpec {
 }
 
 pub(crate) fn build<W>(def: &NodeDef, _: &mut BuildCx<'_>) -> Result<Box<dyn Behavior<W>>, String> {
-    expect_children(def, 0, 0)?;
-    Ok(Box::new(AlwaysFailure))
-}
-
-struct AlwaysFailure;
-
-impl<W> Behavior<W> for AlwaysFailure {
-    fn tick(&mut self, _: &mut NodeCx<'_, '_, W>) -> Status {
-        Status::Failure
-    }
+    fixed(def, Status::Failure)
 }

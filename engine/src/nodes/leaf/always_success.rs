@@ -1,8 +1,10 @@
-//! `always_success`: a leaf that succeeds at once (BT.CPP's AlwaysSuccess).
+//! `always_success`: a leaf that succeeds at once (BT.CPP's AlwaysSuccess), and the
+//! fixed-status behaviour `always_failure` shares.
 
+use crate::blackboard::BuildCx;
 use crate::def::NodeDef;
 use crate::node::{Category, NodeSpec};
-use crate::node_cx::{Behavior, BuildCx, NodeCx};
+use crate::node_cx::{Behavior, NodeCx};
 use crate::nodes::expect_children;
 use crate::status::Status;
 
@@ -11,14 +13,19 @@ pub(crate) fn spec() -> NodeSpec {
 }
 
 pub(crate) fn build<W>(def: &NodeDef, _: &mut BuildCx<'_>) -> Result<Box<dyn Behavior<W>>, String> {
-    expect_children(def, 0, 0)?;
-    Ok(Box::new(AlwaysSuccess))
+    fixed(def, Status::Success)
 }
 
-struct AlwaysSuccess;
+/// A leaf of `def` (no children) that returns `status` on every tick.
+pub(super) fn fixed<W>(def: &NodeDef, status: Status) -> Result<Box<dyn Behavior<W>>, String> {
+    expect_children(def, 0, 0)?;
+    Ok(Box::new(Always(status)))
+}
 
-impl<W> Behavior<W> for AlwaysSuccess {
+struct Always(Status);
+
+impl<W> Behavior<W> for Always {
     fn tick(&mut self, _: &mut NodeCx<'_, '_, W>) -> Status {
-        Status::Success
+        self.0
     }
 }
