@@ -1,6 +1,6 @@
 //! The typed blackboard: entries in scopes (the tree's root scope and one per subtree
 //! instance), resolved to entry ids when the tree is built so that ticking never looks up
-//! names ([`BuildCx`] is that resolution, as built-in nodes see it).
+//! names (`BuildCx` is that resolution, as built-in nodes see it).
 
 use std::collections::{BTreeMap, BTreeSet};
 
