@@ -10,7 +10,9 @@ use crate::value::Value;
 /// The leaf failure that ended the latest activation of the root, with its reason.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Failure {
+    /// Id of the failing leaf: its name, or its path when unnamed.
     pub node: String,
+    /// Why it failed, as the leaf or the engine put it.
     pub reason: String,
 }
 

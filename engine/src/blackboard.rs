@@ -13,8 +13,11 @@ pub(crate) type EntryId = usize;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("blackboard entry `{key}` holds {expected}, cannot store {found}")]
 pub struct TypeMismatch {
+    /// The entry written.
     pub key: String,
+    /// The type the entry holds.
     pub expected: ValueType,
+    /// The type of the rejected value, in words.
     pub found: String,
 }
 
@@ -50,6 +53,7 @@ impl Default for Blackboard {
 }
 
 impl Blackboard {
+    /// An empty blackboard with only the root scope (`""`).
     pub fn new() -> Self {
         Blackboard {
             scopes: vec![Scope {

@@ -10,6 +10,7 @@ pub struct Clock {
 }
 
 impl Clock {
+    /// A clock at time 0.
     pub fn new() -> Self {
         Clock::default()
     }

@@ -54,6 +54,9 @@ struct Given<'a> {
 }
 
 impl<'a, W> TickContext<'a, W> {
+    /// A context for ticking a leaf outside a built tree (unit tests of actions): `time` is the
+    /// simulation time in seconds, `node_name` what [`TickContext::node_name`] answers, `ports`
+    /// where port reads and writes go.
     pub fn new(world: &'a mut W, time: f64, node_name: &'a str, ports: &'a mut dyn PortIo) -> Self {
         let given = Given {
             time,

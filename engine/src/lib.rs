@@ -1,6 +1,8 @@
 //! sous-engine: the behaviour-tree core of sous. Generic over the world a tree acts on; knows
 //! nothing of robots, cameras or physics.
 
+#![warn(missing_docs)]
+
 pub mod bench;
 mod bindings;
 pub mod blackboard;

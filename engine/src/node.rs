@@ -23,7 +23,9 @@ pub enum Category {
 /// and does not run with `world: sim` fails with a message naming the capability.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Capability {
+    /// The robot: the node moves it or reads its sensors.
     Robot,
+    /// The camera: the node takes images to perceive the scene.
     Camera,
 }
 
@@ -32,7 +34,9 @@ pub enum Capability {
 pub struct NodeSpec {
     /// snake_case kind as written in YAML (`reach_until_contact`).
     pub kind: &'static str,
+    /// Which family the kind belongs to.
     pub category: Category,
+    /// Declared ports, in declaration order.
     pub ports: Vec<PortDecl>,
     /// World capabilities the node uses (empty for pure logic).
     pub needs: Vec<Capability>,
@@ -41,6 +45,8 @@ pub struct NodeSpec {
 }
 
 impl NodeSpec {
+    /// A spec with no ports and no capabilities; add them with [`NodeSpec::port`] and
+    /// [`NodeSpec::needs`].
     pub fn new(kind: &'static str, category: Category, doc: &'static str) -> Self {
         NodeSpec {
             kind,
@@ -51,18 +57,21 @@ impl NodeSpec {
         }
     }
 
+    /// Declares one more port.
     #[must_use]
     pub fn port(mut self, port: PortDecl) -> Self {
         self.ports.push(port);
         self
     }
 
+    /// Declares one more capability the node needs.
     #[must_use]
     pub fn needs(mut self, capability: Capability) -> Self {
         self.needs.push(capability);
         self
     }
 
+    /// The declared port called `name`, if any.
     pub fn find_port(&self, name: &str) -> Option<&PortDecl> {
         self.ports.iter().find(|p| p.name == name)
     }
@@ -74,6 +83,7 @@ impl NodeSpec {
 ///
 /// `W` is the world the node acts on (the simulated cell, a real robot, or a test double).
 pub trait Action<W>: Send {
+    /// Called on the first tick of an activation; a condition answers here and only here.
     fn on_start(&mut self, ctx: &mut TickContext<'_, W>) -> Status;
 
     /// Called on ticks after `on_start` returned Running. Conditions never get here.

@@ -16,7 +16,9 @@ pub struct Transition<'a> {
     pub node: &'a str,
     /// The node's YAML kind.
     pub kind: &'a str,
+    /// The status before the change.
     pub previous: Status,
+    /// The status after it.
     pub status: Status,
     /// Why the node failed, when a leaf gave a reason (`TickContext::fail`) or the engine
     /// failed it (a port or blackboard type error, an expression that did not evaluate).
@@ -39,6 +41,7 @@ pub struct BlackboardWrite<'a> {
     /// subtree node that opened the scope. A write through a remapped subtree port is
     /// reported on the entry it aliases.
     pub scope: &'a str,
+    /// The entry's key in that scope.
     pub key: &'a str,
     /// The value as stored (after widening to the entry's type).
     pub value: &'a Value,
@@ -46,10 +49,12 @@ pub struct BlackboardWrite<'a> {
 
 /// Something that watches a tree run. Both methods default to doing nothing.
 pub trait Observer: Send {
+    /// Called whenever a node's status changes.
     fn on_transition(&mut self, transition: &Transition<'_>) {
         let _ = transition;
     }
 
+    /// Called after every blackboard write.
     fn on_blackboard_write(&mut self, write: &BlackboardWrite<'_>) {
         let _ = write;
     }

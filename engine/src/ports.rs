@@ -7,18 +7,36 @@ use crate::value::{FromValue, Value, ValueType};
 /// catch (an entry nobody wrote yet, a value of the wrong type written by another node).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PortError {
+    /// The node's spec declares no such port.
     #[error("port `{port}` is not declared by this node")]
-    Undeclared { port: String },
+    Undeclared {
+        /// The port asked for.
+        port: String,
+    },
+    /// The port is bound to an entry that holds no value yet.
     #[error("port `{port}` has no value: blackboard entry `{key}` was never written")]
-    Missing { port: String, key: String },
+    Missing {
+        /// The port read.
+        port: String,
+        /// The blackboard entry it is bound to.
+        key: String,
+    },
+    /// The value read or written does not convert to the port's type.
     #[error("port `{port}` expects {expected}, found {found}")]
     WrongType {
+        /// The port read or written.
         port: String,
+        /// The port's declared type.
         expected: ValueType,
+        /// The type of the value found, in words.
         found: String,
     },
+    /// A write to an input port.
     #[error("port `{port}` is an input and cannot be written")]
-    NotWritable { port: String },
+    NotWritable {
+        /// The port written.
+        port: String,
+    },
 }
 
 /// Which way data flows through a port.
@@ -33,6 +51,7 @@ pub enum PortDirection {
 }
 
 impl PortDirection {
+    /// The lowercase name used in YAML and the schema (`in`, `out`, `inout`).
     pub fn as_str(self) -> &'static str {
         match self {
             PortDirection::In => "in",
@@ -45,13 +64,19 @@ impl PortDirection {
 /// One declared port of a node kind.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PortDecl {
+    /// The port's name as written in the YAML node.
     pub name: &'static str,
+    /// Whether the node reads it, writes it, or both.
     pub direction: PortDirection,
+    /// The type of value it carries; a literal is checked against it at load.
     pub ty: ValueType,
     /// Used when the tree does not set the port; `None` with `required == true` makes the
     /// loader report a missing port.
     pub default: Option<Value>,
+    /// Whether the tree must set the port (the loader reports it missing otherwise, unless it
+    /// has a default).
     pub required: bool,
+    /// One line for `sous schema` and error hints.
     pub doc: &'static str,
     /// The numbers a literal may take (numeric ports only); the loader refuses others, and
     /// NaN, with the literal's line and column.
@@ -66,7 +91,9 @@ pub struct PortDecl {
 /// `|` (`through|on_board`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Choices {
+    /// The allowed words.
     pub values: &'static [&'static str],
+    /// Whether several words joined by `|` are allowed.
     pub joined: bool,
 }
 
@@ -105,8 +132,11 @@ pub enum LiteralKind {
 /// (`-1` for "forever" counts).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
+    /// The lower bound.
     pub min: f64,
+    /// Whether `min` itself is allowed.
     pub min_inclusive: bool,
+    /// One value allowed below `min` (`-1` for "forever"), if any.
     pub sentinel: Option<f64>,
 }
 

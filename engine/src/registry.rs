@@ -17,10 +17,17 @@ pub type ActionBuilder<W> =
 /// A registration the registry refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RegistryError {
+    /// The kind was already registered (built-in or user).
     #[error("node kind `{0}` is already registered")]
     Duplicate(String),
+    /// Only actions and conditions can be registered.
     #[error("node kind `{kind}` is a {category:?}: only actions and conditions can be registered")]
-    NotALeaf { kind: String, category: Category },
+    NotALeaf {
+        /// The kind refused.
+        kind: String,
+        /// Its family (control or decorator).
+        category: Category,
+    },
 }
 
 pub(crate) enum Maker<W> {
@@ -98,6 +105,7 @@ impl<W: 'static> Registry<W> {
 }
 
 impl<W> Registry<W> {
+    /// The declaration of `kind`, built-in or registered; `None` when unknown.
     pub fn spec(&self, kind: &str) -> Option<&NodeSpec> {
         self.entries.get(kind).map(|(spec, _)| spec)
     }

@@ -26,6 +26,7 @@ pub enum Stop {
 pub struct RunOutcome {
     /// The root's status on its last tick (Running when a limit stopped the run).
     pub status: Status,
+    /// What ended the run.
     pub stop: Stop,
     /// Root ticks performed.
     pub ticks: u64,
@@ -53,8 +54,10 @@ impl Default for Runner {
 /// Invalid runner settings.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RunnerError {
+    /// The tick rate given, in Hz.
     #[error("tick rate must be finite and positive, found {0} Hz")]
     TickRate(f64),
+    /// The time limit given, in seconds.
     #[error("time limit must be finite and positive, found {0} s")]
     TimeLimit(f64),
 }
@@ -78,6 +81,7 @@ impl Runner {
         Ok(self)
     }
 
+    /// Limit on the number of root ticks.
     #[must_use]
     pub fn max_ticks(mut self, ticks: u64) -> Self {
         self.max_ticks = Some(ticks);

@@ -7,10 +7,15 @@ use std::fmt;
 /// to `Idle` when its parent resets or halts it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Status {
+    /// Not ticked yet, or reset or halted since.
     Idle,
+    /// Started and not finished: tick it again.
     Running,
+    /// Finished and succeeded.
     Success,
+    /// Finished and failed.
     Failure,
+    /// Not run: a pre-condition (`_skip_if`, `_while`) skipped it.
     Skipped,
 }
 

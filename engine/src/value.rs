@@ -7,11 +7,14 @@ use std::fmt;
 /// A rigid-body pose: position in metres, orientation as a unit quaternion `[w, x, y, z]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {
+    /// Position `[x, y, z]` in metres.
     pub position: [f64; 3],
+    /// Orientation as a unit quaternion `[w, x, y, z]`.
     pub orientation: [f64; 4],
 }
 
 impl Pose {
+    /// At the origin, not rotated.
     pub const IDENTITY: Pose = Pose {
         position: [0.0; 3],
         orientation: [1.0, 0.0, 0.0, 0.0],
@@ -21,13 +24,21 @@ impl Pose {
 /// A value on the blackboard or in a node parameter.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Value {
+    /// `true` or `false`.
     Bool(bool),
+    /// A signed 64-bit integer.
     Int(i64),
+    /// A 64-bit float.
     Float(f64),
+    /// UTF-8 text.
     String(String),
+    /// A 3-vector `[x, y, z]` (a position or a direction).
     Vector3([f64; 3]),
+    /// A position with an orientation; see [`Pose`].
     Pose(Pose),
+    /// A list of values, possibly of different types.
     List(Vec<Value>),
+    /// A map from string keys to values, sorted by key.
     Map(BTreeMap<String, Value>),
 }
 
@@ -36,18 +47,27 @@ pub enum Value {
 pub enum ValueType {
     /// Accepts any value (the port converts at run time).
     Any,
+    /// Only booleans.
     Bool,
+    /// Only integers (a float is refused, not truncated).
     Int,
     /// A float; an integer literal is accepted and widened.
     Float,
+    /// Only strings.
     String,
+    /// A 3-vector; a list of three numbers is accepted.
     Vector3,
+    /// A pose; a vector3 (position, no rotation) or a map with `position` and optional
+    /// `orientation` is accepted.
     Pose,
+    /// Any list, whatever its items.
     List,
+    /// Any map, whatever its values.
     Map,
 }
 
 impl ValueType {
+    /// The lowercase name used in the schema and messages (`vector3`).
     pub fn name(self) -> &'static str {
         match self {
             ValueType::Any => "any",
@@ -134,6 +154,7 @@ impl Value {
         }
     }
 
+    /// The number held by a float or int; `None` for anything else.
     pub fn as_f64(&self) -> Option<f64> {
         match self {
             Value::Float(f) => Some(*f),
@@ -210,7 +231,10 @@ impl fmt::Display for Value {
 
 /// Conversion from a blackboard value into a Rust type, used by typed port reads.
 pub trait FromValue: Sized {
+    /// The port type this Rust type reads as.
     const TYPE: ValueType;
+    /// `v` converted as [`Value::coerce`] to [`FromValue::TYPE`] allows; `None` when it does not
+    /// convert.
     fn from_value(v: &Value) -> Option<Self>;
 }
 

@@ -15,7 +15,9 @@ use crate::yaml::loader::{Catalog, SUBTREE_KIND};
 /// The XML and what could not be carried over exactly (each at the YAML place it concerns).
 #[derive(Debug)]
 pub struct Exported {
+    /// The BT.CPP v4 XML document.
     pub xml: String,
+    /// What was approximated or left out; none is an error (errors make the export fail).
     pub warnings: Vec<Note>,
 }
 

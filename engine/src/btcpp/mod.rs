@@ -161,7 +161,9 @@ pub(crate) fn by_kind(kind: &str) -> Option<&'static Builtin> {
 /// A message of the importer or exporter about a place in a file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Note {
+    /// The place in the XML (import) or YAML (export) file the note concerns.
     pub span: Span,
+    /// What is wrong or approximated.
     pub message: String,
     /// An error stops the translation; the others are warnings (what could not be mapped).
     pub error: bool,

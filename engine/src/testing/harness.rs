@@ -33,7 +33,9 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 pub struct Mismatch {
     /// What was checked: `status`, `ticks`, `ticked roll`, `blackboard deviation`, …
     pub what: String,
+    /// The expected value, as text.
     pub expected: String,
+    /// What the run gave, as text.
     pub actual: String,
     /// Where the expectation is written, when known.
     pub span: Option<Span>,
@@ -172,7 +174,9 @@ impl Observer for TraceRecorder {
 
 /// A finished harness run.
 pub struct Run<W> {
+    /// The tree as it finished, to look at its nodes and blackboard.
     pub tree: Tree<W>,
+    /// How the run ended.
     pub outcome: RunOutcome,
     /// Transitions in order as `"id: status"`, transitions back to Idle left out.
     pub trace: Vec<String>,
@@ -347,6 +351,8 @@ pub struct Harness<'r, W> {
 }
 
 impl<'r, W: World + 'static> Harness<'r, W> {
+    /// A harness for `def` built with `registry`'s nodes, no mocks, at most
+    /// [`DEFAULT_MAX_TICKS`] root ticks.
     pub fn new(def: &TreeDef, registry: &'r Registry<W>) -> Self {
         Harness {
             def: def.clone(),
@@ -370,6 +376,7 @@ impl<'r, W: World + 'static> Harness<'r, W> {
         })
     }
 
+    /// Adds a mock as a test file declares it (with outputs to set).
     #[must_use]
     pub fn mock_spec(mut self, mock: MockSpec) -> Self {
         self.mocks.push(mock);
@@ -383,6 +390,7 @@ impl<'r, W: World + 'static> Harness<'r, W> {
         self
     }
 
+    /// Root ticks allowed before the run stops (default [`DEFAULT_MAX_TICKS`]).
     #[must_use]
     pub fn max_ticks(mut self, max_ticks: u64) -> Self {
         self.max_ticks = max_ticks;
@@ -468,17 +476,22 @@ impl<'r, W: World + 'static> Harness<'r, W> {
 /// The result of one case.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CaseReport {
+    /// The case's name.
     pub name: String,
+    /// Where the case is declared.
     pub span: Span,
     /// Empty when the case passed.
     pub mismatches: Vec<Mismatch>,
-    /// The root's final status and root ticks (`None` when the case could not start).
+    /// The root's final status (`None` when the case could not start).
     pub status: Option<Status>,
+    /// Root ticks performed (0 when the case could not start).
     pub ticks: u64,
+    /// Status transitions in order, as [`Run::trace`].
     pub trace: Vec<String>,
 }
 
 impl CaseReport {
+    /// Whether every expectation held.
     pub fn passed(&self) -> bool {
         self.mismatches.is_empty()
     }

@@ -9,6 +9,8 @@ use crate::status::Status;
 use crate::value::Value;
 use crate::TickContext;
 
+/// An action that plays a script of statuses, one per tick, the last one repeating; see the
+/// module docs.
 pub struct ScriptedMock {
     script: Vec<Status>,
     position: usize,
@@ -16,6 +18,8 @@ pub struct ScriptedMock {
 }
 
 impl ScriptedMock {
+    /// A mock returning `script` and writing the output ports in `set` when it completes. An
+    /// empty script fails at its first tick.
     pub fn new(script: Vec<Status>, set: BTreeMap<String, Value>) -> Self {
         ScriptedMock {
             script,

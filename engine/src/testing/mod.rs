@@ -40,6 +40,7 @@ pub fn node(kind: &str) -> NodeBuilder {
 }
 
 impl NodeBuilder {
+    /// Sets the node's `name`.
     #[must_use]
     pub fn name(mut self, name: &str) -> Self {
         self.name = Some(name.to_string());
@@ -69,12 +70,14 @@ impl NodeBuilder {
         self
     }
 
+    /// Appends one child.
     #[must_use]
     pub fn child(mut self, child: NodeBuilder) -> Self {
         self.children.push(child);
         self
     }
 
+    /// Appends children in order.
     #[must_use]
     pub fn children(mut self, children: impl IntoIterator<Item = NodeBuilder>) -> Self {
         self.children.extend(children);
@@ -166,6 +169,7 @@ impl TreeBuilder {
         self
     }
 
+    /// The tree definition; every span is line 1, column 1 of the file `<test>`.
     pub fn build(&self) -> TreeDef {
         TreeDef {
             name: None,

@@ -22,7 +22,9 @@ use crate::value::{Value, ValueType};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{}:{}:{}: {message}", span.file, span.line, span.column)]
 pub struct BuildError {
+    /// Where the offending element is written.
     pub span: Span,
+    /// What is wrong.
     pub message: String,
     /// How to fix it, in the loader's words when the rule is one the loader checks too.
     pub hint: Option<String>,

@@ -24,15 +24,20 @@ pub struct NodeView<'a> {
     pub index: usize,
     /// The node's name, or its path when unnamed.
     pub id: &'a str,
+    /// The node's YAML kind.
     pub kind: &'a str,
+    /// The node's `name`, when given.
     pub name: Option<&'a str>,
+    /// Path from the tree's root (`tree/sequence[1]/roll`).
     pub path: &'a str,
+    /// Where the node is written.
     pub span: &'a Span,
     /// Distance from the root (the root is 0; a subtree's root is one below its `subtree`).
     pub depth: usize,
     /// Nodes in this node's subtree, itself included: its descendants are the indices
     /// `index + 1 .. index + size`.
     pub size: usize,
+    /// The node's current status.
     pub status: Status,
     /// Ticks this node received since the tree was built.
     pub ticks: u64,
@@ -123,6 +128,7 @@ impl<W> Tree<W> {
         self.table.failure.as_ref()
     }
 
+    /// Adds an observer; it sees every later transition and blackboard write.
     pub fn add_observer(&mut self, observer: Box<dyn Observer>) {
         self.table.observers.push(observer);
     }
@@ -132,6 +138,7 @@ impl<W> Tree<W> {
         std::mem::take(&mut self.table.observers)
     }
 
+    /// The blackboard, to read entries.
     pub fn blackboard(&self) -> &Blackboard {
         &self.table.blackboard
     }
@@ -148,10 +155,12 @@ impl<W> Tree<W> {
         write_entry(&mut table.blackboard, &mut table.observers, time, id, value)
     }
 
+    /// Number of nodes, subtree nodes included.
     pub fn len(&self) -> usize {
         self.nodes.len()
     }
 
+    /// Whether the tree has no nodes.
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }

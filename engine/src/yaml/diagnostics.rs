@@ -13,11 +13,14 @@ pub use crate::validate::suggest::{closest, did_you_mean};
 /// How bad a diagnostic is: errors stop a tree from loading, warnings do not.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Severity {
+    /// The file cannot be loaded.
     Error,
+    /// Suspicious but loadable.
     Warning,
 }
 
 impl Severity {
+    /// `error` or `warning`, as rendered.
     pub fn as_str(self) -> &'static str {
         match self {
             Severity::Error => "error",
@@ -29,8 +32,11 @@ impl Severity {
 /// One problem found in a file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
+    /// Whether it stops the load.
     pub severity: Severity,
+    /// Where the problem is.
     pub span: Span,
+    /// What is wrong, in one line.
     pub message: String,
     /// How to fix it, when there is something better to say than the message.
     pub hint: Option<String>,
@@ -39,6 +45,7 @@ pub struct Diagnostic {
 }
 
 impl Diagnostic {
+    /// An error at `span`, with no hint or note.
     pub fn error(span: &Span, message: impl Into<String>) -> Self {
         Diagnostic {
             severity: Severity::Error,
@@ -49,6 +56,7 @@ impl Diagnostic {
         }
     }
 
+    /// A warning at `span`, with no hint or note.
     pub fn warning(span: &Span, message: impl Into<String>) -> Self {
         Diagnostic {
             severity: Severity::Warning,
@@ -64,18 +72,21 @@ impl Diagnostic {
         }
     }
 
+    /// Adds (or replaces) the hint.
     #[must_use]
     pub fn with_hint(mut self, hint: impl Into<String>) -> Self {
         self.hint = Some(hint.into());
         self
     }
 
+    /// Adds (or replaces) the note: `note` explains the place `span`.
     #[must_use]
     pub fn with_note(mut self, span: &Span, note: impl Into<String>) -> Self {
         self.note = Some(Box::new((span.clone(), note.into())));
         self
     }
 
+    /// Whether the severity is [`Severity::Error`].
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }
@@ -93,14 +104,18 @@ pub struct Sources {
 }
 
 impl Sources {
+    /// Records the text of `file` (its display name, as in [`Span::file`]), replacing any earlier
+    /// text.
     pub fn insert(&mut self, file: Arc<str>, text: Arc<str>) {
         self.files.insert(file, text);
     }
 
+    /// The text of `file`, when recorded.
     pub fn get(&self, file: &str) -> Option<&str> {
         self.files.get(file).map(|t| &**t)
     }
 
+    /// Adds every file of `other`, its texts replacing these for files in both.
     pub fn merge(&mut self, other: Sources) {
         self.files.extend(other.files);
     }
@@ -189,11 +204,14 @@ fn token_width(line: &str, col: usize) -> usize {
 /// Everything wrong with a file (or a set of included files), ready to render.
 #[derive(Clone, Debug)]
 pub struct LoadFailure {
+    /// Every diagnostic, errors and warnings, in the order found.
     pub diagnostics: Vec<Diagnostic>,
+    /// The text of every file read.
     pub sources: Sources,
 }
 
 impl LoadFailure {
+    /// The diagnostics that are errors.
     pub fn errors(&self) -> impl Iterator<Item = &Diagnostic> {
         self.diagnostics.iter().filter(|d| d.is_error())
     }

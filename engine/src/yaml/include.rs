@@ -13,6 +13,7 @@ pub const MAX_FILE_BYTES: u64 = 4 << 20;
 
 /// Where the loader reads files from (the disk, or a map in tests and the fuzzer).
 pub trait FileReader {
+    /// The bytes of the file at `path`, or why it cannot be read (shown in a diagnostic).
     fn read(&self, path: &Path) -> Result<Vec<u8>, String>;
 
     /// Whether `path` names a file this reader can read (a tree's `scene:` is checked so).
@@ -49,6 +50,7 @@ pub struct Includes<'r> {
 }
 
 impl<'r> Includes<'r> {
+    /// Nothing read yet; files come from `reader`.
     pub fn new(reader: &'r dyn FileReader) -> Self {
         Includes {
             reader,
@@ -57,12 +59,13 @@ impl<'r> Includes<'r> {
         }
     }
 
-    /// Reads the main file (or takes `text` for it).
     /// Whether `path` names a readable file.
     pub fn is_file(&self, path: &Path) -> bool {
         self.reader.is_file(path)
     }
 
+    /// Reads the main file at `path` (or takes `text` for it) and parses it; `None` when it
+    /// cannot be read, does not parse or is empty, with the reason among the diagnostics.
     pub fn read_main(&mut self, path: &Path, text: Option<&str>) -> Option<SourceDoc> {
         let file: Arc<str> = path.display().to_string().into();
         let at = Span {
@@ -238,11 +241,14 @@ fn normal(path: &Path) -> PathBuf {
 
 /// A document read from a file, with the file's display name and directory.
 pub struct SourceDoc {
+    /// The parsed document.
     pub doc: Yaml,
+    /// The path the file was read from.
     pub path: PathBuf,
 }
 
 impl SourceDoc {
+    /// The file's display name, as in its spans.
     pub fn file(&self) -> Arc<str> {
         self.doc.span.file.clone()
     }

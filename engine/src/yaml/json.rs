@@ -5,6 +5,8 @@ use serde_json::{json, Value as Json};
 
 use crate::value::Value;
 
+/// `v` as JSON: scalars as themselves, a vector3 as an array of three numbers, a pose as
+/// `{ "position": [x, y, z], "orientation": [w, x, y, z] }`, lists and maps recursively.
 pub fn value_to_json(v: &Value) -> Json {
     match v {
         Value::Bool(b) => json!(b),

@@ -17,17 +17,26 @@ pub const MAX_DEPTH: usize = 128;
 /// A YAML value with the place it starts at.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Yaml {
+    /// The value.
     pub data: YamlData,
+    /// Where the value starts.
     pub span: Span,
 }
 
+/// A YAML value without its place.
 #[derive(Clone, Debug, PartialEq)]
 pub enum YamlData {
+    /// `null`, `~` or an empty value (scalars resolve by the YAML 1.2 core schema).
     Null,
+    /// `true` or `false`.
     Bool(bool),
+    /// An integer.
     Int(i64),
+    /// A float (`.inf` and `.nan` included).
     Float(f64),
+    /// A string: quoted, or a plain scalar that is not null, a boolean or a number.
     String(String),
+    /// A sequence, in file order.
     Seq(Vec<Yaml>),
     /// Entries in file order; keys are scalars (anything else is reported when read).
     Map(Vec<(Key, Yaml)>),
@@ -36,7 +45,9 @@ pub enum YamlData {
 /// A mapping key with its place.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Key {
+    /// The key's text; a non-string scalar key as its value prints (`1`, `true`, `null`).
     pub text: String,
+    /// Where the key is written.
     pub span: Span,
 }
 
@@ -54,6 +65,7 @@ impl Yaml {
         }
     }
 
+    /// The text of a string value; `None` for any other value.
     pub fn as_str(&self) -> Option<&str> {
         match &self.data {
             YamlData::String(s) => Some(s),
@@ -61,6 +73,7 @@ impl Yaml {
         }
     }
 
+    /// The entries of a map value; `None` for any other value.
     pub fn as_map(&self) -> Option<&[(Key, Yaml)]> {
         match &self.data {
             YamlData::Map(m) => Some(m),
@@ -80,7 +93,9 @@ impl Yaml {
 /// The result of reading one file: the document (absent when the file holds none) and every
 /// problem found. A syntax error ends reading, so it is the last diagnostic.
 pub struct Parsed {
+    /// The document; `None` for an empty file or one that failed to parse.
     pub document: Option<Yaml>,
+    /// Problems found while parsing, in the order found.
     pub diagnostics: Vec<Diagnostic>,
 }
 

@@ -26,8 +26,11 @@ use ports::collect_uses;
 /// attributes, approximations), each at its place in the XML.
 #[derive(Debug)]
 pub struct Imported {
+    /// The imported tree.
     pub tree: TreeDef,
+    /// The tree as sous YAML text.
     pub yaml: String,
+    /// What could not be mapped exactly; none is an error (errors make the import fail).
     pub warnings: Vec<Note>,
 }
 

@@ -25,25 +25,32 @@ use targets::{check_mock_outputs, check_targets};
 /// A test file: the tree under test and its cases.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TestFile {
+    /// The test file's path.
     pub path: PathBuf,
     /// The tree file, resolved relative to the test file.
     pub tree: PathBuf,
+    /// Where the tree file is named.
     pub tree_span: Span,
+    /// The cases, in file order.
     pub cases: Vec<CaseSpec>,
 }
 
 /// One case: how to set the tree up and what must hold when it finishes.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CaseSpec {
+    /// The case's name.
     pub name: String,
+    /// Where the case is declared.
     pub span: Span,
     /// Overrides of the tree's initial blackboard entries.
     pub blackboard: BTreeMap<String, Value>,
+    /// Nodes replaced by scripts.
     pub mocks: Vec<MockSpec>,
     /// Root ticks allowed before the case fails (default 1000).
     pub max_ticks: Option<u64>,
     /// `world: sim`: run against the real simulator instead of failing on unmocked skills.
     pub world_sim: bool,
+    /// What must hold when the run ends.
     pub expect: Expect,
     /// Where each node named in `ticked` and `halted` is written, for diagnostics.
     pub expect_targets: Vec<(String, Span)>,
@@ -52,7 +59,9 @@ pub struct CaseSpec {
 /// A node replaced by a script: by node name, or by kind for every node of that kind.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MockSpec {
+    /// Name of the node mocked, or the kind whose nodes are all mocked.
     pub target: String,
+    /// Where the mock is declared.
     pub span: Span,
     /// Statuses returned on successive ticks; the last one repeats.
     pub script: Vec<Status>,
@@ -65,20 +74,27 @@ pub struct MockSpec {
 /// `ticks: 5`, `ticks: { max: 5 }` or `ticks: { min: 2 }`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TickBound {
+    /// Exactly this many root ticks.
     Exactly(u64),
+    /// At most this many root ticks.
     AtMost(u64),
+    /// At least this many root ticks.
     AtLeast(u64),
 }
 
 /// What a case expects; absent fields are not checked.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Expect {
+    /// The root's final status.
     pub status: Option<Status>,
+    /// Root ticks performed.
     pub ticks: Option<TickBound>,
     /// Ticks a node received, by name or kind (a kind sums all its nodes).
     pub ticked: BTreeMap<String, u64>,
     /// Nodes (name or kind) that must have been halted.
     pub halted: Vec<String>,
+    /// Root-scope entries and their final values, numbers compared with a relative tolerance
+    /// of 10⁻⁶ ([`approx_eq`](crate::testing::harness::approx_eq)).
     pub blackboard: BTreeMap<String, Value>,
     /// Status transitions in order, as `"id: status"`.
     pub trace: Option<Vec<String>>,
@@ -87,8 +103,11 @@ pub struct Expect {
 /// A test file with the tree it tests, both checked.
 #[derive(Debug)]
 pub struct LoadedTest {
+    /// The test file.
     pub file: TestFile,
+    /// The tree it tests, loaded and checked.
     pub tree: TreeDef,
+    /// The text of every file read, for rendering diagnostics.
     pub sources: Sources,
 }
 

@@ -41,8 +41,11 @@ const TOP_KEYS: [&str; 7] = [
 /// A tree that loaded, with the warnings found on the way and the text of every file read.
 #[derive(Debug)]
 pub struct Loaded {
+    /// The tree, includes merged.
     pub tree: TreeDef,
+    /// Warnings only: any error would have failed the load.
     pub warnings: Vec<Diagnostic>,
+    /// The text of every file read, for rendering the warnings.
     pub sources: Sources,
 }
 
