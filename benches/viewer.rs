@@ -14,11 +14,11 @@ mod browser;
 use std::fmt::Write;
 use std::time::{Duration, Instant};
 
-use sous::report::tree_map::tree_map;
-use sous::report::{ExistingRun, RunOutputs, RunResult, RunStatus};
 use sous::view::ViewServer;
 use sous_engine::yaml::loader::load_str;
 use sous_engine::{Clock, Registry, Runner, Tree};
+use sous_report::tree_map::tree_map;
+use sous_report::{ExistingRun, RunOutputs, RunResult, RunStatus};
 
 /// 10 groups of 98 leaves under a sequence under a repeat, 8 more leaves: 1 000 nodes.
 fn tree_yaml(passes: u32) -> String {

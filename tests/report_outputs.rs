@@ -8,9 +8,9 @@ use std::path::Path;
 mod common;
 use common::OutDir;
 
-use sous::report::{ExistingRun, RunOutputs, RunReport, RunResult, RunStatus};
 use sous_engine::yaml::loader::load_str;
 use sous_engine::{Clock, Registry, Runner, Tree};
+use sous_report::{ExistingRun, RunOutputs, RunReport, RunResult, RunStatus};
 
 const TREE: &str = r#"
 name: trace_demo

@@ -9,9 +9,9 @@ mod common;
 use common::OutDir;
 
 use nalgebra::{Isometry3, Translation3, Vector3, Vector6};
-use sous::report::figures::force_position_plot;
-use sous::report::plots::EventMarker;
-use sous::report::{ExistingRun, RunOutputs, TelemetryRecord, TelemetrySample};
+use sous_report::figures::force_position_plot;
+use sous_report::plots::EventMarker;
+use sous_report::{ExistingRun, RunOutputs, TelemetryRecord, TelemetrySample};
 use sous_sim::{Cell, Scene};
 use sous_skills::{Gains, MotionGenerator, MotionStatus, Robot, RobotState, Setpoint};
 
@@ -54,7 +54,7 @@ impl MotionGenerator for StraightPress {
     }
 }
 
-fn record(cell: &mut Cell, writer: &mut sous::report::TelemetryWriter, node: &str, seconds: f64) {
+fn record(cell: &mut Cell, writer: &mut sous_report::TelemetryWriter, node: &str, seconds: f64) {
     let steps = (seconds * 1000.0).round() as usize;
     for i in 1..=steps {
         cell.step();

@@ -2,8 +2,8 @@
 //! the outline's extent along several axes, its equivalent diameter, thickness statistics over
 //! the rolled sheet and the volume drift. The report's metrics come from here.
 
-use sous::report::metrics::shape_error;
 use sous_perception::MEASURING_AXES;
+use sous_report::metrics::shape_error;
 use sous_sim::camera::{ThicknessMap, DOUGH_EDGE_THICKNESS};
 use sous_sim::dough::DoughSheet;
 

@@ -5,10 +5,10 @@
 
 use std::collections::BTreeMap;
 
-use sous::report::telemetry::tool_work;
-use sous::report::{Criterion, Metric, MetricValue, TelemetrySample, Unit};
 use sous_engine::yaml::report::MetricDef;
 use sous_engine::{Blackboard, ParamValue, Value};
+use sous_report::telemetry::tool_work;
+use sous_report::{Criterion, Metric, MetricValue, TelemetrySample, Unit};
 use sous_sim::Cell;
 
 use super::dough_truth;

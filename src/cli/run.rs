@@ -12,17 +12,17 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use sous::report::figures::{force_position_plot, outline_plot, slice_thickness_plot};
-use sous::report::plots::{EventMarker, TargetCircle};
-use sous::report::tree_map::tree_map;
-use sous::report::{
-    ExistingRun, Metric, Progress, ProgressThrottle, RunOutputs, RunResult, RunStatus,
-    TelemetrySample,
-};
 use sous::view::ViewServer;
 use sous_engine::yaml::report::{MetricDef, ReportDef};
 use sous_engine::yaml::{Diagnostic, LoadFailure};
 use sous_engine::{yaml, Runner, Status, Stop, Tree, Value};
+use sous_report::figures::{force_position_plot, outline_plot, slice_thickness_plot};
+use sous_report::plots::{EventMarker, TargetCircle};
+use sous_report::tree_map::tree_map;
+use sous_report::{
+    ExistingRun, Metric, Progress, ProgressThrottle, RunOutputs, RunResult, RunStatus,
+    TelemetrySample,
+};
 use sous_sim::Cell;
 
 use super::dough_truth::{self, Outline};
@@ -463,7 +463,7 @@ fn save_world_plots(
                 .iter()
                 .find(|m| m.key == "slice_thickness_error_max_m")
                 .and_then(|m| match m.criterion {
-                    Some(sous::report::Criterion::AtMost(t)) => Some(t),
+                    Some(sous_report::Criterion::AtMost(t)) => Some(t),
                     _ => None,
                 });
             let band = target.map(|t| (t, tolerance.unwrap_or(0.0)));

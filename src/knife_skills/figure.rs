@@ -2,7 +2,7 @@
 //! knife skill.
 
 use super::table::Table;
-use crate::report::plots::{LinePlot, Panel, Series, PALETTE};
+use sous_report::plots::{LinePlot, Panel, Series, PALETTE};
 
 /// Bar width, output pixels.
 const BAR: f64 = 9.0;

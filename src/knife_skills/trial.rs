@@ -19,7 +19,7 @@ use sous_skills::generators::Method;
 use super::similarity::{force_similarity, ZSeries};
 use super::KnifeSkill;
 use crate::registry::{registry, World};
-use crate::report::telemetry::tool_work;
+use sous_report::telemetry::tool_work;
 
 /// Tree ticks per second, as missions run.
 pub const TICK_HZ: f64 = 100.0;

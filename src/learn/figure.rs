@@ -2,7 +2,7 @@
 //! and the skill's parameters per episode (its Fig. 9).
 
 use super::Learning;
-use crate::report::plots::{LinePlot, LineStyle, Panel, Series, PALETTE};
+use sous_report::plots::{LinePlot, LineStyle, Panel, Series, PALETTE};
 
 pub fn learning_curve(learning: &Learning, title: &str) -> LinePlot {
     let x: Vec<f64> = (1..=learning.episodes.len()).map(|k| k as f64).collect();

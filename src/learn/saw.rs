@@ -12,7 +12,7 @@ use super::episode::{reward, EpisodeStart};
 use super::{Episode, EpisodeSetup};
 use crate::knife_skills::trial::run_tree;
 use crate::registry::registry;
-use crate::report::telemetry::tool_work;
+use sous_report::telemetry::tool_work;
 
 /// Slicing actions an episode may take: the mission's `strokes` repeat (6) with room to spare.
 pub const MAX_ACTIONS: usize = 8;

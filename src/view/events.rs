@@ -9,7 +9,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-use crate::report::{FRAMES, REPORT, TELEMETRY, TRACE};
+use sous_report::{FRAMES, REPORT, TELEMETRY, TRACE};
 
 /// How often the files are looked at again when nothing was new.
 const POLL: Duration = Duration::from_millis(150);

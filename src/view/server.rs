@@ -15,7 +15,7 @@ use tiny_http::{Header, Method, Request, Response, Server};
 
 use super::events::{self, Offsets};
 use super::files::{self, Refusal};
-use crate::report::TREE_MAP;
+use sous_report::TREE_MAP;
 
 const INDEX_HTML: &str = include_str!("page/index.html");
 const VIEWER_JS: &str = include_str!("page/viewer.js");

@@ -361,7 +361,7 @@ mod tests {
 
     #[test]
     fn a_run_that_fails_keeps_every_row_written() {
-        let dir = crate::report::test_dir("telemetry_drop");
+        let dir = crate::test_dir("telemetry_drop");
         let path = dir.join("telemetry.csv");
         let run = |path: &Path| -> Result<(), TelemetryError> {
             let mut w = TelemetryWriter::create(path, &[])?;

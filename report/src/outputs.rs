@@ -300,10 +300,10 @@ mod tests {
     use sous_engine::{BlackboardWrite, Pose, Status, Transition, Value};
 
     use super::*;
-    use crate::report::figures::force_position_plot;
-    use crate::report::metrics::{Criterion, Metric, MetricValue, Unit};
-    use crate::report::summary::RunStatus;
-    use crate::report::telemetry::TelemetrySample;
+    use crate::figures::force_position_plot;
+    use crate::metrics::{Criterion, Metric, MetricValue, Unit};
+    use crate::summary::RunStatus;
+    use crate::telemetry::TelemetrySample;
 
     /// A miniature run: what the runner will do, from a seed, with fake physics.
     fn fake_run(
@@ -355,7 +355,7 @@ mod tests {
         })?;
         trace.finish()?;
         let record = telemetry.finish()?;
-        let strokes = crate::report::plots::EventMarker::numbered("stroke", &[0.01, 1.5]);
+        let strokes = crate::plots::EventMarker::numbered("stroke", &[0.01, 1.5]);
         let plot = force_position_plot(&record.samples, &strokes).render()?;
         out.save_plot("force_position", &plot)?;
         let frame = Mat::new_rows_cols_with_default(120, 160, core::CV_8UC3, Scalar::all(90.0))
@@ -421,7 +421,7 @@ mod tests {
 
     #[test]
     fn a_run_writes_every_output_and_lists_them() {
-        let test_dir = crate::report::test_dir("outputs_all");
+        let test_dir = crate::test_dir("outputs_all");
         let dir = test_dir.join("run");
         let report = fake_run(&dir, 3, true, ExistingRun::Refuse).expect("run");
         let expected = [
@@ -452,7 +452,7 @@ mod tests {
 
     #[test]
     fn the_same_seed_gives_the_same_bytes_except_wall_time() {
-        let root = crate::report::test_dir("outputs_determinism");
+        let root = crate::test_dir("outputs_determinism");
         let (a, b, c) = (root.join("a"), root.join("b"), root.join("c"));
         fake_run(&a, 5, false, ExistingRun::Refuse).expect("run a");
         let mut twin = fake_run(&b, 5, false, ExistingRun::Refuse).expect("run b");
@@ -487,7 +487,7 @@ mod tests {
 
     #[test]
     fn an_earlier_run_is_refused_or_cleared_but_other_files_stay() {
-        let dir = crate::report::test_dir("outputs_existing");
+        let dir = crate::test_dir("outputs_existing");
         fake_run(&dir, 1, false, ExistingRun::Refuse).expect("first run");
         fs::write(dir.join("notes.txt"), "mine").expect("user file");
         fs::write(dir.join(partial_name(REPORT)), "{\"status\": \"succ").expect("torn write");
@@ -518,7 +518,7 @@ mod tests {
 
     #[test]
     fn bad_places_and_names_are_errors() {
-        let dir = crate::report::test_dir("outputs_bad");
+        let dir = crate::test_dir("outputs_bad");
         let file = dir.join("a_file");
         fs::write(&file, "x").expect("file");
         assert!(matches!(

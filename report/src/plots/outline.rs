@@ -269,7 +269,7 @@ impl OutlinePlot {
             entries.push(LegendEntry {
                 label: format!(
                     "target, d = {} mm",
-                    crate::report::format::fixed(t.radius * 2000.0, 0)
+                    crate::format::fixed(t.radius * 2000.0, 0)
                 ),
                 color: TARGET,
                 width: 1.6,
@@ -414,7 +414,7 @@ mod tests {
 
     #[test]
     fn saved_outline_png_reads_back() {
-        let test_dir = crate::report::test_dir("outline_png");
+        let test_dir = crate::test_dir("outline_png");
         let path = test_dir.join("outline.png");
         rolled()
             .render()

@@ -104,7 +104,7 @@ mod tests {
     use sous_engine::Pose;
 
     use super::*;
-    use crate::report::plots::PlotError;
+    use crate::plots::PlotError;
 
     fn samples() -> Vec<TelemetrySample> {
         (1..=600)
@@ -144,7 +144,7 @@ mod tests {
         assert!(r.axes.iter().all(|a| a.x == (0.0, 6.0)));
         // The force panel fits f_z's 15 N plateau.
         assert!(r.axes[0].y.1 > 14.0 && r.axes[0].y.1 < 16.0);
-        let test_dir = crate::report::test_dir("mission_plots");
+        let test_dir = crate::test_dir("mission_plots");
         let path = test_dir.join("force_position.png");
         r.save(&path).expect("save");
     }

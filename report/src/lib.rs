@@ -1,13 +1,14 @@
-//! What a mission run leaves behind: telemetry CSV, the event trace, plots, annotated frames,
-//! `report.json` and `summary.md`, all deterministic for a given tree, scene and seed except
-//! the wall time.
+//! `sous-report`: what a mission run leaves behind. Telemetry CSV, the event trace, the tree
+//! map, figures, `report.json` and `summary.md`, all deterministic for a given tree, scene
+//! and seed except the wall time. It knows the engine's trees and the skills' robot state,
+//! not the simulator or the CLI: `sous run` writes through it and `sous view` reads its files.
 //!
 //! How `sous run` uses it: open the output directory, give the trace writer to the tree as an
-//! observer, write a telemetry row each tick, save figures and frames, and finish with the
-//! outcome, on failure as on success (`report.json` and `summary.md` are written last).
+//! observer, write a telemetry row each tick, save figures, and finish with the outcome, on
+//! failure as on success (`report.json` and `summary.md` are written last).
 //!
 //! ```
-//! use sous::report::{ExistingRun, RunOutputs, RunResult, RunStatus};
+//! use sous_report::{ExistingRun, RunOutputs, RunResult, RunStatus};
 //! use sous_engine::{yaml::loader::load_str, Clock, Registry, Runner, Tree};
 //!
 //! # let dir = std::env::temp_dir().join(format!("sous-report-doc-{}", std::process::id()));
@@ -35,7 +36,7 @@
 //! })?;
 //! assert_eq!(report.outputs, ["report.json", "summary.md", "trace.jsonl"]);
 //! # std::fs::remove_dir_all(&dir).ok();
-//! # Ok::<(), sous::report::OutputError>(())
+//! # Ok::<(), sous_report::OutputError>(())
 //! ```
 
 pub mod figures;

@@ -287,7 +287,7 @@ fn shell_word(word: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::metrics::{Criterion, MetricValue, Unit};
+    use crate::metrics::{Criterion, MetricValue, Unit};
 
     fn report(status: RunStatus, reason: Option<&str>) -> RunReport {
         let outcome = RunResult {

@@ -103,7 +103,7 @@ impl EventMarker {
 /// A figure of stacked panels sharing the x axis.
 ///
 /// ```
-/// use sous::report::plots::{LinePlot, Panel, Series};
+/// use sous_report::plots::{LinePlot, Panel, Series};
 /// let t = [0.0, 1.0, 2.0, 3.0];
 /// let fz = [0.0, 4.0, 9.5, 10.0];
 /// let fig = LinePlot::new("Contact force", "time (s)")
@@ -112,7 +112,7 @@ impl EventMarker {
 /// let rendered = fig.render()?;
 /// assert_eq!(rendered.axes[0].x, (0.0, 3.0));
 /// // rendered.save(Path::new("out/plots/force.png"))?;
-/// # Ok::<(), sous::report::plots::PlotError>(())
+/// # Ok::<(), sous_report::plots::PlotError>(())
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct LinePlot {
@@ -674,7 +674,7 @@ mod tests {
             .event(3.0, "2")
             .event(6.0, "3")
             .event(9.0, "4");
-        let test_dir = crate::report::test_dir("line_png");
+        let test_dir = crate::test_dir("line_png");
         let path = test_dir.join("force_position.png");
         fig.render().expect("render").save(&path).expect("save");
         let back = opencv::imgcodecs::imread(

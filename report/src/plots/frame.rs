@@ -140,7 +140,7 @@ mod tests {
             });
         let out = annotate(&img, &a).expect("annotate");
         assert_eq!((out.cols(), out.rows()), (320, 240));
-        let test_dir = crate::report::test_dir("frame_png");
+        let test_dir = crate::test_dir("frame_png");
         let path = test_dir.join("frame.png");
         super::super::save_png(&out, &path).expect("save");
         // Far from the band and the circle: exactly the camera's pixel.

@@ -75,7 +75,7 @@ impl Ticks {
     /// The label of tick value `v` (scaled by `unit_scale`, e.g. 1000 for m → mm).
     pub fn label(&self, v: f64, unit_scale: f64) -> String {
         let decimals = (-((self.step * unit_scale).log10() + 1e-9).floor()).max(0.0) as usize;
-        crate::report::format::fixed(v * unit_scale, decimals)
+        crate::format::fixed(v * unit_scale, decimals)
     }
 }
 

@@ -372,7 +372,7 @@ mod tests {
 
     #[test]
     fn a_dropped_writer_keeps_its_events() {
-        let dir = crate::report::test_dir("trace_drop");
+        let dir = crate::test_dir("trace_drop");
         let path = dir.join("trace.jsonl");
         {
             let mut w = TraceWriter::create(&path).expect("create");
@@ -429,7 +429,7 @@ mod tests {
 
     #[test]
     fn a_flush_puts_every_event_so_far_on_disk() {
-        let dir = crate::report::test_dir("trace_flush");
+        let dir = crate::test_dir("trace_flush");
         let path = dir.join("trace.jsonl");
         let (mut observer, handle) = TraceWriter::create(&path).expect("create").shared();
         let on_disk = || {
@@ -470,7 +470,7 @@ mod tests {
 
     #[test]
     fn the_shared_halves_write_one_file() {
-        let dir = crate::report::test_dir("trace_shared");
+        let dir = crate::test_dir("trace_shared");
         let path = dir.join("trace.jsonl");
         let (observer, handle) = TraceWriter::create(&path).expect("create").shared();
         let mut observers: Vec<Box<dyn Observer>> = vec![Box::new(observer)];
