@@ -243,16 +243,6 @@ pub fn shape_error(axis_diameters_m: &[f64], target_diameter_m: f64) -> Result<f
         .fold(0.0, f64::max))
 }
 
-/// Mean and population standard deviation (1/N: the thickness field is the whole population
-/// of dough cells, not a sample of it) of thickness samples, metres.
-pub fn thickness_stats(thickness_m: &[f64]) -> Result<(f64, f64), MetricsError> {
-    check_finite("thickness samples", thickness_m)?;
-    let n = thickness_m.len() as f64;
-    let mean = thickness_m.iter().sum::<f64>() / n;
-    let var = thickness_m.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / n;
-    Ok((mean, var.sqrt()))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -273,14 +263,6 @@ mod tests {
             shape_error(&[0.2, f64::NAN], 0.24),
             Err(MetricsError::NonFinite { index: 1, .. })
         ));
-    }
-
-    #[test]
-    fn thickness_stats_are_mean_and_population_std() {
-        let (m, s) = thickness_stats(&[0.003, 0.0034, 0.0032, 0.0032]).expect("stats");
-        assert!((m - 0.0032).abs() < 1e-12);
-        // Deviations −0.2, 0.2, 0, 0 mm: variance 0.08 / 4 = 0.02 mm², std ≈ 0.1414 mm.
-        assert!((s - 0.02f64.sqrt() * 1e-3).abs() < 1e-12, "{s}");
     }
 
     #[test]
@@ -359,8 +341,8 @@ mod tests {
 
     #[test]
     fn slicing_metrics_check_count_thickness_and_force() {
-        let slices: Vec<f64> = vec![0.0052, 0.0049, 0.0051, 0.0048];
-        let (mean, std) = thickness_stats(&slices).expect("stats");
+        // Slices of 5.2, 4.9, 5.1 and 4.8 mm: mean 5.0 mm, population std 0.158 mm.
+        let (mean, std) = (0.005, 0.000158);
         let f = MetricValue::Float;
         let m = [
             Metric::new("slices", "slices", Unit::Count, MetricValue::Count(4))

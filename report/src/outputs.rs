@@ -8,9 +8,7 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use opencv::core::Mat;
-
-use super::plots::{annotate, save_png, FrameAnnotation, PlotError, Rendered};
+use super::plots::{PlotError, Rendered};
 use super::summary::{RunReport, RunResult};
 use super::telemetry::{TelemetryError, TelemetryWriter};
 use super::trace::{TraceError, TraceWriter};
@@ -80,7 +78,6 @@ pub struct RunOutputs {
     dir: PathBuf,
     /// Paths relative to `dir`, `/`-separated; sorted, so the report lists them in one order.
     files: BTreeSet<String>,
-    frames: u32,
 }
 
 impl RunOutputs {
@@ -108,7 +105,6 @@ impl RunOutputs {
         Ok(RunOutputs {
             dir: dir.to_path_buf(),
             files: BTreeSet::new(),
-            frames: 0,
         })
     }
 
@@ -161,27 +157,6 @@ impl RunOutputs {
         let rel = format!("{PLOTS}/{}.png", checked_name(name)?);
         let path = self.dir.join(&rel);
         figure.save(&path)?;
-        self.files.insert(rel);
-        Ok(path)
-    }
-
-    /// Saves a camera frame taken at simulation time `t` with `annotation` drawn over it, as
-    /// `frames/NNN_t<t>s.png` (numbered in the order saved); returns its path.
-    pub fn save_frame(
-        &mut self,
-        t: f64,
-        image: &Mat,
-        annotation: &FrameAnnotation,
-    ) -> Result<PathBuf, OutputError> {
-        let annotated = annotate(image, annotation)?;
-        let rel = format!(
-            "{FRAMES}/{:03}_t{}s.png",
-            self.frames,
-            super::format::fixed(t, 3)
-        );
-        let path = self.dir.join(&rel);
-        save_png(&annotated, &path)?;
-        self.frames += 1;
         self.files.insert(rel);
         Ok(path)
     }
@@ -295,8 +270,6 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 
 #[cfg(test)]
 mod tests {
-    use opencv::core::{self, Scalar};
-    use opencv::prelude::*;
     use sous_engine::{BlackboardWrite, Pose, Status, Transition, Value};
 
     use super::*;
@@ -358,13 +331,6 @@ mod tests {
         let strokes = crate::plots::EventMarker::numbered("stroke", &[0.01, 1.5]);
         let plot = force_position_plot(&record.samples, &strokes).render()?;
         out.save_plot("force_position", &plot)?;
-        let frame = Mat::new_rows_cols_with_default(120, 160, core::CV_8UC3, Scalar::all(90.0))
-            .map_err(|e| PlotError::OpenCv(e.to_string()))?;
-        out.save_frame(
-            t,
-            &frame,
-            &FrameAnnotation::default().caption("t = 3.000 s"),
-        )?;
         let f = MetricValue::Float;
         let metrics = vec![
             Metric::new("shape_error", "shape error", Unit::Ratio, f(0.04))
@@ -425,7 +391,6 @@ mod tests {
         let dir = test_dir.join("run");
         let report = fake_run(&dir, 3, true, ExistingRun::Refuse).expect("run");
         let expected = [
-            "frames/000_t3.000s.png",
             "plots/force_position.png",
             "report.json",
             "summary.md",
@@ -444,9 +409,7 @@ mod tests {
         assert!((json["metrics"]["max_force_n"].as_f64().unwrap_or(0.0) - 14.95).abs() < 1e-9);
         let md = String::from_utf8(read(&dir.join(SUMMARY))).expect("utf8");
         assert!(md.starts_with("# ❌ FAILURE"));
-        assert!(
-            md.contains("(plots/force_position.png)") && md.contains("(frames/000_t3.000s.png)")
-        );
+        assert!(md.contains("(plots/force_position.png)"));
         assert!(!dir.join(partial_name(REPORT)).exists());
     }
 
@@ -457,12 +420,7 @@ mod tests {
         fake_run(&a, 5, false, ExistingRun::Refuse).expect("run a");
         let mut twin = fake_run(&b, 5, false, ExistingRun::Refuse).expect("run b");
         fake_run(&c, 6, false, ExistingRun::Refuse).expect("run c");
-        for f in [
-            TRACE,
-            TELEMETRY,
-            "plots/force_position.png",
-            "frames/000_t3.000s.png",
-        ] {
+        for f in [TRACE, TELEMETRY, "plots/force_position.png"] {
             assert_eq!(
                 read(&a.join(f)),
                 read(&b.join(f)),
@@ -492,6 +450,9 @@ mod tests {
         fs::write(dir.join("notes.txt"), "mine").expect("user file");
         fs::write(dir.join(partial_name(REPORT)), "{\"status\": \"succ").expect("torn write");
         fs::write(dir.join(PLOTS).join("keep.svg"), "mine").expect("user file");
+        // The camera saves its frames there itself during a run.
+        fs::create_dir_all(dir.join(FRAMES)).expect("frames dir");
+        fs::write(dir.join(FRAMES).join("000001_dough_raw.png"), "png").expect("frame");
         match RunOutputs::create(&dir, ExistingRun::Refuse) {
             Err(OutputError::PreviousRun { found, .. }) => assert_eq!(found, REPORT),
             other => panic!("expected PreviousRun, got {other:?}"),
@@ -527,7 +488,7 @@ mod tests {
         ));
         let mut out = RunOutputs::create(&dir.join("run"), ExistingRun::Refuse).expect("create");
         let fig = Rendered {
-            image: Mat::default(),
+            image: opencv::core::Mat::default(),
             axes: Vec::new(),
         };
         for name in ["../escape", "a/b", "", "x.png"] {

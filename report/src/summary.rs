@@ -124,7 +124,7 @@ impl RunReport {
     }
 
     /// `summary.md`: the status line first, then the metrics table, the reason on failure,
-    /// the figures and frames, the other files, and how to reproduce the run.
+    /// the figures, the other files, and how to reproduce the run.
     pub fn to_markdown(&self) -> String {
         let mut md = String::new();
         let (mark, word) = match self.outcome.status {
@@ -211,21 +211,6 @@ impl RunReport {
             for p in plots {
                 md.push_str(&format!("![{}]({p})\n\n", file_stem(p)));
             }
-        }
-        let frames: Vec<&String> = self
-            .outputs
-            .iter()
-            .filter(|o| o.starts_with("frames/"))
-            .collect();
-        if !frames.is_empty() {
-            md.push_str("## Frames\n\n");
-            if let Some(last) = frames.last() {
-                md.push_str(&format!("![last frame]({last})\n\n"));
-            }
-            for f in frames {
-                md.push_str(&format!("- [{}]({f})\n", file_stem(f)));
-            }
-            md.push('\n');
         }
         let described: Vec<(&String, &str)> = self
             .outputs
@@ -320,7 +305,6 @@ mod tests {
         RunReport {
             outcome,
             outputs: vec![
-                "frames/000_t0.000s.png".to_string(),
                 "plots/force_position.png".to_string(),
                 "report.json".to_string(),
                 "summary.md".to_string(),
@@ -384,7 +368,6 @@ mod tests {
         assert!(md.contains("| max. contact force | ≤ 30.0 N | 31.2 N | ❌ fail |"));
         assert!(md.contains("| strokes | — | 8 |  |"));
         assert!(md.contains("![force_position](plots/force_position.png)"));
-        assert!(md.contains("- [000_t0.000s](frames/000_t0.000s.png)"));
         assert!(md.contains("- [`trace.jsonl`](trace.jsonl): every status change"));
         assert!(md.contains(
             "sous run trees/dough_rolling.yaml --scene 'trees/scenes/pizza dough.yaml' --seed 7\n"

@@ -77,67 +77,6 @@ impl Canvas {
         })
     }
 
-    /// A canvas holding `image` (8-bit BGR or grey), to draw over. Upsampled by pixel
-    /// replication, so that after [`Canvas::finish`] every pixel not drawn on is unchanged.
-    pub(crate) fn from_image(image: &Mat) -> Result<Self, PlotError> {
-        if image.empty() {
-            return Err(PlotError::Invalid {
-                plot: "frame".to_string(),
-                why: "the image is empty".to_string(),
-            });
-        }
-        let bgr = match image.typ() {
-            core::CV_8UC3 => image.clone(),
-            core::CV_8UC1 => {
-                let mut bgr = Mat::default();
-                imgproc::cvt_color_def(image, &mut bgr, imgproc::COLOR_GRAY2BGR).map_err(cv)?;
-                bgr
-            }
-            other => {
-                return Err(PlotError::Invalid {
-                    plot: "frame".to_string(),
-                    why: format!("expected an 8-bit BGR or grey image, got OpenCV type {other}"),
-                })
-            }
-        };
-        let (width, height) = (bgr.cols(), bgr.rows());
-        let mut mat = Mat::default();
-        imgproc::resize(
-            &bgr,
-            &mut mat,
-            Size::new(width * SCALE, height * SCALE),
-            0.0,
-            0.0,
-            imgproc::INTER_NEAREST,
-        )
-        .map_err(cv)?;
-        Ok(Canvas { mat, width, height })
-    }
-
-    /// Scales the colours inside `r` by `factor` (0 black … 1 unchanged): a band that text on
-    /// top of a photo stays readable on.
-    pub(crate) fn darken(&mut self, r: PixelRect, factor: f64) -> Result<(), PlotError> {
-        let left = (r.left.round() as i32).clamp(0, self.width - 1);
-        let top = (r.top.round() as i32).clamp(0, self.height - 1);
-        let right = (r.right().round() as i32).clamp(left + 1, self.width);
-        let bottom = (r.bottom().round() as i32).clamp(top + 1, self.height);
-        let rect = Rect::new(
-            left * SCALE,
-            top * SCALE,
-            (right - left) * SCALE,
-            (bottom - top) * SCALE,
-        );
-        let mut view = Mat::roi_mut(&mut self.mat, rect).map_err(cv)?;
-        let mut dark = Mat::default();
-        view.convert_to(&mut dark, -1, factor, 0.0).map_err(cv)?;
-        dark.copy_to(&mut view).map_err(cv)
-    }
-
-    /// Size of the canvas, output pixels.
-    pub(crate) fn size(&self) -> (f64, f64) {
-        (self.width as f64, self.height as f64)
-    }
-
     /// Output pixel coordinates (integers at pixel centres) to fixed-point canvas coordinates.
     fn fixed_point(x: f64, y: f64) -> Point {
         // Output pixel u covers canvas pixels S·u … S·u + S − 1, whose middle is S·u + (S − 1)/2.

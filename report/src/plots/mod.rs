@@ -3,7 +3,6 @@
 //! after each stroke over the target circle.
 
 mod canvas;
-mod frame;
 mod legend;
 mod line;
 mod outline;
@@ -16,7 +15,6 @@ use opencv::core::{Mat, Vector};
 use opencv::imgcodecs;
 
 pub use canvas::PixelRect;
-pub use frame::{annotate, CircleOverlay, FrameAnnotation, Overlay};
 pub use line::{EventMarker, LinePlot, Panel, Series};
 pub use outline::{Outline, OutlinePlot, TargetCircle};
 
