@@ -3,7 +3,8 @@
 //! after each stroke over the target circle, the slices' thickness against their target.
 
 use super::plots::{
-    EventMarker, LinePlot, LineStyle, Outline, OutlinePlot, Panel, Series, TargetCircle, PALETTE,
+    Bars, EventMarker, LinePlot, LineStyle, Outline, OutlinePlot, Panel, Series, TargetCircle,
+    PALETTE,
 };
 use super::telemetry::TelemetrySample;
 
@@ -48,14 +49,10 @@ pub fn force_position_plot(samples: &[TelemetrySample], events: &[EventMarker]) 
 /// tolerance band the report checks (`band` = target and tolerance, m).
 pub fn slice_thickness_plot(thickness_m: &[f64], band: Option<(f64, f64)>) -> LinePlot {
     let mut panel = Panel::new("thickness (mm)");
-    for (k, t) in thickness_m.iter().enumerate() {
-        let x = (k + 1) as f64;
-        let label = if k == 0 { "slice" } else { "" };
-        panel = panel.series(
-            Series::new(label, &[x, x], &[0.0, t * 1000.0])
-                .color(PALETTE[0])
-                .width(14.0),
-        );
+    if !thickness_m.is_empty() {
+        let x: Vec<f64> = (1..=thickness_m.len()).map(|k| k as f64).collect();
+        let mm: Vec<f64> = thickness_m.iter().map(|t| t * 1000.0).collect();
+        panel = panel.bars(Bars::new("slice", &x, &mm).color(PALETTE[0]));
     }
     let n = thickness_m.len() as f64;
     let xs = [0.5, n + 0.5];
@@ -104,6 +101,7 @@ mod tests {
     use sous_engine::Pose;
 
     use super::*;
+    use crate::plots::tests::has_color_near;
     use crate::plots::PlotError;
 
     fn samples() -> Vec<TelemetrySample> {
@@ -147,6 +145,55 @@ mod tests {
         let test_dir = crate::test_dir("mission_plots");
         let path = test_dir.join("force_position.png");
         r.save(&path).expect("save");
+    }
+
+    #[test]
+    fn position_curves_land_on_their_samples() {
+        let samples = samples();
+        let r = force_position_plot(&samples, &[]).render().expect("render");
+        // The z panel: measured 1.5 mm above the setpoint, which keeps them apart.
+        let z = r.axes[3];
+        for s in samples.iter().step_by(97) {
+            let px = z.to_px(s.t, s.tcp.position[2] * 1000.0);
+            assert!(
+                has_color_near(&r.image, px, 1, PALETTE[0], 60),
+                "measured z missing at t = {}",
+                s.t
+            );
+        }
+    }
+
+    #[test]
+    fn slice_bars_rise_to_each_thickness() {
+        let thickness = [0.010, 0.0125, 0.008];
+        let r = slice_thickness_plot(&thickness, Some((0.01, 0.002)))
+            .render()
+            .expect("render");
+        let map = r.axes[0];
+        for (k, t) in thickness.iter().enumerate() {
+            let (x, mm) = ((k + 1) as f64, t * 1000.0);
+            assert!(has_color_near(
+                &r.image,
+                map.to_px(x, mm * 0.3),
+                0,
+                PALETTE[0],
+                10
+            ));
+            assert!(has_color_near(
+                &r.image,
+                map.to_px(x, mm - 0.3),
+                0,
+                PALETTE[0],
+                10
+            ));
+            assert!(!has_color_near(
+                &r.image,
+                map.to_px(x, mm + 0.4),
+                1,
+                PALETTE[0],
+                40
+            ));
+        }
     }
 
     #[test]

@@ -488,7 +488,7 @@ mod tests {
         ));
         let mut out = RunOutputs::create(&dir.join("run"), ExistingRun::Refuse).expect("create");
         let fig = Rendered {
-            image: opencv::core::Mat::default(),
+            image: crate::plots::RgbImage::default(),
             axes: Vec::new(),
         };
         for name in ["../escape", "a/b", "", "x.png"] {
@@ -497,7 +497,7 @@ mod tests {
                 "{name}"
             );
         }
-        // An image OpenCV cannot encode is an error, and no file is listed for it.
+        // An image that cannot be encoded is an error, and no file is listed for it.
         assert!(matches!(
             out.save_plot("empty", &fig),
             Err(OutputError::Plot(PlotError::Write { .. }))

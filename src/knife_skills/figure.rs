@@ -2,10 +2,10 @@
 //! knife skill.
 
 use super::table::Table;
-use sous_report::plots::{LinePlot, Panel, Series, PALETTE};
+use sous_report::plots::{Bars, LinePlot, Panel, Series, PALETTE};
 
-/// Bar width, output pixels.
-const BAR: f64 = 9.0;
+/// Bar width, in foods (one food per unit of x); the skills' bars are 0.22 apart.
+const BAR: f64 = 0.2;
 
 /// The successes of every food (x: its column in the table, named in the axis label), skill
 /// (a bar each) and method (a panel each).
@@ -34,18 +34,20 @@ pub fn successes_plot(table: &Table) -> LinePlot {
         let mut panel = Panel::new(format!("{method}-DMP successes"));
         for (j, skill) in m.skills.iter().enumerate() {
             let offset = (j as f64 - (n_skills - 1.0) / 2.0) * 0.22;
-            for (i, food) in m.foods.iter().enumerate() {
-                let Some(cell) = table
-                    .cells
+            let (x, successes): (Vec<f64>, Vec<f64>) =
+                m.foods
                     .iter()
-                    .find(|c| &c.food == food && &c.skill == skill && &c.method == method)
-                else {
-                    continue;
-                };
-                let x = (i + 1) as f64 + offset;
-                let label = if i == 0 { skill.as_str() } else { "" };
-                panel = panel.series(
-                    Series::new(label, &[x, x], &[0.0, cell.successes as f64])
+                    .enumerate()
+                    .filter_map(|(i, food)| {
+                        let cell = table.cells.iter().find(|c| {
+                            &c.food == food && &c.skill == skill && &c.method == method
+                        })?;
+                        Some(((i + 1) as f64 + offset, cell.successes as f64))
+                    })
+                    .unzip();
+            if !x.is_empty() {
+                panel = panel.bars(
+                    Bars::new(skill.as_str(), &x, &successes)
                         .color(PALETTE[j % PALETTE.len()])
                         .width(BAR),
                 );

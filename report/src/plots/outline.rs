@@ -2,15 +2,17 @@
 //! aspect and millimetre ticks: outlines go from light (early) to dark (late), so the figure
 //! reads as the shape converging on the target.
 
-use super::canvas::{Anchor, Canvas, PixelRect};
-use super::legend::{draw_legend, LegendEntry};
-use super::ticks::{nice_step, ticks_with_step, Ticks};
-use super::{check_series, padded_range, AxisMap, Color, LineStyle, PlotError, Rendered};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-const TITLE: f64 = 15.0;
-const LABEL: f64 = 12.0;
-const TICK: f64 = 10.5;
-const TICK_LEN: f64 = 5.0;
+use super::chart::{
+    axis_map, draw_frame, draw_legend, font, key_points, legend_line, segments, stroke,
+    tick_decimals, title_font, Bitmap, Covered, DrawResult, Mesh, EDGE, LABEL, SF, TICK, TICK_LEN,
+    TITLE,
+};
+use super::{check_series, padded_range, AxisMap, Color, PlotError, Rendered};
+use crate::format::fixed;
+
 /// Shading of the outlines, first to last (ColorBrewer "Blues" ends).
 const EARLY: Color = Color::rgb(189, 215, 238);
 const LATE: Color = Color::rgb(8, 48, 107);
@@ -19,18 +21,22 @@ const TARGET: Color = Color::rgb(214, 39, 40);
 /// A closed outline in the world frame's x–y plane (top view), metres.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Outline {
+    /// Vertices in order, world x and y, metres; the last joins the first.
     pub points: Vec<[f64; 2]>,
     /// Shown in the legend when given (e.g. "initial", "after stroke 8").
     pub label: Option<String>,
 }
 
 impl Outline {
+    /// An unlabelled outline through `points` (world x, y, metres).
     pub fn new(points: Vec<[f64; 2]>) -> Self {
         Outline {
             points,
             label: None,
         }
     }
+    /// The outline with `label` in the legend.
+    #[must_use]
     pub fn label(mut self, label: impl Into<String>) -> Self {
         self.label = Some(label.into());
         self
@@ -40,17 +46,24 @@ impl Outline {
 /// The circle the dough should become: centre (world x, y) and radius, metres.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TargetCircle {
+    /// Centre, world x and y, metres.
     pub center: [f64; 2],
+    /// Radius, metres.
     pub radius: f64,
 }
 
 /// A top view of outlines (in order: the first is drawn lightest) over a dashed target.
 #[derive(Clone, Debug, PartialEq)]
 pub struct OutlinePlot {
+    /// Title above the figure; empty: none.
     pub title: String,
+    /// Width, output pixels.
     pub width: u32,
+    /// Height, output pixels.
     pub height: u32,
+    /// Outlines, earliest first.
     pub outlines: Vec<Outline>,
+    /// The target drawn dashed under the outlines, with its centre marked.
     pub target: Option<TargetCircle>,
 }
 
@@ -65,15 +78,21 @@ impl OutlinePlot {
             target: None,
         }
     }
+    /// The figure `width × height` output pixels large.
+    #[must_use]
     pub fn size(mut self, width: u32, height: u32) -> Self {
         self.width = width;
         self.height = height;
         self
     }
+    /// The figure with `outline` drawn after (darker than) the others.
+    #[must_use]
     pub fn outline(mut self, outline: Outline) -> Self {
         self.outlines.push(outline);
         self
     }
+    /// The figure with `target` drawn.
+    #[must_use]
     pub fn target(mut self, target: TargetCircle) -> Self {
         self.target = Some(target);
         self
@@ -130,78 +149,17 @@ impl OutlinePlot {
     /// Draws the figure.
     pub fn render(&self) -> Result<Rendered, PlotError> {
         self.check()?;
-        let (w, h) = (self.width as f64, self.height as f64);
-        let top = 12.0
-            + if self.title.is_empty() {
-                0.0
-            } else {
-                TITLE + 16.0
-            };
-        let bottom = TICK_LEN + 6.0 + TICK + 12.0 + LABEL + 14.0;
-        let (left_guess, right) = (10.0 + LABEL + 12.0 + 40.0, 24.0);
-        let (x_lo, x_hi, y_lo, y_hi) = self.bounds();
-        // Equal aspect: one scale (m per pixel) for both axes, the larger of the two fits.
-        let fit = |left: f64| {
-            let (aw, ah) = (w - left - right, h - top - bottom);
-            let m_per_px = ((x_hi - x_lo) / aw).max((y_hi - y_lo) / ah);
-            let (cx, cy) = ((x_lo + x_hi) / 2.0, (y_lo + y_hi) / 2.0);
-            AxisMap {
-                area: PixelRect {
-                    left,
-                    top,
-                    width: aw,
-                    height: ah,
-                },
-                x: (cx - aw * m_per_px / 2.0, cx + aw * m_per_px / 2.0),
-                y: (cy - ah * m_per_px / 2.0, cy + ah * m_per_px / 2.0),
-            }
-        };
-        let guess = fit(left_guess);
-        let span = (guess.x.1 - guess.x.0).max(guess.y.1 - guess.y.0);
-        let step = nice_step(span * 1000.0, 6) / 1000.0;
-        let y_ticks = ticks_with_step(guess.y.0, guess.y.1, step);
-        let mut widest: f64 = 0.0;
-        for v in &y_ticks.values {
-            widest = widest.max(Canvas::text_size(&y_ticks.label(*v, 1000.0), TICK)?.0);
-        }
-        let map = fit(10.0 + LABEL + 12.0 + widest + 8.0);
-        let x_ticks = ticks_with_step(map.x.0, map.x.1, step);
-        let y_ticks = ticks_with_step(map.y.0, map.y.1, step);
-
-        let mut canvas = Canvas::new(self.width, self.height)?;
-        self.draw(&mut canvas, &map, &x_ticks, &y_ticks)?;
-        if !self.title.is_empty() {
-            canvas.text(
-                &self.title,
-                (w / 2.0, 12.0),
-                Anchor::TopCenter,
-                TITLE,
-                Color::BLACK,
-            )?;
-        }
-        let a = map.area;
-        canvas.text(
-            "x (mm)",
-            (a.left + a.width / 2.0, h - 12.0),
-            Anchor::BottomCenter,
-            LABEL,
-            Color::BLACK,
-        )?;
-        canvas.vertical_text(
-            "y (mm)",
-            (10.0 + LABEL / 2.0 + 2.0, a.top + a.height / 2.0),
-            LABEL,
-            Color::BLACK,
-        )?;
+        let (image, map) =
+            Bitmap::new(self.width, self.height).render(&self.title, |root| self.draw(root))?;
         Ok(Rendered {
-            image: canvas.finish()?,
+            image,
             axes: vec![map],
         })
     }
 
     /// Data bounds (metres) of the outlines and the target, with a 15 % margin: enough for
     /// the legend to sit in a corner clear of a round outline.
-    fn bounds(&self) -> (f64, f64, f64, f64) {
+    fn bounds(&self) -> ((f64, f64), (f64, f64)) {
         let mut pts: Vec<[f64; 2]> = self
             .outlines
             .iter()
@@ -224,92 +182,140 @@ impl OutlinePlot {
             y_lo = y_lo.min(y);
             y_hi = y_hi.max(y);
         }
-        let (x_lo, x_hi) = padded_range(x_lo, x_hi, 0.15);
-        let (y_lo, y_hi) = padded_range(y_lo, y_hi, 0.15);
-        (x_lo, x_hi, y_lo, y_hi)
+        (
+            padded_range(x_lo, x_hi, 0.15),
+            padded_range(y_lo, y_hi, 0.15),
+        )
     }
 
     fn draw(
         &self,
-        canvas: &mut Canvas,
-        map: &AxisMap,
-        x_ticks: &Ticks,
-        y_ticks: &Ticks,
-    ) -> Result<(), PlotError> {
-        let a = map.area;
-        for &v in &x_ticks.values {
-            let x = map.to_px(v, map.y.0).0;
-            canvas.line((x, a.top), (x, a.bottom()), Color::GRID, 1.0)?;
+        root: &DrawingArea<BitMapBackend<'_, plotters::backend::RGBPixel>, plotters::coord::Shift>,
+    ) -> DrawResult<AxisMap> {
+        root.fill(&WHITE)?;
+        let top = if self.title.is_empty() {
+            10.0
+        } else {
+            let style = title_font().pos(Pos::new(HPos::Center, VPos::Top));
+            root.draw_text(
+                &self.title,
+                &style,
+                ((self.width as f64 * SF / 2.0) as i32, (14.0 * SF) as i32),
+            )?;
+            TITLE * 1.25 + 24.0
+        };
+        let ((x_lo, x_hi), (y_lo, y_hi)) = self.bounds();
+        // Labels in millimetres: one hint for both axes (a label per ~90 px), so that equal
+        // spans get equal steps and the grid is square.
+        let labels = ((self.width.min(self.height) as f64 - 160.0) / 90.0)
+            .round()
+            .clamp(3.0, 10.0) as usize;
+        let tick_font = font(TICK, Color::BLACK);
+        let mut widest = 0u32;
+        let decimals = tick_decimals(y_lo, y_hi, labels, 1000.0);
+        for v in key_points(y_lo, y_hi, labels) {
+            widest = widest.max(
+                root.estimate_text_size(&fixed(v * 1000.0, decimals), &tick_font)?
+                    .0,
+            );
         }
-        for &v in &y_ticks.values {
-            let y = map.to_px(map.x.0, v).1;
-            canvas.line((a.left, y), (a.right(), y), Color::GRID, 1.0)?;
+        let y_area = widest as f64 + (3.0 * TICK_LEN + 1.3 * LABEL + 10.0) * SF;
+        let x_area = (3.0 * TICK_LEN + TICK + 8.0 + LABEL * 1.25) * SF;
+        let body = root.margin(
+            (top * SF) as i32,
+            (10.0 * SF) as i32,
+            (8.0 * SF) as i32,
+            (EDGE * SF) as i32,
+        );
+        let builder = |x: (f64, f64), y: (f64, f64)| {
+            ChartBuilder::on(&body)
+                .x_label_area_size(x_area as i32)
+                .y_label_area_size(y_area as i32)
+                .build_cartesian_2d(x.0..x.1, y.0..y.1)
+        };
+        // Equal aspect: the plot area's pixels (known once a chart is laid out) get one scale
+        // in metres per pixel for both axes, the larger of the two that fit the data.
+        let probe = axis_map(&builder((x_lo, x_hi), (y_lo, y_hi))?);
+        let (aw, ah) = (probe.area.width, probe.area.height);
+        let m_per_px = ((x_hi - x_lo) / aw).max((y_hi - y_lo) / ah);
+        let (cx, cy) = ((x_lo + x_hi) / 2.0, (y_lo + y_hi) / 2.0);
+        let x = (cx - aw * m_per_px / 2.0, cx + aw * m_per_px / 2.0);
+        let y = (cy - ah * m_per_px / 2.0, cy + ah * m_per_px / 2.0);
+        let mut chart = builder(x, y)?;
+        let x_dec = tick_decimals(x.0, x.1, labels, 1000.0);
+        let y_dec = tick_decimals(y.0, y.1, labels, 1000.0);
+        let x_format = |v: &f64| fixed(v * 1000.0, x_dec);
+        let y_format = |v: &f64| fixed(v * 1000.0, y_dec);
+        Mesh {
+            x_labels: labels,
+            y_labels: labels,
+            x_format: &x_format,
+            y_format: &y_format,
+            x_desc: Some("x (mm)"),
+            y_desc: "y (mm)",
+        }
+        .draw(&mut chart)?;
+        let map = axis_map(&chart);
+
+        let base = chart.plotting_area().get_base_pixel();
+        let mut covered = Covered::default();
+        let mut labels = Vec::new();
+        if let Some(t) = self.target {
+            let points: Vec<(f64, f64)> = (0..=360)
+                .map(|k| {
+                    let a = std::f64::consts::TAU * k as f64 / 360.0;
+                    (
+                        t.center[0] + t.radius * a.cos(),
+                        t.center[1] + t.radius * a.sin(),
+                    )
+                })
+                .collect();
+            let px: Vec<(i32, i32)> = points
+                .iter()
+                .map(|p| {
+                    let c = chart.backend_coord(p);
+                    (c.0 - base.0, c.1 - base.1)
+                })
+                .collect();
+            covered.path(&px);
+            let style = stroke(TARGET, 1.6);
+            let dash = (7.0 * 1.6 * SF, 4.0 * 1.6 * SF);
+            let label = format!("target, d = {} mm", fixed(t.radius * 2000.0, 0));
+            let anno = chart.draw_series(DashedLineSeries::new(points, dash.0, dash.1, style))?;
+            legend_line(anno, &label, style, Some(dash));
+            labels.push(label);
+            let arm = (6.0 * SF) as i32;
+            let cross = stroke(TARGET, 1.2);
+            chart.draw_series(std::iter::once(
+                EmptyElement::at((t.center[0], t.center[1]))
+                    + PathElement::new(vec![(-arm, 0), (arm, 0)], cross)
+                    + PathElement::new(vec![(0, -arm), (0, arm)], cross),
+            ))?;
         }
         let n = self.outlines.len();
-        let mut drawn = Vec::new();
-        let mut entries = Vec::new();
         for (i, o) in self.outlines.iter().enumerate() {
-            let points: Vec<(f64, f64)> = o.points.iter().map(|p| map.to_px(p[0], p[1])).collect();
-            let (color, width) = (outline_color(i, n), if i + 1 == n { 2.5 } else { 1.3 });
-            canvas.polyline(&points, true, color, width, LineStyle::Solid, Some(a))?;
-            drawn.extend(points);
+            let mut points: Vec<(f64, f64)> = o.points.iter().map(|p| (p[0], p[1])).collect();
+            points.extend(points.first().copied());
+            let px: Vec<(i32, i32)> = points
+                .iter()
+                .map(|p| {
+                    let c = chart.backend_coord(p);
+                    (c.0 - base.0, c.1 - base.1)
+                })
+                .collect();
+            covered.path(&px);
+            let style = stroke(outline_color(i, n), if i + 1 == n { 2.5 } else { 1.3 });
+            let anno = chart.draw_series(segments(&points, style))?;
             if let Some(label) = &o.label {
-                entries.push(LegendEntry {
-                    label: label.clone(),
-                    color,
-                    width,
-                    style: LineStyle::Solid,
-                });
+                legend_line(anno, label, style, None);
+                labels.push(label.clone());
             }
         }
-        if let Some(t) = self.target {
-            let points = circle_points(map, t, 360);
-            canvas.polyline(&points, true, TARGET, 1.6, LineStyle::Dashed, Some(a))?;
-            drawn.extend(&points);
-            entries.push(LegendEntry {
-                label: format!(
-                    "target, d = {} mm",
-                    crate::format::fixed(t.radius * 2000.0, 0)
-                ),
-                color: TARGET,
-                width: 1.6,
-                style: LineStyle::Dashed,
-            });
-            let (cx, cy) = map.to_px(t.center[0], t.center[1]);
-            canvas.line((cx - 6.0, cy), (cx + 6.0, cy), TARGET, 1.2)?;
-            canvas.line((cx, cy - 6.0), (cx, cy + 6.0), TARGET, 1.2)?;
-        }
-        canvas.rect(a, Color::FRAME, 1.0)?;
-        for &v in &x_ticks.values {
-            let x = map.to_px(v, map.y.0).0;
-            canvas.line(
-                (x, a.bottom() - TICK_LEN),
-                (x, a.bottom()),
-                Color::FRAME,
-                1.0,
-            )?;
-            canvas.line((x, a.top), (x, a.top + TICK_LEN), Color::FRAME, 1.0)?;
-            canvas.text(
-                &x_ticks.label(v, 1000.0),
-                (x, a.bottom() + 7.0),
-                Anchor::TopCenter,
-                TICK,
-                Color::BLACK,
-            )?;
-        }
-        for &v in &y_ticks.values {
-            let y = map.to_px(map.x.0, v).1;
-            canvas.line((a.left, y), (a.left + TICK_LEN, y), Color::FRAME, 1.0)?;
-            canvas.line((a.right() - TICK_LEN, y), (a.right(), y), Color::FRAME, 1.0)?;
-            canvas.text(
-                &y_ticks.label(v, 1000.0),
-                (a.left - 7.0, y),
-                Anchor::MiddleRight,
-                TICK,
-                Color::BLACK,
-            )?;
-        }
-        draw_legend(canvas, a, &entries, &drawn)
+        draw_frame(&chart)?;
+        // The legend lists in drawing order: the target, then the outlines.
+        let labels: Vec<&str> = labels.iter().map(String::as_str).collect();
+        draw_legend(&mut chart, &labels, &covered)?;
+        Ok(map)
     }
 }
 
@@ -321,23 +327,10 @@ fn outline_color(i: usize, n: usize) -> Color {
     EARLY.mix(LATE, i as f64 / (n - 1) as f64)
 }
 
-fn circle_points(map: &AxisMap, t: TargetCircle, n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|k| {
-            let a = std::f64::consts::TAU * k as f64 / n as f64;
-            map.to_px(
-                t.center[0] + t.radius * a.cos(),
-                t.center[1] + t.radius * a.sin(),
-            )
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
-    use super::super::tests::has_color_near;
+    use super::super::tests::{has_color_near, png_size};
     use super::*;
-    use opencv::prelude::*;
 
     fn ellipse(cx: f64, cy: f64, a: f64, b: f64) -> Vec<[f64; 2]> {
         (0..120)
@@ -369,9 +362,12 @@ mod tests {
     #[test]
     fn axes_have_equal_aspect_and_outlines_land_on_their_pixels() {
         let r = rolled().render().expect("render");
-        assert_eq!((r.image.cols(), r.image.rows()), (800, 800));
+        assert_eq!((r.image.width, r.image.height), (800, 800));
         let map = r.axes[0];
-        let (sx, sy) = map.pixels_per_unit();
+        let (sx, sy) = (
+            map.area.width / (map.x.1 - map.x.0),
+            map.area.height / (map.y.1 - map.y.0),
+        );
         assert!((sx - sy).abs() < 1e-9 * sx, "{sx} vs {sy} px/m");
         // The last outline (darkest) at its widest point along x, and along y.
         for p in [[0.45 + 0.118, 0.02], [0.45, 0.02 + 0.122]] {
@@ -384,6 +380,22 @@ mod tests {
         // The first outline is light.
         let px = map.to_px(0.45 - 0.07, 0.02);
         assert!(has_color_near(&r.image, px, 1, EARLY, 40));
+        // The dashed target is a circle of its radius: red along it (in the dashes), none
+        // a few millimetres inside or outside it.
+        let around = |radius: f64| {
+            (0..120)
+                .filter(|k| {
+                    let a = std::f64::consts::TAU * *k as f64 / 120.0;
+                    let p = (0.45 + radius * a.cos(), 0.02 + radius * a.sin());
+                    has_color_near(&r.image, map.to_px(p.0, p.1), 1, TARGET, 60)
+                })
+                .count()
+        };
+        let (on, inside, outside) = (around(0.12), around(0.112), around(0.128));
+        assert!(
+            on > 50 && inside < 5 && outside < 5,
+            "{on} {inside} {outside}"
+        );
         // The target circle everything fits in is in view.
         assert!(map.x.0 < 0.33 && map.x.1 > 0.57 && map.y.0 < -0.10 && map.y.1 > 0.14);
     }
@@ -421,11 +433,6 @@ mod tests {
             .expect("render")
             .save(&path)
             .expect("save");
-        let back = opencv::imgcodecs::imread(
-            path.to_string_lossy().as_ref(),
-            opencv::imgcodecs::IMREAD_COLOR,
-        )
-        .expect("imread");
-        assert_eq!((back.cols(), back.rows()), (800, 800));
+        assert_eq!(png_size(&path), (800, 800));
     }
 }
