@@ -39,6 +39,8 @@
 //! # Ok::<(), sous_report::OutputError>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod figures;
 mod format;
 pub mod metrics;

@@ -15,20 +15,27 @@ pub enum Unit {
     Metre,
     /// A dimensionless ratio, shown in percent.
     Ratio,
+    /// Newtons.
     Newton,
+    /// Seconds.
     Second,
+    /// Joules.
     Joule,
     /// A count (strokes, slices).
     Count,
 }
 
+/// A metric's value, in its SI unit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MetricValue {
+    /// A measured quantity (NaN when it could not be measured).
     Float(f64),
+    /// A number of events.
     Count(u64),
 }
 
 impl MetricValue {
+    /// The value as a float, for comparing with a criterion.
     pub fn as_f64(self) -> f64 {
         match self {
             MetricValue::Float(x) => x,
@@ -40,13 +47,17 @@ impl MetricValue {
 /// What a metric must satisfy to pass. Bounds are in the metric's SI unit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Criterion {
+    /// value ≤ bound.
     AtMost(f64),
+    /// value ≥ bound.
     AtLeast(f64),
     /// |value| ≤ bound (a signed drift either way).
     AbsAtMost(f64),
     /// |value − target| ≤ tolerance.
     Within {
+        /// The value aimed at.
         target: f64,
+        /// The largest deviation from `target` that passes.
         tolerance: f64,
     },
 }
@@ -71,12 +82,16 @@ pub struct Metric {
     pub key: String,
     /// Name for people (`shape error`).
     pub label: String,
+    /// How the value is shown.
     pub unit: Unit,
+    /// The value, SI unit.
     pub value: MetricValue,
+    /// What it must satisfy; `None`: reported, not checked.
     pub criterion: Option<Criterion>,
 }
 
 impl Metric {
+    /// A metric without a criterion.
     pub fn new(key: &str, label: &str, unit: Unit, value: MetricValue) -> Self {
         Metric {
             key: key.to_string(),
@@ -86,10 +101,14 @@ impl Metric {
             criterion: None,
         }
     }
+    /// The metric checked against `criterion`.
+    #[must_use]
     pub fn criterion(mut self, criterion: Criterion) -> Self {
         self.criterion = Some(criterion);
         self
     }
+    /// The metric checked against `criterion` when there is one.
+    #[must_use]
     pub fn with_criterion(self, criterion: Option<Criterion>) -> Self {
         Metric { criterion, ..self }
     }
@@ -210,14 +229,23 @@ impl Serialize for MetricChecks<'_> {
     }
 }
 
+/// Why a metric could not be computed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MetricsError {
+    /// A target that is not a positive length (m).
     #[error("the target diameter must be a positive length, got {0} m")]
     BadTarget(f64),
+    /// No samples of the named quantity.
     #[error("no {0} to compute the metric from")]
     NoData(&'static str),
+    /// A NaN or infinite sample.
     #[error("{what} holds a non-finite value at index {index}")]
-    NonFinite { what: &'static str, index: usize },
+    NonFinite {
+        /// The quantity sampled.
+        what: &'static str,
+        /// Index of the first bad sample.
+        index: usize,
+    },
 }
 
 fn check_finite(what: &'static str, xs: &[f64]) -> Result<(), MetricsError> {

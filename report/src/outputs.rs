@@ -14,12 +14,19 @@ use super::telemetry::{TelemetryError, TelemetryWriter};
 use super::trace::{TraceError, TraceWriter};
 use super::tree_map::TreeMap;
 
+/// Status, metrics, targets and checks of the run (machine-readable), written last.
 pub const REPORT: &str = "report.json";
-pub const SUMMARY: &str = "summary.md";
+/// The run for people: status, metrics table, figures, how to reproduce it.
+const SUMMARY: &str = "summary.md";
+/// Every status change and blackboard write, one JSON object a line.
 pub const TRACE: &str = "trace.jsonl";
+/// TCP pose, setpoint, wrench and active node at the tick rate.
 pub const TELEMETRY: &str = "telemetry.csv";
+/// The built tree's nodes and where they are defined, for the viewer.
 pub const TREE_MAP: &str = "tree.json";
-pub const PLOTS: &str = "plots";
+/// The directory of the figures.
+const PLOTS: &str = "plots";
+/// The directory the camera saves its frames in.
 pub const FRAMES: &str = "frames";
 
 /// The files a run writes at the top of its directory.
@@ -36,31 +43,51 @@ pub enum ExistingRun {
     Overwrite,
 }
 
+/// Why a run's outputs could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// The directory holds an earlier run and overwriting was not allowed.
     #[error(
         "{dir} already holds the outputs of a run (found {found}): choose another output \
          directory or allow overwriting it"
     )]
-    PreviousRun { dir: PathBuf, found: String },
+    PreviousRun {
+        /// The output directory.
+        dir: PathBuf,
+        /// The first earlier output found there.
+        found: String,
+    },
+    /// The output path is a file.
     #[error("{path} exists and is not a directory")]
-    NotADirectory { path: PathBuf },
+    NotADirectory {
+        /// The output path.
+        path: PathBuf,
+    },
+    /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {
+        /// The file or directory.
         path: PathBuf,
+        /// What the system said.
         #[source]
         source: io::Error,
     },
+    /// A writer asked for twice (the second would truncate the first's file).
     #[error("{0} was already handed out for this run")]
     AlreadyOpen(&'static str),
+    /// A figure name that is not a plain file stem.
     #[error("output name {0:?} must be a plain file stem (letters, digits, `_`, `-`)")]
     BadName(String),
+    /// `report.json` or `tree.json` could not be encoded.
     #[error("cannot encode the report: {0}")]
     Encode(#[from] serde_json::Error),
+    /// Writing the telemetry failed.
     #[error(transparent)]
     Telemetry(#[from] TelemetryError),
+    /// Writing the trace failed.
     #[error(transparent)]
     Trace(#[from] TraceError),
+    /// Drawing or saving a figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
 }
@@ -108,6 +135,7 @@ impl RunOutputs {
         })
     }
 
+    /// The output directory.
     pub fn dir(&self) -> &Path {
         &self.dir
     }

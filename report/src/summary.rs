@@ -12,7 +12,9 @@ use super::metrics::{Metric, MetricChecks, MetricTargets, MetricValues};
 /// or a stop asked for from outside.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RunStatus {
+    /// The root succeeded.
     Success,
+    /// The root failed, or the world or the runner did.
     Failure,
     /// Stopped before its end by a signal (SIGINT, SIGTERM): the tree was halted and the
     /// outputs cover the run up to the stop; its checks say nothing of the mission.
@@ -30,6 +32,7 @@ impl RunStatus {
         }
     }
 
+    /// The word `report.json` writes: `success`, `failure` or `interrupted`.
     pub fn as_str(self) -> &'static str {
         match self {
             RunStatus::Success => "success",
@@ -43,6 +46,7 @@ impl RunStatus {
 /// files, which [`RunOutputs`](super::RunOutputs) keeps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunResult {
+    /// How the run ended.
     pub status: RunStatus,
     /// Why the run failed (the failing node's reason, or the runner's error) or was
     /// interrupted (`interrupted by SIGINT`).
@@ -51,11 +55,13 @@ pub struct RunResult {
     pub tree: String,
     /// The scene file, when the run had one.
     pub scene: Option<String>,
+    /// Seed of the world's random numbers.
     pub seed: u64,
     /// Simulation time at the end of the run, s.
     pub sim_time_s: f64,
     /// Wall-clock duration, s: the one field that differs between identical runs.
     pub wall_time_s: f64,
+    /// Measured values and their checks, in report order.
     pub metrics: Vec<Metric>,
     /// Further results under their own keys (per-slice thicknesses), in this order.
     pub details: Vec<(String, serde_json::Value)>,
@@ -64,6 +70,7 @@ pub struct RunResult {
 /// Everything `report.json` holds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunReport {
+    /// How the run ended and what it achieved.
     pub outcome: RunResult,
     /// Files of the run, relative to the output directory, sorted.
     pub outputs: Vec<String>,

@@ -87,32 +87,54 @@ impl TelemetrySample {
     }
 }
 
+/// Why telemetry could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum TelemetryError {
+    /// Writing `telemetry.csv` failed.
     #[error("cannot write telemetry to {path}: {source}")]
     Io {
+        /// The CSV file.
         path: PathBuf,
+        /// What the system said.
         #[source]
         source: io::Error,
     },
+    /// An extra channel whose name would break the header.
     #[error("telemetry channel name {name:?} is not usable: {why}")]
-    BadChannel { name: String, why: &'static str },
+    BadChannel {
+        /// The channel asked for.
+        name: String,
+        /// What is wrong with it.
+        why: &'static str,
+    },
+    /// A sample with another number of extra values than the header has channels.
     #[error(
         "telemetry sample at t = {t} s has {found} extra values, the header declares {expected}"
     )]
     ExtraMismatch {
+        /// Simulation time of the sample, s.
         t: f64,
+        /// Channels in the header.
         expected: usize,
+        /// Extra values in the sample.
         found: usize,
     },
+    /// A sample not later than the one before it.
     #[error("telemetry sample time {t} s is not after the previous one ({previous} s)")]
-    TimeNotIncreasing { t: f64, previous: f64 },
+    TimeNotIncreasing {
+        /// Simulation time of the sample, s.
+        t: f64,
+        /// Simulation time of the previous sample, s.
+        previous: f64,
+    },
 }
 
 /// What a finished telemetry stream recorded.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TelemetryRecord {
+    /// The CSV file.
     pub path: PathBuf,
+    /// Data rows written (the header not counted).
     pub rows: u64,
     /// Largest contact force magnitude over the recorded samples, N (0 without samples). It
     /// sees the tick rate only: peaks between two samples are the safety layer's business.
@@ -187,6 +209,7 @@ impl<W: Write> TelemetryWriter<W> {
     }
 
     /// Keeps a copy of every sample written, returned by [`TelemetryWriter::finish`] for plots.
+    #[must_use]
     pub fn keep_samples(mut self) -> Self {
         self.history = Some(Vec::new());
         self

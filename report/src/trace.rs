@@ -13,14 +13,19 @@ use sous_engine::{BlackboardWrite, Observer, Transition, Value};
 
 use super::format::{quantize_time, JsonFloat};
 
+/// Why the trace could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum TraceError {
+    /// Writing `trace.jsonl` failed.
     #[error("cannot write the trace to {path}: {source}")]
     Io {
+        /// The trace file.
         path: PathBuf,
+        /// What the system said.
         #[source]
         source: io::Error,
     },
+    /// An event could not be encoded as JSON.
     #[error("cannot encode a trace event: {0}")]
     Encode(#[from] serde_json::Error),
 }

@@ -14,36 +14,52 @@ use super::trace::JsonValue;
 /// Version of the layout below; the viewer refuses another.
 pub const TREE_MAP_FORMAT: u32 = 1;
 
+/// `tree.json`: the built tree's nodes in pre-order with where each is defined, and the
+/// initial blackboard, for the viewer to draw before the first event.
 #[derive(Serialize)]
 pub struct TreeMap<'a> {
+    /// [`TREE_MAP_FORMAT`].
     pub format: u32,
+    /// The tree's name.
     pub name: &'a str,
     /// The tree file as given on the command line.
     pub file: String,
+    /// Every node of the built tree, in pre-order (a trace event's `i` indexes it).
     pub nodes: Vec<MappedNode<'a>>,
     /// The initial blackboard of the root scope.
     pub blackboard: BTreeMap<&'a str, JsonValue<'a>>,
 }
 
+/// One node of [`TreeMap`].
 #[derive(Serialize)]
 pub struct MappedNode<'a> {
+    /// Index in the built tree's pre-order.
     pub i: usize,
+    /// The node's id (its path in the tree, or its given name).
     pub id: &'a str,
+    /// The node kind (`sequence`, `roll`).
     pub kind: &'a str,
+    /// The name given in the YAML, when there is one.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub name: Option<&'a str>,
+    /// Depth below the root (the root is 0).
     pub depth: usize,
     /// Nodes in this node's subtree, itself included.
     pub size: usize,
+    /// Index of the parent node; `None` for the root.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub parent: Option<usize>,
+    /// The YAML file the node is defined in.
     pub file: &'a str,
+    /// Line of the definition, from 1.
     pub line: u32,
+    /// Column of the definition, from 1.
     pub column: u32,
     /// The YAML line the node starts on, as written.
     pub source: &'a str,
     /// Each parameter as written: a literal, or `$key` for a reference.
     pub params: BTreeMap<&'a str, String>,
+    /// Whether a mock stands in for the node (tree tests).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub mocked: bool,
 }
