@@ -16,6 +16,9 @@ use crate::format::fixed;
 
 /// Gap between stacked panels, output pixels.
 const PANEL_GAP: f64 = 18.0;
+/// Least space between two event labels, output pixels: closer ones run together into one
+/// line of text, so the later one is left out.
+const EVENT_GAP: f64 = 16.0;
 
 /// One curve: `y(x)` with a legend label.
 #[derive(Clone, Debug, PartialEq)]
@@ -415,7 +418,7 @@ impl LinePlot {
             let (x, y) = chart.backend_coord(&(e.x, y_hi));
             let (w, _) = area.estimate_text_size(&e.label, &text)?;
             let half = (w / 2) as i32;
-            if x - half < free_from.saturating_add((3.0 * SF) as i32) {
+            if x - half < free_from.saturating_add((EVENT_GAP * SF) as i32) {
                 continue;
             }
             let (bx, by) = area.get_base_pixel();
