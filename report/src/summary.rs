@@ -12,7 +12,9 @@ use super::metrics::{Metric, MetricChecks, MetricTargets, MetricValues};
 /// or a stop asked for from outside.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RunStatus {
+    /// The root succeeded.
     Success,
+    /// The root failed, or the world or the runner did.
     Failure,
     /// Stopped before its end by a signal (SIGINT, SIGTERM): the tree was halted and the
     /// outputs cover the run up to the stop; its checks say nothing of the mission.
@@ -30,6 +32,7 @@ impl RunStatus {
         }
     }
 
+    /// The word `report.json` writes: `success`, `failure` or `interrupted`.
     pub fn as_str(self) -> &'static str {
         match self {
             RunStatus::Success => "success",
@@ -43,6 +46,7 @@ impl RunStatus {
 /// files, which [`RunOutputs`](super::RunOutputs) keeps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunResult {
+    /// How the run ended.
     pub status: RunStatus,
     /// Why the run failed (the failing node's reason, or the runner's error) or was
     /// interrupted (`interrupted by SIGINT`).
@@ -51,11 +55,13 @@ pub struct RunResult {
     pub tree: String,
     /// The scene file, when the run had one.
     pub scene: Option<String>,
+    /// Seed of the world's random numbers.
     pub seed: u64,
     /// Simulation time at the end of the run, s.
     pub sim_time_s: f64,
     /// Wall-clock duration, s: the one field that differs between identical runs.
     pub wall_time_s: f64,
+    /// Measured values and their checks, in report order.
     pub metrics: Vec<Metric>,
     /// Further results under their own keys (per-slice thicknesses), in this order.
     pub details: Vec<(String, serde_json::Value)>,
@@ -64,6 +70,7 @@ pub struct RunResult {
 /// Everything `report.json` holds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunReport {
+    /// How the run ended and what it achieved.
     pub outcome: RunResult,
     /// Files of the run, relative to the output directory, sorted.
     pub outputs: Vec<String>,
@@ -124,7 +131,7 @@ impl RunReport {
     }
 
     /// `summary.md`: the status line first, then the metrics table, the reason on failure,
-    /// the figures and frames, the other files, and how to reproduce the run.
+    /// the figures, the other files, and how to reproduce the run.
     pub fn to_markdown(&self) -> String {
         let mut md = String::new();
         let (mark, word) = match self.outcome.status {
@@ -212,21 +219,6 @@ impl RunReport {
                 md.push_str(&format!("![{}]({p})\n\n", file_stem(p)));
             }
         }
-        let frames: Vec<&String> = self
-            .outputs
-            .iter()
-            .filter(|o| o.starts_with("frames/"))
-            .collect();
-        if !frames.is_empty() {
-            md.push_str("## Frames\n\n");
-            if let Some(last) = frames.last() {
-                md.push_str(&format!("![last frame]({last})\n\n"));
-            }
-            for f in frames {
-                md.push_str(&format!("- [{}]({f})\n", file_stem(f)));
-            }
-            md.push('\n');
-        }
         let described: Vec<(&String, &str)> = self
             .outputs
             .iter()
@@ -287,7 +279,7 @@ fn shell_word(word: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::report::metrics::{Criterion, MetricValue, Unit};
+    use crate::metrics::{Criterion, MetricValue, Unit};
 
     fn report(status: RunStatus, reason: Option<&str>) -> RunReport {
         let outcome = RunResult {
@@ -320,7 +312,6 @@ mod tests {
         RunReport {
             outcome,
             outputs: vec![
-                "frames/000_t0.000s.png".to_string(),
                 "plots/force_position.png".to_string(),
                 "report.json".to_string(),
                 "summary.md".to_string(),
@@ -384,7 +375,6 @@ mod tests {
         assert!(md.contains("| max. contact force | ≤ 30.0 N | 31.2 N | ❌ fail |"));
         assert!(md.contains("| strokes | — | 8 |  |"));
         assert!(md.contains("![force_position](plots/force_position.png)"));
-        assert!(md.contains("- [000_t0.000s](frames/000_t0.000s.png)"));
         assert!(md.contains("- [`trace.jsonl`](trace.jsonl): every status change"));
         assert!(md.contains(
             "sous run trees/dough_rolling.yaml --scene 'trees/scenes/pizza dough.yaml' --seed 7\n"

@@ -8,20 +8,25 @@ use std::fs;
 use std::io;
 use std::path::{Path, PathBuf};
 
-use opencv::core::Mat;
-
-use super::plots::{annotate, save_png, FrameAnnotation, PlotError, Rendered};
+use super::plots::{PlotError, Rendered};
 use super::summary::{RunReport, RunResult};
 use super::telemetry::{TelemetryError, TelemetryWriter};
 use super::trace::{TraceError, TraceWriter};
 use super::tree_map::TreeMap;
 
+/// Status, metrics, targets and checks of the run (machine-readable), written last.
 pub const REPORT: &str = "report.json";
-pub const SUMMARY: &str = "summary.md";
+/// The run for people: status, metrics table, figures, how to reproduce it.
+const SUMMARY: &str = "summary.md";
+/// Every status change and blackboard write, one JSON object a line.
 pub const TRACE: &str = "trace.jsonl";
+/// TCP pose, setpoint, wrench and active node at the tick rate.
 pub const TELEMETRY: &str = "telemetry.csv";
+/// The built tree's nodes and where they are defined, for the viewer.
 pub const TREE_MAP: &str = "tree.json";
-pub const PLOTS: &str = "plots";
+/// The directory of the figures.
+const PLOTS: &str = "plots";
+/// The directory the camera saves its frames in.
 pub const FRAMES: &str = "frames";
 
 /// The files a run writes at the top of its directory.
@@ -38,31 +43,51 @@ pub enum ExistingRun {
     Overwrite,
 }
 
+/// Why a run's outputs could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum OutputError {
+    /// The directory holds an earlier run and overwriting was not allowed.
     #[error(
         "{dir} already holds the outputs of a run (found {found}): choose another output \
          directory or allow overwriting it"
     )]
-    PreviousRun { dir: PathBuf, found: String },
+    PreviousRun {
+        /// The output directory.
+        dir: PathBuf,
+        /// The first earlier output found there.
+        found: String,
+    },
+    /// The output path is a file.
     #[error("{path} exists and is not a directory")]
-    NotADirectory { path: PathBuf },
+    NotADirectory {
+        /// The output path.
+        path: PathBuf,
+    },
+    /// Reading or writing a file failed.
     #[error("{path}: {source}")]
     Io {
+        /// The file or directory.
         path: PathBuf,
+        /// What the system said.
         #[source]
         source: io::Error,
     },
+    /// A writer asked for twice (the second would truncate the first's file).
     #[error("{0} was already handed out for this run")]
     AlreadyOpen(&'static str),
+    /// A figure name that is not a plain file stem.
     #[error("output name {0:?} must be a plain file stem (letters, digits, `_`, `-`)")]
     BadName(String),
+    /// `report.json` or `tree.json` could not be encoded.
     #[error("cannot encode the report: {0}")]
     Encode(#[from] serde_json::Error),
+    /// Writing the telemetry failed.
     #[error(transparent)]
     Telemetry(#[from] TelemetryError),
+    /// Writing the trace failed.
     #[error(transparent)]
     Trace(#[from] TraceError),
+    /// Drawing or saving a figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
 }
@@ -80,7 +105,6 @@ pub struct RunOutputs {
     dir: PathBuf,
     /// Paths relative to `dir`, `/`-separated; sorted, so the report lists them in one order.
     files: BTreeSet<String>,
-    frames: u32,
 }
 
 impl RunOutputs {
@@ -108,10 +132,10 @@ impl RunOutputs {
         Ok(RunOutputs {
             dir: dir.to_path_buf(),
             files: BTreeSet::new(),
-            frames: 0,
         })
     }
 
+    /// The output directory.
     pub fn dir(&self) -> &Path {
         &self.dir
     }
@@ -161,27 +185,6 @@ impl RunOutputs {
         let rel = format!("{PLOTS}/{}.png", checked_name(name)?);
         let path = self.dir.join(&rel);
         figure.save(&path)?;
-        self.files.insert(rel);
-        Ok(path)
-    }
-
-    /// Saves a camera frame taken at simulation time `t` with `annotation` drawn over it, as
-    /// `frames/NNN_t<t>s.png` (numbered in the order saved); returns its path.
-    pub fn save_frame(
-        &mut self,
-        t: f64,
-        image: &Mat,
-        annotation: &FrameAnnotation,
-    ) -> Result<PathBuf, OutputError> {
-        let annotated = annotate(image, annotation)?;
-        let rel = format!(
-            "{FRAMES}/{:03}_t{}s.png",
-            self.frames,
-            super::format::fixed(t, 3)
-        );
-        let path = self.dir.join(&rel);
-        save_png(&annotated, &path)?;
-        self.frames += 1;
         self.files.insert(rel);
         Ok(path)
     }
@@ -295,15 +298,13 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
 
 #[cfg(test)]
 mod tests {
-    use opencv::core::{self, Scalar};
-    use opencv::prelude::*;
     use sous_engine::{BlackboardWrite, Pose, Status, Transition, Value};
 
     use super::*;
-    use crate::report::figures::force_position_plot;
-    use crate::report::metrics::{Criterion, Metric, MetricValue, Unit};
-    use crate::report::summary::RunStatus;
-    use crate::report::telemetry::TelemetrySample;
+    use crate::figures::force_position_plot;
+    use crate::metrics::{Criterion, Metric, MetricValue, Unit};
+    use crate::summary::RunStatus;
+    use crate::telemetry::TelemetrySample;
 
     /// A miniature run: what the runner will do, from a seed, with fake physics.
     fn fake_run(
@@ -355,16 +356,9 @@ mod tests {
         })?;
         trace.finish()?;
         let record = telemetry.finish()?;
-        let strokes = crate::report::plots::EventMarker::numbered("stroke", &[0.01, 1.5]);
+        let strokes = crate::plots::EventMarker::numbered("stroke", &[0.01, 1.5]);
         let plot = force_position_plot(&record.samples, &strokes).render()?;
         out.save_plot("force_position", &plot)?;
-        let frame = Mat::new_rows_cols_with_default(120, 160, core::CV_8UC3, Scalar::all(90.0))
-            .map_err(|e| PlotError::OpenCv(e.to_string()))?;
-        out.save_frame(
-            t,
-            &frame,
-            &FrameAnnotation::default().caption("t = 3.000 s"),
-        )?;
         let f = MetricValue::Float;
         let metrics = vec![
             Metric::new("shape_error", "shape error", Unit::Ratio, f(0.04))
@@ -421,11 +415,10 @@ mod tests {
 
     #[test]
     fn a_run_writes_every_output_and_lists_them() {
-        let test_dir = crate::report::test_dir("outputs_all");
+        let test_dir = crate::test_dir("outputs_all");
         let dir = test_dir.join("run");
         let report = fake_run(&dir, 3, true, ExistingRun::Refuse).expect("run");
         let expected = [
-            "frames/000_t3.000s.png",
             "plots/force_position.png",
             "report.json",
             "summary.md",
@@ -444,25 +437,18 @@ mod tests {
         assert!((json["metrics"]["max_force_n"].as_f64().unwrap_or(0.0) - 14.95).abs() < 1e-9);
         let md = String::from_utf8(read(&dir.join(SUMMARY))).expect("utf8");
         assert!(md.starts_with("# ❌ FAILURE"));
-        assert!(
-            md.contains("(plots/force_position.png)") && md.contains("(frames/000_t3.000s.png)")
-        );
+        assert!(md.contains("(plots/force_position.png)"));
         assert!(!dir.join(partial_name(REPORT)).exists());
     }
 
     #[test]
     fn the_same_seed_gives_the_same_bytes_except_wall_time() {
-        let root = crate::report::test_dir("outputs_determinism");
+        let root = crate::test_dir("outputs_determinism");
         let (a, b, c) = (root.join("a"), root.join("b"), root.join("c"));
         fake_run(&a, 5, false, ExistingRun::Refuse).expect("run a");
         let mut twin = fake_run(&b, 5, false, ExistingRun::Refuse).expect("run b");
         fake_run(&c, 6, false, ExistingRun::Refuse).expect("run c");
-        for f in [
-            TRACE,
-            TELEMETRY,
-            "plots/force_position.png",
-            "frames/000_t3.000s.png",
-        ] {
+        for f in [TRACE, TELEMETRY, "plots/force_position.png"] {
             assert_eq!(
                 read(&a.join(f)),
                 read(&b.join(f)),
@@ -487,11 +473,14 @@ mod tests {
 
     #[test]
     fn an_earlier_run_is_refused_or_cleared_but_other_files_stay() {
-        let dir = crate::report::test_dir("outputs_existing");
+        let dir = crate::test_dir("outputs_existing");
         fake_run(&dir, 1, false, ExistingRun::Refuse).expect("first run");
         fs::write(dir.join("notes.txt"), "mine").expect("user file");
         fs::write(dir.join(partial_name(REPORT)), "{\"status\": \"succ").expect("torn write");
         fs::write(dir.join(PLOTS).join("keep.svg"), "mine").expect("user file");
+        // The camera saves its frames there itself during a run.
+        fs::create_dir_all(dir.join(FRAMES)).expect("frames dir");
+        fs::write(dir.join(FRAMES).join("000001_dough_raw.png"), "png").expect("frame");
         match RunOutputs::create(&dir, ExistingRun::Refuse) {
             Err(OutputError::PreviousRun { found, .. }) => assert_eq!(found, REPORT),
             other => panic!("expected PreviousRun, got {other:?}"),
@@ -518,7 +507,7 @@ mod tests {
 
     #[test]
     fn bad_places_and_names_are_errors() {
-        let dir = crate::report::test_dir("outputs_bad");
+        let dir = crate::test_dir("outputs_bad");
         let file = dir.join("a_file");
         fs::write(&file, "x").expect("file");
         assert!(matches!(
@@ -527,7 +516,7 @@ mod tests {
         ));
         let mut out = RunOutputs::create(&dir.join("run"), ExistingRun::Refuse).expect("create");
         let fig = Rendered {
-            image: Mat::default(),
+            image: crate::plots::RgbImage::default(),
             axes: Vec::new(),
         };
         for name in ["../escape", "a/b", "", "x.png"] {
@@ -536,7 +525,7 @@ mod tests {
                 "{name}"
             );
         }
-        // An image OpenCV cannot encode is an error, and no file is listed for it.
+        // An image that cannot be encoded is an error, and no file is listed for it.
         assert!(matches!(
             out.save_plot("empty", &fig),
             Err(OutputError::Plot(PlotError::Write { .. }))
