@@ -4,6 +4,8 @@
 //! trial in [`learn`]. Run outputs (telemetry, trace, plots, report) are the [`sous_report`]
 //! crate's, which callers use directly.
 
+#![warn(missing_docs)]
+
 pub mod knife_skills;
 pub mod learn;
 pub mod registry;

@@ -4,6 +4,8 @@
 use super::Learning;
 use sous_report::plots::{LinePlot, LineStyle, Panel, Series, PALETTE};
 
+/// The figure of a learning run titled `title`: reward per episode (J, seed 002's −∫F·v dt)
+/// with the best so far, and the skill's parameters per episode.
 pub fn learning_curve(learning: &Learning, title: &str) -> LinePlot {
     let x: Vec<f64> = (1..=learning.episodes.len()).map(|k| k as f64).collect();
     let reward: Vec<f64> = learning.episodes.iter().map(|e| e.episode.reward).collect();
