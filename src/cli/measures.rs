@@ -257,12 +257,13 @@ pub fn evaluate(def: &MetricDef, run: &RunRecord<'_>) -> Result<Metric, String> 
             return finish(
                 def,
                 board,
-                &key,
-                &key,
-                Unit::Count,
-                MetricValue::Count(n),
-                stated,
-                None,
+                Measured {
+                    key: &key,
+                    label: &key,
+                    unit: Unit::Count,
+                    value: MetricValue::Count(n),
+                    criterion: stated,
+                },
             );
         }
         "arm.max_force" => (
@@ -351,23 +352,34 @@ pub fn evaluate(def: &MetricDef, run: &RunRecord<'_>) -> Result<Metric, String> 
         }
         other => return Err(format!("unknown measure `{other}`")),
     };
-    finish(def, board, key, label, unit, value, stated, default)
+    let criterion = stated.or(default);
+    finish(
+        def,
+        board,
+        Measured {
+            key,
+            label,
+            unit,
+            value,
+            criterion,
+        },
+    )
 }
 
-#[allow(clippy::too_many_arguments)]
-fn finish(
-    def: &MetricDef,
-    board: &Blackboard,
-    key: &str,
-    label: &str,
+/// What a measure found, before the tree's `key` and `label_text` rename it.
+struct Measured<'a> {
+    key: &'a str,
+    label: &'a str,
     unit: Unit,
     value: MetricValue,
-    stated: Option<Criterion>,
-    default: Option<Criterion>,
-) -> Result<Metric, String> {
-    let key = text(def, board, "key")?.unwrap_or_else(|| key.to_string());
-    let label = text(def, board, "label_text")?.unwrap_or_else(|| label.to_string());
-    Ok(Metric::new(&key, &label, unit, value).with_criterion(stated.or(default)))
+    /// The tree's criterion, else the measure's own default.
+    criterion: Option<Criterion>,
+}
+
+fn finish(def: &MetricDef, board: &Blackboard, m: Measured<'_>) -> Result<Metric, String> {
+    let key = text(def, board, "key")?.unwrap_or_else(|| m.key.to_string());
+    let label = text(def, board, "label_text")?.unwrap_or_else(|| m.label.to_string());
+    Ok(Metric::new(&key, &label, m.unit, m.value).with_criterion(m.criterion))
 }
 
 /// Mean and population standard deviation; NaN for no values.
