@@ -7,8 +7,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::chart::{
     axis_map, draw_frame, draw_legend, font, key_points, legend_line, segments, stroke,
-    tick_decimals, title_font, Bitmap, Covered, DrawResult, Mesh, EDGE, LABEL, SF, TICK, TICK_LEN,
-    TITLE,
+    tick_decimals, title_font, Bitmap, Chart, Covered, DrawResult, Mesh, EDGE, LABEL, SF, TICK,
+    TICK_LEN, TITLE,
 };
 use super::{check_series, padded_range, AxisMap, Color, PlotError, Rendered};
 use crate::format::fixed;
@@ -270,14 +270,7 @@ impl OutlinePlot {
                     )
                 })
                 .collect();
-            let px: Vec<(i32, i32)> = points
-                .iter()
-                .map(|p| {
-                    let c = chart.backend_coord(p);
-                    (c.0 - base.0, c.1 - base.1)
-                })
-                .collect();
-            covered.path(&px);
+            covered.path(&in_plot_area(&chart, base, &points));
             let style = stroke(TARGET, 1.6);
             let dash = (7.0 * 1.6 * SF, 4.0 * 1.6 * SF);
             let label = format!("target, d = {} mm", fixed(t.radius * 2000.0, 0));
@@ -296,14 +289,7 @@ impl OutlinePlot {
         for (i, o) in self.outlines.iter().enumerate() {
             let mut points: Vec<(f64, f64)> = o.points.iter().map(|p| (p[0], p[1])).collect();
             points.extend(points.first().copied());
-            let px: Vec<(i32, i32)> = points
-                .iter()
-                .map(|p| {
-                    let c = chart.backend_coord(p);
-                    (c.0 - base.0, c.1 - base.1)
-                })
-                .collect();
-            covered.path(&px);
+            covered.path(&in_plot_area(&chart, base, &points));
             let style = stroke(outline_color(i, n), if i + 1 == n { 2.5 } else { 1.3 });
             let anno = chart.draw_series(segments(&points, style))?;
             if let Some(label) = &o.label {
@@ -320,6 +306,18 @@ impl OutlinePlot {
 }
 
 /// Colour of outline `i` of `n`: light for the first, dark for the last.
+/// `points` (mm) as pixels of the chart's plot area, relative to its top left `base`: where the
+/// legend placement looks for covered space.
+fn in_plot_area(chart: &Chart<'_, '_>, base: (i32, i32), points: &[(f64, f64)]) -> Vec<(i32, i32)> {
+    points
+        .iter()
+        .map(|p| {
+            let c = chart.backend_coord(p);
+            (c.0 - base.0, c.1 - base.1)
+        })
+        .collect()
+}
+
 fn outline_color(i: usize, n: usize) -> Color {
     if n <= 1 {
         return LATE;
