@@ -48,6 +48,8 @@ fn a_blind_camera_fails_the_mission_with_its_reason_and_the_arm_parked() {
     ] {
         assert!(out.join(file).is_file(), "{file} missing");
     }
+    // The one look, with the arm parked: one frame, raw and annotated.
+    assert_eq!(frame_names(&out).len(), 2, "{:?}", frame_names(&out));
     // The last telemetry row: the pin is parked 0.30 m above the table, out of the dough.
     let z = last_tcp_z(&out);
     assert!((z - 0.30).abs() < 0.01, "TCP z at the end {z} m");
@@ -61,6 +63,16 @@ fn a_blind_camera_fails_the_mission_with_its_reason_and_the_arm_parked() {
     assert!(metric("volume_drift").abs() < 1e-12);
 }
 
+/// The files in a run's `frames/`, sorted.
+fn frame_names(run: &Path) -> Vec<String> {
+    let mut names: Vec<String> = fs::read_dir(run.join("frames"))
+        .expect("frames/")
+        .map(|e| e.expect("entry").file_name().into_string().expect("utf-8"))
+        .collect();
+    names.sort();
+    names
+}
+
 /// Parks the pin out of the camera's view, measures the dough and plans a stroke from it.
 const MEASURE_TREE: &str = "name: measure\nscene: SCENE\nblackboard: { target_diameter: 0.24 }\n\
 tree:\n  sequence:\n    - approach: { to: { position: [0.45, 0.42, 0.3], orientation: [0.0, 1.0, \
@@ -68,12 +80,14 @@ tree:\n  sequence:\n    - approach: { to: { position: [0.45, 0.42, 0.3], orienta
 target_diameter: $target_diameter, tolerance: 0.03, deviation: $deviation } } }\n    - \
 plan_stroke: { name: plan, target_diameter: $target_diameter, stroke: $stroke }\n";
 
-fn measure_run(dir: &Path, tree: &Path, seed: &str) -> (Vec<u8>, serde_json::Value) {
+fn measure_run(dir: &Path, tree: &Path, seed: &str, frames: &str) -> (Vec<u8>, serde_json::Value) {
     let run = sous(&[
         "run",
         tree.to_str().expect("utf-8"),
         "--seed",
         seed,
+        "--frames",
+        frames,
         "--quiet",
         "--out",
         dir.to_str().expect("utf-8"),
@@ -99,12 +113,30 @@ fn the_same_tree_scene_and_seed_give_the_same_trace_and_metrics() {
         MEASURE_TREE.replace("SCENE", scene.to_str().expect("utf-8")),
     )
     .expect("tree written");
-    let (a, ma) = measure_run(&work.join("a"), &tree, "11");
-    let (b, mb) = measure_run(&work.join("b"), &tree, "11");
-    let (c, _) = measure_run(&work.join("c"), &tree, "12");
+    let (a, ma) = measure_run(&work.join("a"), &tree, "11", "strokes");
+    let (b, mb) = measure_run(&work.join("b"), &tree, "11", "all");
+    let (c, _) = measure_run(&work.join("c"), &tree, "12", "none");
     assert!(!a.is_empty());
-    assert!(a == b, "same seed, different traces");
+    assert!(
+        a == b,
+        "same seed, different traces: the frames saved change nothing"
+    );
     assert_eq!(ma, mb);
+    // `done` and `plan` look at one frame, with the arm parked: it is saved once, with the
+    // plan's annotation, in either mode; `none` writes no folder.
+    for run in ["a", "b"] {
+        let names = frame_names(&work.join(run));
+        let stem = names[0].trim_end_matches("_plan_annotated.png");
+        assert_eq!(
+            names,
+            [
+                format!("{stem}_plan_annotated.png"),
+                format!("{stem}_plan_raw.png")
+            ],
+            "{run}"
+        );
+    }
+    assert!(!work.join("c/frames").exists());
     // The seed reaches the camera noise, so the measured deviation (in the trace) changes.
     assert!(a != c, "another seed gave the same trace");
     let text = String::from_utf8_lossy(&a);

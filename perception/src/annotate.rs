@@ -1,6 +1,6 @@
 //! Frames for people: the raw frame and an annotated copy (markers, dough outline, measuring
 //! axes, planned stroke, numbers) saved as PNG where the camera says (see
-//! [`crate::Camera::frame_dir`]).
+//! [`crate::Camera::frame_log`]).
 
 use std::path::Path;
 
@@ -168,15 +168,16 @@ fn hershey_text(text: &str) -> String {
     out
 }
 
-/// Saves `raw` and `annotated` as `<dir>/<t_ms>_<node>_{raw,annotated}.png` (t in simulation
-/// milliseconds, zero-padded so names sort in time order), written in the background: see
-/// [`crate::frame_writer`].
+/// Saves `raw` and `annotated` as `<dir>/<t_ms>_<node>_{raw,annotated}.png` (t the capture
+/// time in simulation milliseconds, zero-padded so names sort in time order), written in the
+/// background: see [`crate::frame_writer`]. Which frames are saved is [`crate::FrameLog`]'s
+/// choice.
 pub fn save_frames(
     dir: &Path,
     time: f64,
     node: &str,
-    raw: &Mat,
-    annotated: &Mat,
+    raw: Mat,
+    annotated: Mat,
 ) -> Result<(), VisionError> {
     std::fs::create_dir_all(dir).map_err(|e| {
         VisionError::InvalidInput(format!("cannot create frame folder {}: {e}", dir.display()))
@@ -194,7 +195,7 @@ pub fn save_frames(
     let stem = format!("{:09}_{safe}", (time * 1000.0).round().max(0.0) as u64);
     for (suffix, img) in [("raw", raw), ("annotated", annotated)] {
         let path = dir.join(format!("{stem}_{suffix}.png"));
-        crate::frame_writer::queue(path, img.try_clone()?)?;
+        crate::frame_writer::queue(path, img)?;
     }
     Ok(())
 }

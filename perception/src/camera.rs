@@ -1,11 +1,10 @@
 //! The camera as perception sees it: a colour frame with the intrinsics it was taken with,
-//! the known workspace layout it looks at, and where frames for people should be saved.
+//! the known workspace layout it looks at, and which frames for people it saves where.
 //! The simulated cell renders one; a real camera driver later implements the same trait.
-
-use std::path::PathBuf;
 
 use opencv::core::Mat;
 
+use crate::frame_log::FrameLog;
 use crate::layout::WorkspaceLayout;
 
 /// Pinhole intrinsics in pixels, plus distortion (k1, k2, p1, p2, k3; zero for the simulator).
@@ -33,8 +32,12 @@ pub struct Frame {
     pub image: Mat,
     /// The intrinsics `image` was taken with.
     pub intrinsics: Intrinsics,
-    /// Capture time, s (simulation time in the simulated cell).
+    /// Capture time, s (simulation time in the simulated cell); two captures at one time
+    /// are one frame to a [`FrameLog`].
     pub time: f64,
+    /// A motion was under way when the frame was taken (the arm executing a command, not
+    /// holding still); false when the camera cannot tell.
+    pub in_motion: bool,
 }
 
 /// Why no frame could be had.
@@ -61,9 +64,9 @@ pub trait Camera {
         WorkspaceLayout::default()
     }
 
-    /// A folder where vision nodes save each frame they use (`<t_ms>_<node>_raw.png`) and an
-    /// annotated copy (`<t_ms>_<node>_annotated.png`); `None` saves nothing.
-    fn frame_dir(&self) -> Option<PathBuf> {
+    /// Where vision nodes save the frames they use, each as it was taken and annotated;
+    /// `None` saves nothing.
+    fn frame_log(&mut self) -> Option<&mut FrameLog> {
         None
     }
 }

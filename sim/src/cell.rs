@@ -425,6 +425,11 @@ impl Cell {
         self.camera.as_mut()
     }
 
+    /// A motion generator runs: the arm executes a command rather than holding a pose.
+    pub(crate) fn is_moving(&self) -> bool {
+        self.generator.is_some()
+    }
+
     /// One control step of [`CONTROL_DT`] seconds.
     pub fn step(&mut self) {
         let dt = CONTROL_DT;
@@ -791,6 +796,10 @@ impl World for Cell {
             return Err(WorldError(format!(
                 "advance({dt} s) is not a whole number of {CONTROL_DT} s control steps"
             )));
+        }
+        if steps > 0.0 {
+            self.settle_frames()
+                .map_err(|e| WorldError(e.to_string()))?;
         }
         for _ in 0..steps as u64 {
             self.step();

@@ -2,12 +2,12 @@
 //! markers, the board where it is, the dough heightfield, the tool on the flange), rendered
 //! through the camera renderer. This is how vision nodes see the simulated cell.
 
-use std::path::PathBuf;
-
 use nalgebra::{Isometry3, Vector3};
 use opencv::core::{Mat, Point, Scalar};
 use opencv::prelude::*;
-use sous_perception::{Camera, CameraError, Frame, Intrinsics, WorkspaceLayout};
+use sous_perception::{
+    Camera, CameraError, Frame, FrameLog, Intrinsics, VisionError, WorkspaceLayout,
+};
 
 use crate::faults::{FaultKind, Faults};
 
@@ -30,7 +30,7 @@ pub struct CellCamera {
     effects: SensorEffects,
     layout: WorkspaceLayout,
     frames: u64,
-    frame_dir: Option<PathBuf>,
+    frame_log: Option<FrameLog>,
 }
 
 impl CellCamera {
@@ -67,16 +67,33 @@ impl CellCamera {
             },
             layout,
             frames: 0,
-            frame_dir: None,
+            frame_log: None,
         })
     }
 }
 
 impl Cell {
-    /// Saves the raw and annotated frames vision nodes use into `dir` (`None`: save nothing).
-    pub fn set_frame_dir(&mut self, dir: Option<PathBuf>) {
+    /// Saves the raw and annotated frames vision nodes use through `log` (`None`: save
+    /// nothing).
+    pub fn set_frame_log(&mut self, log: Option<FrameLog>) {
         if let Some(camera) = self.camera_mut() {
-            camera.frame_dir = dir;
+            camera.frame_log = log;
+        }
+    }
+
+    /// Queues the frame the frame log holds for the last looks' instant, then waits until
+    /// every queued frame is written: the end of a run.
+    pub fn flush_frames(&mut self) -> Result<(), VisionError> {
+        self.settle_frames()?;
+        sous_perception::flush_frames()
+    }
+
+    /// Once time moves on, no node can look again at the instant of the held frame: queue it,
+    /// so that a live viewer sees it now rather than at the next look.
+    pub(crate) fn settle_frames(&mut self) -> Result<(), VisionError> {
+        match self.camera_mut().and_then(|c| c.frame_log.as_mut()) {
+            Some(log) => log.settle(),
+            None => Ok(()),
         }
     }
 
@@ -269,6 +286,7 @@ impl Camera for Cell {
             image,
             intrinsics: model.intrinsics,
             time,
+            in_motion: self.is_moving(),
         })
     }
 
@@ -277,7 +295,7 @@ impl Camera for Cell {
             .map_or_else(WorkspaceLayout::default, |c| c.layout)
     }
 
-    fn frame_dir(&self) -> Option<PathBuf> {
-        self.camera().and_then(|c| c.frame_dir.clone())
+    fn frame_log(&mut self) -> Option<&mut FrameLog> {
+        self.camera_mut().and_then(|c| c.frame_log.as_mut())
     }
 }

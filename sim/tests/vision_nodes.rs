@@ -1,11 +1,12 @@
 //! The vision nodes in a YAML tree, ticked against the simulated camera: measuring, planning a
-//! stroke, locating the board and noticing that it moved.
+//! stroke, locating the board and noticing that it moved, and the frames they save.
 
+use std::collections::BTreeSet;
 use std::path::Path;
 
 use sous_engine::yaml::loader::load_str;
 use sous_engine::{Registry, Status, Tree, Value};
-use sous_perception::WorkspaceLayout;
+use sous_perception::{FrameLog, FrameSelection, WorkspaceLayout};
 use sous_sim::camera::{BoardAppearance, SensorEffects, SimCamera, TableScene, ThicknessMap};
 
 /// An elliptical dough of semi-axes `a` (along x) and `b` (along y), m.
@@ -130,4 +131,67 @@ tree:
     );
     // The first tree re-reads the reference each run: against the fresh pose nothing moved.
     assert_eq!(t.tick(&mut world, 2.0), Status::Failure);
+}
+
+/// As in the dough mission: the plan measures afresh (no `deviation` given), so each tick two
+/// nodes capture at one instant.
+const MEASURE_THEN_PLAN: &str = "
+blackboard:
+  target_diameter: 0.24
+tree:
+  fallback:
+    - dough_within_tolerance: { name: done, target_diameter: $target_diameter, tolerance: 0.05, deviation: $deviation }
+    - plan_stroke: { name: plan, target_diameter: $target_diameter, stroke: $stroke }
+";
+
+/// Ticks [`MEASURE_THEN_PLAN`] three times, saving frames with `selection`: at 0 s with the
+/// arm still, at 1 s during a motion, at 2 s still again. The frames/ names, sorted, and how
+/// many distinct contents they hold.
+fn saved_frames(selection: FrameSelection) -> (Vec<String>, usize) {
+    let dir = std::env::temp_dir().join(format!(
+        "sous-vision-frames-{selection:?}-{}",
+        std::process::id()
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    let mut world = camera(0.10, 0.08);
+    world.frame_log = Some(FrameLog::new(dir.clone(), selection));
+    let mut t = tree(MEASURE_THEN_PLAN);
+    for (time, in_motion) in [(0.0, false), (1.0, true), (2.0, false)] {
+        (world.time, world.in_motion) = (time, in_motion);
+        assert_eq!(t.tick(&mut world, time), Status::Success);
+    }
+    world.frame_log.as_mut().unwrap().settle().unwrap();
+    sous_perception::flush_frames().unwrap();
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    let contents: BTreeSet<Vec<u8>> = names
+        .iter()
+        .map(|n| std::fs::read(dir.join(n)).unwrap())
+        .collect();
+    std::fs::remove_dir_all(&dir).unwrap();
+    (names, contents.len())
+}
+
+#[test]
+fn a_frame_measured_and_planned_on_is_saved_once_and_strokes_skip_looks_in_motion() {
+    // Each tick `done` and `plan` look at the same instant's frame: it is saved once, with
+    // the plan's annotation (the stroke drawn).
+    let (all, distinct) = saved_frames(FrameSelection::All);
+    assert_eq!(all.len(), 6, "{all:?}");
+    assert_eq!(distinct, 6, "no file is a copy of another: {all:?}");
+    assert!(all.iter().all(|n| n.contains("_plan_")), "{all:?}");
+    let (strokes, distinct) = saved_frames(FrameSelection::Strokes);
+    assert_eq!(
+        strokes,
+        [
+            "000000000_plan_annotated.png",
+            "000000000_plan_raw.png",
+            "000002000_plan_annotated.png",
+            "000002000_plan_raw.png",
+        ]
+    );
+    assert_eq!(distinct, 4);
 }

@@ -315,6 +315,7 @@ fn mission(args: &Options) -> CliResult {
         scene: None,
         seed: None,
         out: Some(out.clone()),
+        frames: super::run::Frames::default(),
         max_seconds: 3600.0,
         quiet: true,
         faults: None,

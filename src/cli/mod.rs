@@ -7,6 +7,7 @@ pub mod dmp;
 mod dough_truth;
 mod export;
 mod food_truth;
+mod frames;
 mod import;
 pub mod interrupt;
 pub mod knife_skills;

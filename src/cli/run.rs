@@ -1,4 +1,4 @@
-//! `sous run FILE [--scene S] [--seed N] [--out DIR]`: runs a mission on the simulated cell and
+//! `sous run FILE [--scene S] [--seed N] [--out DIR] [--frames all|strokes|none]`: runs a mission on the simulated cell and
 //! writes its outputs (telemetry, trace, plots, frames, report, summary) to the out dir
 //! (default `out/<tree name>`), on failure as on success; prints a progress line as it runs.
 //! What the report measures and checks is the tree's `report:` section: this file knows no
@@ -26,6 +26,7 @@ use sous_report::{
 use sous_sim::Cell;
 
 use super::dough_truth::{self, Outline};
+pub use super::frames::Frames;
 use super::measures::{self, RunRecord};
 use super::{check, food_truth, interrupt, CliResult, Outcome};
 use sous::registry::{registry, world_with_faults, World};
@@ -44,6 +45,13 @@ pub struct Args {
     /// replaced.
     #[arg(long, short)]
     pub out: Option<PathBuf>,
+    /// Which camera frames to save in frames/, as <t_ms>_<node>_raw.png and _annotated.png:
+    /// `strokes` those taken while the arm holds still (the looks between motions, which see
+    /// what the last one did), `all` also those taken during a motion (watching the board
+    /// while cutting), `none` no folder. A frame is saved once however many nodes look at it
+    /// in one tick, named after the last of them.
+    #[arg(long, value_enum, default_value_t)]
+    pub frames: Frames,
     /// Stop the run after this many seconds of simulation time.
     #[arg(long, default_value_t = 3600.0)]
     pub max_seconds: f64,
@@ -230,7 +238,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     } else {
         None
     };
-    cell.set_frame_dir(Some(out.join("frames")));
+    cell.set_frame_log(args.frames.log(out.join(sous_report::FRAMES)));
     let (observer, trace) = outputs.trace()?.shared();
     tree.add_observer(Box::new(observer));
     let successes = EventSuccesses::watching(&report, &tree);
@@ -264,7 +272,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     });
     // The halts of a stopped run are in the trace too: finish it before anything can fail.
     let trace_result = trace.finish();
-    sous_perception::flush_frames()?;
+    cell.flush_frames()?;
     let wall = started.elapsed().as_secs_f64();
     trace_result?;
     if let Some(e) = telemetry_error {

@@ -12,7 +12,7 @@ pub use marker::{BoardMoved, MarkerPose, MarkerVisible};
 
 use sous_engine::{Action, NodeSpec, Registry, RegistryError, Status, TickContext};
 
-use crate::annotate::{annotate, save_frames, Annotation};
+use crate::annotate::{annotate, Annotation};
 use crate::camera::{Camera, Frame};
 use crate::error::VisionError;
 use crate::pipeline::VisionPipeline;
@@ -124,17 +124,19 @@ fn capture<W: Camera>(ctx: &mut TickContext<'_, W>) -> Result<Frame, VisionError
     Ok(frame)
 }
 
-/// Saves the raw and annotated frame when the camera names a frame folder.
+/// Hands the frame and its annotated copy to the camera's frame log, if it has one and keeps
+/// this frame (annotating costs a few ms: only for frames that are saved).
 fn record<W: Camera>(
     ctx: &mut TickContext<'_, W>,
     frame: &Frame,
     annotation: &Annotation<'_>,
 ) -> Result<(), VisionError> {
-    let Some(dir) = ctx.world().frame_dir() else {
+    let node = ctx.node_name().to_string();
+    let Some(log) = ctx.world().frame_log().filter(|log| log.keeps(frame)) else {
         return Ok(());
     };
     let annotated = annotate(&frame.image, annotation)?;
-    save_frames(&dir, ctx.time(), ctx.node_name(), &frame.image, &annotated)
+    log.offer(frame, &node, annotated)
 }
 
 /// The shared pipeline each node instance owns (the detector is built once per node).
@@ -146,17 +148,18 @@ fn pipeline() -> Result<VisionPipeline, VisionError> {
 pub(crate) mod testing {
     //! A camera that replays fixed frames, and ports held in a map: enough to tick one node.
 
-    use std::path::PathBuf;
-
     use opencv::core::Mat;
     use opencv::prelude::*;
 
     use crate::camera::{Camera, CameraError, Frame, Intrinsics};
+    use crate::frame_log::FrameLog;
 
     pub struct Replay {
         pub image: Mat,
         pub intrinsics: Intrinsics,
-        pub frame_dir: Option<PathBuf>,
+        /// Capture time stamped on the frames, s.
+        pub time: f64,
+        pub frame_log: Option<FrameLog>,
     }
 
     impl Camera for Replay {
@@ -167,12 +170,13 @@ pub(crate) mod testing {
                     .try_clone()
                     .map_err(|e| CameraError::Failed(e.to_string()))?,
                 intrinsics: self.intrinsics,
-                time: 0.0,
+                time: self.time,
+                in_motion: false,
             })
         }
 
-        fn frame_dir(&self) -> Option<PathBuf> {
-            self.frame_dir.clone()
+        fn frame_log(&mut self) -> Option<&mut FrameLog> {
+            self.frame_log.as_mut()
         }
     }
 
@@ -187,8 +191,9 @@ mod tests {
     use sous_engine::{Capability, Status, Value};
 
     use crate::camera::Intrinsics;
+    use crate::frame_log::{FrameLog, FrameSelection};
 
-    fn blank_camera(frame_dir: Option<std::path::PathBuf>) -> Replay {
+    fn blank_camera(frame_log: Option<FrameLog>) -> Replay {
         Replay {
             image: Mat::new_rows_cols_with_default(480, 640, CV_8UC3, Scalar::all(90.0)).unwrap(),
             intrinsics: Intrinsics {
@@ -200,7 +205,8 @@ mod tests {
                 height: 480,
                 distortion: [0.0; 5],
             },
-            frame_dir,
+            time: 1.25,
+            frame_log,
         }
     }
 
@@ -251,10 +257,6 @@ mod tests {
                 ));
             }
             self.replay.capture()
-        }
-
-        fn frame_dir(&self) -> Option<std::path::PathBuf> {
-            None
         }
     }
 
@@ -357,14 +359,16 @@ mod tests {
     }
 
     #[test]
-    fn frames_are_saved_raw_and_annotated_when_the_camera_names_a_folder() {
+    fn frames_are_saved_raw_and_annotated_when_the_camera_has_a_frame_log() {
         let dir = std::env::temp_dir().join(format!("sous-frames-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
-        let mut world = blank_camera(Some(dir.clone()));
+        let log = FrameLog::new(dir.clone(), FrameSelection::All);
+        let mut world = blank_camera(Some(log));
         let mut ports = MapPorts::default();
         ports.0.insert("id".into(), Value::Int(3));
         let (status, _) = tick(&mut MarkerVisible::new().unwrap(), &mut world, &mut ports);
         assert_eq!(status, Status::Failure);
+        world.frame_log.as_mut().unwrap().settle().unwrap();
         crate::frame_writer::flush().unwrap();
         for suffix in ["raw", "annotated"] {
             let path = dir.join(format!("000001250_probe_{suffix}.png"));

@@ -4,7 +4,6 @@
 //! the homography of their own height. Rendered at 2× and area-averaged down, so edges land
 //! where the geometry puts them to a fraction of a pixel. Deterministic for a scene and frame.
 
-use std::path::PathBuf;
 use std::sync::Mutex;
 
 use nalgebra::{Matrix3, Vector3};
@@ -13,7 +12,7 @@ use opencv::prelude::*;
 use opencv::{aruco, imgproc};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use sous_perception::{Camera, CameraError, Frame, MarkerPlacement, WorkspaceLayout};
+use sous_perception::{Camera, CameraError, Frame, FrameLog, MarkerPlacement, WorkspaceLayout};
 
 use super::{CameraModel, Outline, TableScene, TableSurface, ThicknessMap, DOUGH_EDGE_THICKNESS};
 
@@ -773,8 +772,10 @@ pub struct SimCamera {
     pub scene: TableScene,
     /// Simulation time stamped on frames (s).
     pub time: f64,
+    /// Whether frames say a motion is under way (the owner moves the arm).
+    pub in_motion: bool,
     /// Where vision nodes save raw and annotated frames, if anywhere.
-    pub frame_dir: Option<PathBuf>,
+    pub frame_log: Option<FrameLog>,
     frames: u64,
 }
 
@@ -786,7 +787,8 @@ impl SimCamera {
             renderer,
             scene,
             time: 0.0,
-            frame_dir: None,
+            in_motion: false,
+            frame_log: None,
             frames: 0,
         })
     }
@@ -803,6 +805,7 @@ impl Camera for SimCamera {
             image,
             intrinsics: self.renderer.model.intrinsics,
             time: self.time,
+            in_motion: self.in_motion,
         })
     }
 
@@ -810,7 +813,7 @@ impl Camera for SimCamera {
         self.scene.layout
     }
 
-    fn frame_dir(&self) -> Option<PathBuf> {
-        self.frame_dir.clone()
+    fn frame_log(&mut self) -> Option<&mut FrameLog> {
+        self.frame_log.as_mut()
     }
 }
