@@ -212,17 +212,16 @@ fn an_ellipse_an_off_centre_ball_and_a_blob_are_rolled_round_too() {
 }
 
 /// The default ball under other camera noise: the seed draws the camera's noise and the
-/// worktop's texture, not the dough. Not met: the planner rolls full-width strokes through
-/// the centroid, which cannot shorten an axis; it keeps the axes beside a stroke from ending
-/// further out than the worst one (a cos⁴ spread model), but the spread scatters widely
-/// around that model, and on seeds 1, 3, 4 and 6 (of 1–6) a lobe ends 5.5–6.4 % long, the
-/// camera agreeing with the truth within 0.4 %; seeds 2 and 5 succeed at 3.6 and 4.9 %.
+/// worktop's texture, not the dough. Not met: 16 of seeds 1–20 succeed (truth 3.17–4.97 %);
+/// on seeds 6, 11, 14 and 15 a lobe ends 5.5–7.0 % long. The planner never makes a lobe the
+/// worst axis, but the strokes on the notch beside it grow it up to the notch's deviation,
+/// and a stricter limit on lobes blocked every stroke early (see `StrokePlanner::keeps_shape`).
 /// Run with `cargo test --release --test dough_mission -- --ignored`.
 #[test]
-#[ignore = "the mission fails on 4 of 6 camera-noise seeds (a lobe past 5 %)"]
+#[ignore = "the mission fails on 4 of 20 camera-noise seeds (a lobe past 5 %)"]
 fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
     let mut failed = Vec::new();
-    for seed in 1..=9 {
+    for seed in 1..=20 {
         let out = OutDir::new(&format!("mission-ball-seed-{seed}"));
         sous(&[
             "run",

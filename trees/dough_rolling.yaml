@@ -89,8 +89,9 @@ subtrees:
     tree:
       fallback:
         - sequence:
-            # Above the stroke's start (beyond the dough's edge), then straight down onto the
-            # bare table there: a pin swept in low would plough into the dough's side.
+            # Above the stroke's start (beyond the dough's edge, or for a local stroke on the
+            # dough inside a notch), then straight down: a pin swept in low would plough into
+            # the dough's side.
             - approach: { name: to_stroke, to: $stroke, height: 0.06, tau: 2.5 }
             - approach: { name: set_down, to: $stroke, height: $height, tau: 1.5 }
             - roll: { name: roll_forward, stroke: $stroke, direction: forward, height: $height, tau: $tau }

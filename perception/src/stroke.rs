@@ -1,11 +1,12 @@
 //! Next-stroke planning: roll across the whole dough through its centroid along the shortest
 //! axis that a stroke can lengthen without carrying any axis further from the target circle
-//! than the worst one is, toward
-//! the edge further inside the target circle, from beyond one edge to beyond the other, with
-//! the pin's underside at a planned gap above the table.
+//! than the worst one is, toward the edge further inside the target circle, from beyond one
+//! edge to beyond the other; where every such stroke would carry a lobe out, a local stroke
+//! set down on the dough part-way to one end of a short axis, which moves only the rim ahead
+//! of it. The pin's underside passes at a planned gap above the table.
 
 use crate::error::VisionError;
-use crate::measure::DoughMeasurement;
+use crate::measure::{AxisExtent, DoughMeasurement};
 
 /// The circle of dough a mission rolls towards (m; `centre` on the table plane, world frame).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,7 +73,10 @@ pub struct StrokePlanner {
     /// (spread 0.46 mm), 0.8 kept it within 0.2 mm; 0.9 converged more slowly again.
     pub min_gap: f64,
     /// The largest gap step below the current mean thickness, as a fraction of it: a thick
-    /// lump is brought down over several strokes rather than squashed in one.
+    /// lump is brought down over several strokes rather than squashed in one. Measured on the
+    /// default ball, camera seeds 1–10: 0.3 (stretching a line by up to 43 % a stroke) made
+    /// the axes 25–35 mm apart early, lobes the later strokes could not catch up with, and 5
+    /// of 10 seeds failed; 0.15 failed 2 (16 of seeds 1–20 succeed); 0.1 failed 3.
     pub max_reduction: f64,
     /// A stroke within this angle (rad) of an earlier one rolls over dough that one already
     /// brought down to its gap, so that gap, not the mean thickness, is where it starts from.
@@ -85,7 +89,7 @@ impl Default for StrokePlanner {
             closing: 0.3,
             overrun: 0.01,
             min_gap: 0.8,
-            max_reduction: 0.3,
+            max_reduction: 0.15,
             repeat_angle: std::f64::consts::FRAC_PI_6,
         }
     }
@@ -108,39 +112,94 @@ const NEGLIGIBLE_SHARE: f64 = 0.1;
 /// short and still be worth a stroke.
 const USEFUL_MARGIN: f64 = 0.01;
 
+/// A planned stroke before it is laid out: the axis it lengthens, its direction (rad), the
+/// reach of the end it rolls toward and where along the direction it is set down (m from
+/// the centroid; behind it, negative, for a full-width stroke), and the growth it aims at.
+struct Plan {
+    axis: AxisExtent,
+    angle: f64,
+    reach: f64,
+    set_down: f64,
+    growth: f64,
+}
+
+/// The direction to roll an axis, with the reach ahead and behind (m): toward the end that
+/// reaches less far from the target's centre. The pin pushes the dough ahead of it, so the
+/// dough is steered back over that centre (on a dough centred there, toward the nearer
+/// edge). Rolled toward its nearer edge instead, an off-centre dough drifted off the camera's
+/// workspace.
+fn steer(m: &DoughMeasurement, target: &DoughTarget, axis: &AxisExtent) -> (f64, f64, f64) {
+    let offset = (m.centroid[0] - target.centre[0]) * axis.angle.cos()
+        + (m.centroid[1] - target.centre[1]) * axis.angle.sin();
+    if axis.plus + offset <= axis.minus - offset {
+        (axis.angle, axis.plus, axis.minus)
+    } else {
+        (axis.angle + std::f64::consts::PI, axis.minus, axis.plus)
+    }
+}
+
+/// How much a full-width stroke along `angle` that lengthens its own axis by `growth` (m)
+/// lengthens axis `a`: its [`spread_share`] of it, nothing below [`NEGLIGIBLE_SHARE`].
+fn full_growth(a: &AxisExtent, angle: f64, growth: f64) -> f64 {
+    let share = spread_share(a.angle - angle);
+    if share >= NEGLIGIBLE_SHARE {
+        share * growth
+    } else {
+        0.0
+    }
+}
+
+/// The worst relative axis deviation from the target diameter (seed 003's shape error).
+fn shape_error(m: &DoughMeasurement, target: &DoughTarget) -> f64 {
+    m.axes
+        .iter()
+        .map(|a| (a.extent() / target.diameter - 1.0).abs())
+        .fold(0.0, f64::max)
+}
+
+/// How much a local stroke along `direction`, set down `s0` (m) from the centroid toward an
+/// end `reach` (m) away and lengthening that end by `growth` (m), lengthens axis `a`: the end
+/// of it ahead of the stroke, at ψ from it and r from the centroid, moves out by
+/// growth · (r cos ψ − s0)₊ cos ψ / (reach − s0), since per lateral line the 1-D balance
+/// stretches only the dough ahead of the set-down point (uniform thickness assumed), so a
+/// lobe that reaches further ahead gets more.
+fn local_growth(a: &AxisExtent, direction: f64, s0: f64, reach: f64, growth: f64) -> f64 {
+    let c = (a.angle - direction).cos();
+    let (c, r) = if c >= 0.0 { (c, a.plus) } else { (-c, a.minus) };
+    growth * (r * c - s0).max(0.0) * c / (reach - s0)
+}
+
+/// Lengths (m) of the strip a local stroke rolls, from where it is set down to the rim ahead,
+/// longest first: shorter than 3 cm it would roll little but the rim's taper.
+const LOCAL_STRIPS: [f64; 3] = [0.05, 0.04, 0.03];
+
 /// A stroke shorter than this (m of axis growth) is not worth rolling: the camera cannot see
 /// it, and the loop would spin on strokes that change nothing.
 const SMALLEST_GROWTH: f64 = 5e-4;
 
 impl StrokePlanner {
-    /// The worst relative axis deviation from the target diameter (the shape error) if a
-    /// full-width stroke along `angle` lengthened its axis by `growth` (m) and every other
-    /// axis by its [`spread_share`] of it.
-    fn predicted_error(
+    /// Whether a stroke that lengthens each axis by `growth_of` it (m) keeps every axis within
+    /// the shape error `now` of the target: a lobe is never made the worst, since a rolled
+    /// sheet cannot be made smaller. (A stricter limit on lobes, 3 % or 4.5 % past the target,
+    /// blocked every stroke early: 5 of 6 seeds failed at 7–13 %, against 2 of 6.)
+    fn keeps_shape(
         &self,
         m: &DoughMeasurement,
         target: &DoughTarget,
-        angle: f64,
-        growth: f64,
-    ) -> f64 {
-        m.axes
-            .iter()
-            .map(|a| {
-                let share = spread_share(a.angle - angle);
-                let grown = if share >= NEGLIGIBLE_SHARE {
-                    share * growth
-                } else {
-                    0.0
-                };
-                ((a.extent() + grown) / target.diameter - 1.0).abs()
-            })
-            .fold(0.0, f64::max)
+        now: f64,
+        growth_of: impl Fn(&AxisExtent) -> f64,
+    ) -> bool {
+        m.axes.iter().all(|a| {
+            let g = growth_of(a);
+            ((a.extent() + g) / target.diameter - 1.0).abs() <= now
+        })
     }
 
     /// Plans the next stroke along the shortest measuring axis whose stroke leaves no axis
     /// further from the target than the worst one is now (a lobe carried past the target
     /// cannot be rolled back), toward the end of it further inside the target circle;
     /// `table_z` is the table's height, `earlier` the strokes planned before on this dough.
+    /// When no full-width stroke can, a local stroke toward either end of a short axis.
     /// Fails `no_deficit` when every axis reaches the target diameter, or when no stroke of
     /// at least `SMALLEST_GROWTH` (0.5 mm) would keep the shape error from growing.
     pub fn plan(
@@ -174,7 +233,7 @@ impl StrokePlanner {
         // error can lower it; when the worst axis is a lobe, none can, and strokes elsewhere
         // only spend time (measured: 40 strokes of 1 mm on the ball at seed 5, shape error
         // 4.9–5.0 % throughout).
-        let now = self.predicted_error(m, target, 0.0, 0.0);
+        let now = shape_error(m, target);
         let mut short: Vec<_> = m
             .axes
             .iter()
@@ -193,16 +252,76 @@ impl StrokePlanner {
         // deviation from growing. Strictly: an allowance of 1 mm per stroke (the extents'
         // scatter between frames) let a lobe creep outwards stroke by stroke, from 4.2 % to
         // 9.7 % over 40 strokes on the blob.
-        let growth_for = |a: &crate::measure::AxisExtent| {
+        let growth_for = |a: &AxisExtent| {
             let wanted = self.closing * (target.diameter - a.extent());
             [1.0, 0.5, 0.25]
                 .into_iter()
                 .map(|f| f * wanted)
-                .find(|&g| self.predicted_error(m, target, a.angle, g) <= now)
+                .find(|&g| self.keeps_shape(m, target, now, |b| full_growth(b, a.angle, g)))
                 .filter(|&g| g >= SMALLEST_GROWTH)
         };
-        let Some((axis, growth)) = short.iter().find_map(|a| growth_for(a).map(|g| (**a, g)))
-        else {
+        let mean = target.mean_thickness(m.area);
+        let thickness_along = |direction: f64| {
+            let rolled_before = earlier
+                .iter()
+                .filter(|e| {
+                    let d = (e.direction - direction).rem_euclid(std::f64::consts::TAU);
+                    d.min(std::f64::consts::TAU - d) < self.repeat_angle
+                })
+                .map(|e| e.gap)
+                .fold(f64::INFINITY, f64::min);
+            mean.min(rolled_before)
+        };
+        let lowest_gap = (mean * (1.0 - self.max_reduction)).max(self.min_gap * target.thickness);
+        let full = short.iter().find_map(|a| {
+            growth_for(a).map(|g| {
+                let (angle, reach, back) = steer(m, target, a);
+                Plan {
+                    axis: **a,
+                    angle,
+                    reach,
+                    set_down: -back,
+                    growth: g,
+                }
+            })
+        });
+        // Where every full-width stroke would carry a lobe out, a local stroke: set down on
+        // the dough part-way toward one end of a short axis and rolled off it, it moves only
+        // the rim ahead of where it starts (see [`local_growth`]).
+        let local = || {
+            short.iter().find_map(|a| {
+                let wanted = self.closing * (target.diameter - a.extent());
+                let ends = [(a.angle, a.plus), (a.angle + std::f64::consts::PI, a.minus)];
+                ends.into_iter().find_map(|(angle, reach)| {
+                    let t = thickness_along(angle);
+                    // Set down inside the dough, never behind its centroid.
+                    LOCAL_STRIPS
+                        .iter()
+                        .filter(|&&strip| strip < reach)
+                        .find_map(|&strip| {
+                            let s0 = reach - strip;
+                            let most = strip * (t / lowest_gap - 1.0);
+                            [1.0, 0.5, 0.25]
+                                .into_iter()
+                                .map(|f| (f * wanted).min(most))
+                                .find(|&g| {
+                                    self.keeps_shape(m, target, now, |b| {
+                                        local_growth(b, angle, s0, reach, g)
+                                    })
+                                })
+                                .filter(|&g| g >= SMALLEST_GROWTH)
+                                .map(|g| Plan {
+                                    axis: **a,
+                                    angle,
+                                    reach,
+                                    set_down: s0,
+                                    growth: g,
+                                })
+                        })
+                })
+            })
+        };
+        let Some(plan) = full.or_else(local) else {
             return Err(VisionError::NoDeficit(format!(
                 "no stroke would bring the dough nearer the target diameter {:.3} m: every \
                  axis short of it lies beside one a stroke would carry further past it (shape \
@@ -211,38 +330,22 @@ impl StrokePlanner {
                 100.0 * now
             )));
         };
-        let extent_deficit = target.diameter - axis.extent();
-        // The pin pushes the dough ahead of it, so rolling toward an end moves the dough that
-        // way: toward the end that reaches less far from the target's centre, the dough is
-        // steered back over it (on a dough centred there, the nearer edge). Rolled toward its
-        // nearer edge instead, an off-centre dough drifted off the camera's workspace.
-        let offset = (m.centroid[0] - target.centre[0]) * axis.angle.cos()
-            + (m.centroid[1] - target.centre[1]) * axis.angle.sin();
-        let (angle, reach, back) = if axis.plus + offset <= axis.minus - offset {
-            (axis.angle, axis.plus, axis.minus)
-        } else {
-            (axis.angle + std::f64::consts::PI, axis.minus, axis.plus)
-        };
-        let (sin, cos) = angle.sin_cos();
+        let extent_deficit = target.diameter - plan.axis.extent();
+        let (sin, cos) = plan.angle.sin_cos();
         let direction = sin.atan2(cos);
-        let mean = target.mean_thickness(m.area);
-        let rolled_before = earlier
-            .iter()
-            .filter(|e| {
-                let d = (e.direction - direction).rem_euclid(std::f64::consts::TAU);
-                d.min(std::f64::consts::TAU - d) < self.repeat_angle
-            })
-            .map(|e| e.gap)
-            .fold(f64::INFINITY, f64::min);
-        let t = mean.min(rolled_before);
-        let length_now = reach + back;
-        let balanced = t * length_now / (length_now + growth);
-        let gap = balanced
-            .max(mean * (1.0 - self.max_reduction))
-            .max(self.min_gap * target.thickness);
-        // The pin is set down on the bare table beyond the near edge (not pressed into the
-        // dough, and no step left where it stood) and rolls off the far edge.
-        let (ahead, behind) = (reach + self.overrun, back + self.overrun);
+        // The 1-D balance over the stretch the pin rolls: the whole axis, or for a local
+        // stroke the strip ahead of where it is set down.
+        let rolled = plan.reach - plan.set_down;
+        let t = thickness_along(direction);
+        let gap = (t * rolled / (rolled + plan.growth)).max(lowest_gap);
+        // A full stroke is set down on the bare table beyond the near edge (not pressed into
+        // the dough, and no step left where it stood) and rolls off the far edge.
+        let ahead = plan.reach + self.overrun;
+        let behind = if plan.set_down < 0.0 {
+            self.overrun - plan.set_down
+        } else {
+            -plan.set_down
+        };
         let length = ahead + behind;
         let [cx, cy] = m.centroid;
         let z = table_z + gap;
@@ -365,7 +468,7 @@ mod tests {
         let s = StrokePlanner::default()
             .plan(&lump, &TARGET, 0.0, &[])
             .unwrap();
-        assert!((s.gap - 0.7 * TARGET.mean_thickness(0.005)).abs() < 1e-12);
+        assert!((s.gap - 0.85 * TARGET.mean_thickness(0.005)).abs() < 1e-12);
         // Nearly there: the gap never goes below 80 % of the target thickness.
         let mut wide = dough(vec![AxisExtent {
             angle: 0.0,
@@ -437,6 +540,45 @@ mod tests {
             Err(VisionError::NoDeficit(why)) => assert!(why.contains("cannot shorten"), "{why}"),
             other => panic!("{other:?}"),
         }
+    }
+
+    #[test]
+    fn a_notch_beside_a_lobe_gets_a_local_stroke_that_spares_the_lobe() {
+        // A notch on x 6 % short, a lobe 50° from it 6.5 % long: every full-width stroke on x
+        // would lengthen the lobe (cos⁴ 50° = 0.17), and so would a local stroke set down
+        // 5 or 4 cm inside the notch's rim (the lobe's end lies 82.1 mm ahead of the centroid
+        // along x). Set down 3 cm inside, at 82.8 mm, it rolls only the sector ahead.
+        let m = dough(vec![
+            AxisExtent {
+                angle: 0.0,
+                plus: 0.1128,
+                minus: 0.1128,
+            },
+            AxisExtent {
+                angle: 50f64.to_radians(),
+                plus: 0.1278,
+                minus: 0.1278,
+            },
+            AxisExtent {
+                angle: std::f64::consts::FRAC_PI_2,
+                plus: 0.12,
+                minus: 0.12,
+            },
+        ]);
+        let s = StrokePlanner::default()
+            .plan(&m, &TARGET, 0.0, &[])
+            .unwrap();
+        assert!(s.direction.abs() < 1e-12, "{}", s.direction);
+        assert!((s.start[0] - (0.5 + 0.0828)).abs() < 1e-12, "{:?}", s.start);
+        assert!((s.end[0] - (0.5 + 0.1228)).abs() < 1e-12, "{:?}", s.end);
+        assert!((s.length - 0.04).abs() < 1e-12);
+        // The 1-D balance over the 3 cm strip growing by 30 % of the 14.4 mm shortfall.
+        let t = TARGET.mean_thickness(m.area);
+        assert!(
+            (s.gap - t * 0.03 / (0.03 + 0.3 * 0.0144)).abs() < 1e-12,
+            "{}",
+            s.gap
+        );
     }
 
     #[test]

@@ -42,10 +42,12 @@ impl PlanStroke {
             "Plans the next rolling stroke: across the dough through its centroid along the \
              shortest axis a stroke can lengthen without carrying another axis further from \
              the target than the worst one is, toward its end further inside the target \
-             circle (centred on the workspace), from beyond one edge to beyond the other, its \
-             points at the gap the pin's underside should roll at (from the area seen, the \
-             target's volume and earlier strokes the same way). Fails `no_deficit` when no \
-             stroke would help. Uses `deviation` when given, else measures a fresh frame.",
+             circle (centred on the workspace), from beyond one edge to beyond the other; where \
+             every such stroke would carry a lobe out, a local stroke set down on the dough \
+             3–5 cm inside one end of a short axis and rolled off it. Its points are at the \
+             gap the pin's underside should roll at (from the area seen, the target's volume \
+             and earlier strokes the same way). Fails `no_deficit` when no stroke would help. \
+             Uses `deviation` when given, else measures a fresh frame.",
         )
         .port(
             PortDecl::input(
