@@ -180,8 +180,9 @@ const SMALLEST_GROWTH: f64 = 5e-4;
 impl StrokePlanner {
     /// Whether a stroke that lengthens each axis by `growth_of` it (m) keeps every axis within
     /// the shape error `now` of the target: a lobe is never made the worst, since a rolled
-    /// sheet cannot be made smaller. (A stricter limit on lobes, 3 % or 4.5 % past the target,
-    /// blocked every stroke early: 5 of 6 seeds failed at 7–13 %, against 2 of 6.)
+    /// sheet cannot be made smaller. A stricter limit on the lobes a stroke grows was worse
+    /// on the six hardest camera seeds (6, 8, 9, 11, 14, 15): without it 4 fail at 5.5–7.0 %;
+    /// at 4.5 % past the target 4 fail, three of them at 7–13 %, blocked early; at 3 % all 6.
     fn keeps_shape(
         &self,
         m: &DoughMeasurement,
