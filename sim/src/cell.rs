@@ -822,6 +822,10 @@ impl Robot for Cell {
         Ok(())
     }
 
+    fn tool(&self) -> Option<ToolShape> {
+        Some(self.tool.shape)
+    }
+
     fn withdraw(&mut self) {
         if self.generator.take().is_some() {
             self.hold = Setpoint::hold(self.state.tcp, self.setpoint.gains);

@@ -5,40 +5,8 @@
 use nalgebra::{Isometry3, Vector3, Vector6};
 use sous_skills::events::CutEvent;
 
-/// Geometry of the tool on the flange, in the tool-centre-point (TCP) frame.
-///
-/// Conventions (every tool): the TCP frame's z axis points from the flange towards the work
-/// (down when the tool is vertical over the table), x is the tool's long axis.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ToolShape {
-    /// A cylinder whose axis is the TCP x axis, centred on the TCP. Metres.
-    RollingPin {
-        /// Cylinder radius, m.
-        radius: f64,
-        /// Length along TCP x, m.
-        length: f64,
-    },
-    /// A thin blade in the TCP x–z plane: the cutting edge is the segment from
-    /// (−length/2, 0, 0) to (length/2, 0, 0); the blade rises from the edge towards the flange
-    /// (−z) by `height`; `thickness` along y. Metres.
-    Knife {
-        /// Edge length along TCP x, m.
-        length: f64,
-        /// Blade height from the edge towards the flange, m.
-        height: f64,
-        /// Blade thickness along TCP y, m.
-        thickness: f64,
-    },
-    /// A flat disc of `diameter` whose face lies in the TCP x–y plane at the TCP, facing
-    /// +z (the work), on a rod of the same diameter rising `length` towards the flange (−z):
-    /// seed 000's 1 cm hardness probe. Metres.
-    DiscProbe {
-        /// Disc and rod diameter, m.
-        diameter: f64,
-        /// Rod length from the face towards the flange, m.
-        length: f64,
-    },
-}
+/// The tool's geometry: the skills' type, which also knows where the tool touches first.
+pub use sous_skills::tool::ToolShape;
 
 /// The tool's state during one control step, as a material model sees it. World frame.
 #[derive(Clone, Copy, Debug, PartialEq)]

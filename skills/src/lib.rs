@@ -16,6 +16,7 @@ pub mod nodes;
 pub mod probe_reference;
 mod register;
 pub mod robot;
+pub mod tool;
 mod yaml_file;
 
 pub use motion::{Gains, MotionGenerator, MotionStatus, Setpoint};

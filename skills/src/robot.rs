@@ -4,6 +4,7 @@
 use nalgebra::{Isometry3, SVector, Vector6};
 
 use crate::motion::{MotionGenerator, MotionStatus};
+use crate::tool::ToolShape;
 
 /// Number of joints of the arm (a Panda-like 7-DoF arm).
 pub const DOF: usize = 7;
@@ -61,6 +62,12 @@ pub trait Robot {
     /// Status of the running (or last) generator. When the safety layer stopped the arm this is
     /// `Failed` with the limit's code (`force_limit: …`), whatever the generator said.
     fn motion_status(&self) -> MotionStatus;
+
+    /// The tool on the flange, when the robot knows its shape: a probe reads the height of
+    /// the point that touched, not of the TCP. `None` (the default): the TCP is that point.
+    fn tool(&self) -> Option<ToolShape> {
+        None
+    }
 
     /// Clears a safety stop once its cause has gone, as libfranka's automatic error recovery
     /// does; the arm keeps holding its pose. `Ok` when the arm was not stopped. A robot that

@@ -12,8 +12,12 @@ use crate::robot::RobotState;
 /// What a probe found. Frames: world; SI units.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ProbeResult {
-    /// TCP position when the contact force first exceeded the threshold, m.
-    pub contact: Option<Vector3<f64>>,
+    /// TCP pose when the contact force first exceeded the threshold (m): the tool's shape
+    /// turns it into the point that touched ([`crate::tool::ToolShape::lowest_point`]).
+    pub contact: Option<Isometry3<f64>>,
+    /// The F/T reading at that moment (`RobotState::wrench`: world frame, about the TCP, N and
+    /// N·m): its torque locates the touch along a pin or a blade.
+    pub contact_wrench: Option<Vector6<f64>>,
     /// Stiffness along the probe direction: slope of force against indentation, N/m.
     pub stiffness: Option<f64>,
     /// Force at the full indentation depth, N (seed 000's hardness w at 5 mm).
@@ -57,6 +61,12 @@ pub struct GuardedMoveConfig {
     pub gains: Gains,
     /// Fails with `force_limit` above this force norm, N.
     pub max_force: f64,
+    /// When set, the contact pose reported is the last one at which the resisting force was
+    /// still at most this (N, above the sensor's noise, below `threshold`): where the force
+    /// began to rise, not where it crossed `threshold`. On a soft material the tool sinks
+    /// between the two (0.05–0.2 mm of dough under a pin at 5–10 mm/s); `None`: the pose
+    /// at the threshold.
+    pub onset: Option<f64>,
 }
 
 impl Default for GuardedMoveConfig {
@@ -74,6 +84,7 @@ impl Default for GuardedMoveConfig {
                 ..Gains::default()
             },
             max_force: 40.0,
+            onset: None,
         }
     }
 }
@@ -98,6 +109,8 @@ pub struct GuardedMove {
     reading: ProbeReading,
     samples: Vec<(f64, f64)>,
     last: Setpoint,
+    /// The last pose at which the resisting force was at most `onset`.
+    quiet: Option<Isometry3<f64>>,
     name: &'static str,
 }
 
@@ -126,6 +139,7 @@ impl GuardedMove {
             reading,
             samples: Vec::with_capacity(MAX_SAMPLES),
             last: Setpoint::hold(start, config.gains),
+            quiet: None,
             name,
         }
     }
@@ -169,7 +183,16 @@ impl MotionGenerator for GuardedMove {
         let measured = state.tcp.translation.vector;
         match self.stage {
             Stage::Seeking if resisting > c.threshold => {
-                self.reading.update(|r| r.contact = Some(measured));
+                // The pose where the force began to rise; the wrench at the threshold, whose
+                // larger force locates the touch better.
+                let pose = match (c.onset, self.quiet) {
+                    (Some(_), Some(pose)) => pose,
+                    _ => state.tcp,
+                };
+                self.reading.update(|r| {
+                    r.contact = Some(pose);
+                    r.contact_wrench = Some(state.wrench);
+                });
                 if c.indentation > 0.0 {
                     self.stage = Stage::Pressing { contact: measured };
                 } else {
@@ -177,6 +200,9 @@ impl MotionGenerator for GuardedMove {
                 }
             }
             Stage::Seeking => {
+                if c.onset.is_some_and(|onset| resisting <= onset) {
+                    self.quiet = Some(state.tcp);
+                }
                 self.travelled += c.speed * dt;
                 if self.travelled > c.max_distance {
                     self.status = MotionStatus::Failed(format!(

@@ -79,7 +79,8 @@ impl<W: Robot> Action<W> for ReachUntilContact {
     fn on_running(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
         let status = poll_motion(ctx);
         if status == Status::Success {
-            if let Some(c) = self.reading.get().contact {
+            if let Some(pose) = self.reading.get().contact {
+                let c = pose.translation.vector;
                 if let Err(e) = ctx.set_output("contact", [c.x, c.y, c.z]) {
                     return ctx.fail(invalid(e));
                 }
