@@ -1,10 +1,11 @@
 //! The standard figures of a mission run, built from its telemetry and dough outlines: contact
 //! force and TCP position over time with stroke (or slice) starts marked, and the outline
-//! after each stroke over the target circle, the slices' thickness against their target.
+//! after each stroke over the target circle, shape error and thickness stroke by stroke, the
+//! slices' thickness against their target.
 
 use super::plots::{
-    Bars, EventMarker, LinePlot, LineStyle, Outline, OutlinePlot, Panel, Series, TargetCircle,
-    PALETTE,
+    Bars, Color, EventMarker, LinePlot, LineStyle, Outline, OutlinePlot, Panel, Series,
+    TargetCircle, PALETTE,
 };
 use super::telemetry::TelemetrySample;
 
@@ -78,6 +79,102 @@ pub fn slice_thickness_plot(thickness_m: &[f64], band: Option<(f64, f64)>) -> Li
     LinePlot::new("Slice thickness against the target", "slice")
         .size(900, 500)
         .panel(panel.y_range(0.0, top * 1000.0 * 1.15 + 0.1))
+}
+
+/// The dough after each step of a run (step 0: before the first), as the truth has it and as
+/// the tree saw it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepHistory {
+    /// The truth's shape error after each step (ratio).
+    pub shape_error: Vec<f64>,
+    /// The truth's mean and spread of the sheet's thickness after each step, m.
+    pub thickness_mean_m: Vec<f64>,
+    /// See `thickness_mean_m`.
+    pub thickness_std_m: Vec<f64>,
+    /// Ratios the tree itself measured (the camera's shape error), by label, one value per
+    /// step (NaN before its first measurement).
+    pub seen: Vec<(String, Vec<f64>)>,
+}
+
+/// Shape error (%) by the truth and by what the tree saw, over the bound the report checks
+/// (`shape_bound`, ratio), above the sheet's mean thickness ± its spread (mm) over the target
+/// band (`thickness_band` = target and tolerance, m), one point per step.
+pub fn step_progress_plot(
+    history: &StepHistory,
+    step: &str,
+    shape_bound: Option<f64>,
+    thickness_band: Option<(f64, f64)>,
+) -> LinePlot {
+    let n = history.shape_error.len();
+    let x: Vec<f64> = (0..n).map(|k| k as f64).collect();
+    let ends = [0.0, n.saturating_sub(1).max(1) as f64];
+    let percent = |v: &[f64]| v.iter().map(|r| r * 100.0).collect::<Vec<_>>();
+    let mut shape = Panel::new("shape error (%)").series(
+        Series::new("truth", &x, &percent(&history.shape_error))
+            .color(PALETTE[0])
+            .width(2.0),
+    );
+    for (k, (label, values)) in history.seen.iter().enumerate() {
+        // Before its first measurement a seen value is NaN: its curve starts later.
+        let (xs, ys): (Vec<f64>, Vec<f64>) = x
+            .iter()
+            .zip(values)
+            .filter(|(_, v)| v.is_finite())
+            .map(|(&x, &v)| (x, v * 100.0))
+            .unzip();
+        shape = shape.series(
+            Series::new(label.clone(), &xs, &ys)
+                .color(PALETTE[1 + k % (PALETTE.len() - 1)])
+                .style(LineStyle::Dashed),
+        );
+    }
+    if let Some(bound) = shape_bound {
+        shape = shape.series(
+            Series::new("bound", &ends, &[bound * 100.0; 2])
+                .color(PALETTE[3])
+                .style(LineStyle::Dotted)
+                .width(1.2),
+        );
+    }
+    let mm = |v: &[f64]| v.iter().map(|t| t * 1000.0).collect::<Vec<_>>();
+    let (mean, std) = (&history.thickness_mean_m, &history.thickness_std_m);
+    let upper: Vec<f64> = mean.iter().zip(std).map(|(m, s)| m + s).collect();
+    let lower: Vec<f64> = mean.iter().zip(std).map(|(m, s)| m - s).collect();
+    let mut thickness = Panel::new("thickness (mm)")
+        .series(
+            Series::new("mean", &x, &mm(mean))
+                .color(PALETTE[0])
+                .width(2.0),
+        )
+        .series(
+            Series::new("± spread", &x, &mm(&upper))
+                .color(PALETTE[0].mix(Color::rgb(255, 255, 255), 0.5))
+                .width(1.0),
+        )
+        .series(
+            Series::new("", &x, &mm(&lower))
+                .color(PALETTE[0].mix(Color::rgb(255, 255, 255), 0.5))
+                .width(1.0),
+        );
+    if let Some((target, tolerance)) = thickness_band {
+        thickness = thickness.series(
+            Series::new("target", &ends, &[target * 1000.0; 2])
+                .color(PALETTE[2])
+                .width(1.5),
+        );
+        for (label, y) in [("tolerance", target + tolerance), ("", target - tolerance)] {
+            thickness = thickness.series(
+                Series::new(label, &ends, &[y * 1000.0; 2])
+                    .color(PALETTE[3])
+                    .style(LineStyle::Dashed)
+                    .width(1.2),
+            );
+        }
+    }
+    LinePlot::new(format!("Shape error and thickness, {step} by {step}"), step)
+        .size(1000, 800)
+        .panel(shape)
+        .panel(thickness)
 }
 
 /// The outline before the first stroke (`outlines[0]`) and after each stroke (`outlines[k]`

@@ -6,16 +6,17 @@
 use std::collections::BTreeMap;
 
 use sous_engine::yaml::report::MetricDef;
-use sous_engine::{Blackboard, ParamValue, Value};
+use sous_engine::{Blackboard, ParamValue, Value, ValueType};
 use sous_report::telemetry::tool_work;
 use sous_report::{Criterion, Metric, MetricValue, TelemetrySample, Unit};
+use sous_sim::dough::DoughSheet;
 use sous_sim::Cell;
 
 use super::dough_truth;
 use super::food_truth::{self, SliceTruth};
 
 /// Every measure with what it reports and the parameters it takes.
-pub const MEASURES: [(&str, &str); 15] = [
+pub const MEASURES: [(&str, &str); 17] = [
     (
         "dough.shape_error",
         "largest axis deviation from `target_diameter` (ratio)",
@@ -25,6 +26,14 @@ pub const MEASURES: [(&str, &str); 15] = [
         "equivalent diameter of the sheet, m (`target_diameter` needed)",
     ),
     ("dough.thickness_mean", "mean thickness inside the sheet, m"),
+    (
+        "dough.probe_error",
+        "a probe's `reading` minus the sheet's thickness at the `point` it touched (as the sheet was at the first event `before`, else at the end), m",
+    ),
+    (
+        "value",
+        "a number the tree wrote (`value: $key`), in `unit` (m, ratio, n, s, j or count; default m)",
+    ),
     (
         "dough.thickness_std",
         "thickness spread inside the sheet, m",
@@ -76,6 +85,8 @@ pub struct RunRecord<'a> {
     pub initial_volume: Option<f64>,
     /// Times of each event label.
     pub events: &'a BTreeMap<String, Vec<f64>>,
+    /// The dough as it was at the first event of each label.
+    pub first_dough: &'a BTreeMap<String, DoughSheet>,
     /// Seconds each node kind was the active node's kind, summed per tick.
     pub running: &'a BTreeMap<String, f64>,
 }
@@ -248,6 +259,57 @@ pub fn evaluate(def: &MetricDef, run: &RunRecord<'_>) -> Result<Metric, String> 
                 f(t.volume_drift),
                 None,
             )
+        }
+        "dough.probe_error" => {
+            let reading = required(def, board, "reading")?;
+            let point = param(def, board, "point")?
+                .and_then(|v| v.coerce(ValueType::Vector3))
+                .and_then(|v| match v {
+                    Value::Vector3(p) => Some(p),
+                    _ => None,
+                })
+                .ok_or("`dough.probe_error` needs `point`: [x, y, z] (m, world), where the probe touched")?;
+            if !(reading.is_finite() && point.iter().all(|c| c.is_finite())) {
+                let key = text(def, board, "key")?.unwrap_or_else(|| "probe_error_m".into());
+                return Err(format!("`{key}`: the probe wrote no reading (did it run?)"));
+            }
+            // A probe dents the dough it reads: the truth is the sheet before any probe.
+            let sheet = match text(def, board, "before")? {
+                None => dough()?,
+                Some(label) => run.first_dough.get(&label).ok_or_else(|| {
+                    format!("`dough.probe_error`: no `{label}` event happened (`before: {label}`)")
+                })?,
+            };
+            let truth = sheet.thickness_at(point[0], point[1]);
+            let label = text(def, board, "label_text")?.unwrap_or_else(|| "probe − truth".into());
+            let key = text(def, board, "key")?.unwrap_or_else(|| "probe_error_m".into());
+            let label = format!(
+                "{label} ({:.2} vs {:.2} mm at {:.0}, {:.0} mm)",
+                reading * 1e3,
+                truth * 1e3,
+                point[0] * 1e3,
+                point[1] * 1e3
+            );
+            return Ok(
+                Metric::new(&key, &label, Unit::Metre, f(reading - truth)).with_criterion(stated)
+            );
+        }
+        "value" => {
+            let v = required(def, board, "value")?;
+            let unit = match text(def, board, "unit")?.as_deref() {
+                None | Some("m") => Unit::Metre,
+                Some("ratio") => Unit::Ratio,
+                Some("n") => Unit::Newton,
+                Some("s") => Unit::Second,
+                Some("j") => Unit::Joule,
+                Some("count") => Unit::Count,
+                Some(other) => {
+                    return Err(format!(
+                        "`value`: unit `{other}` is none of m, ratio, n, s, j, count"
+                    ))
+                }
+            };
+            ("value", "value", unit, f(v), None)
         }
         "events.count" => {
             let label = text(def, board, "label")?

@@ -13,10 +13,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use sous::view::ViewServer;
-use sous_engine::yaml::report::{MetricDef, ReportDef};
+use sous_engine::yaml::report::{MetricDef, ProgressItem, ReportDef};
 use sous_engine::yaml::{Diagnostic, LoadFailure};
 use sous_engine::{yaml, Runner, Status, Stop, Tree, Value};
-use sous_report::figures::{force_position_plot, outline_plot, slice_thickness_plot};
+use sous_report::figures::{
+    force_position_plot, outline_plot, slice_thickness_plot, step_progress_plot, StepHistory,
+};
 use sous_report::plots::{EventMarker, TargetCircle};
 use sous_report::tree_map::tree_map;
 use sous_report::{
@@ -246,7 +248,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     let mut telemetry = outputs.telemetry(&[])?.keep_samples();
 
     let initial_volume = cell.dough().map(|d| d.volume());
-    let mut watch = Watch::new(&report, &cell, successes);
+    let mut watch = Watch::new(&report, &cell, tree.blackboard(), successes);
     let mut telemetry_error = None;
     let runner = Runner::new().max_seconds(args.max_seconds)?;
     let started = Instant::now();
@@ -262,7 +264,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         // Every tick: the telemetry's buffer holds well under a second of rows, and the
         // trace's would otherwise hold tens of seconds of events.
         trace.flush();
-        watch.after_tick(&report, cell, &kind);
+        watch.after_tick(&report, cell, tree.blackboard(), &kind);
         if !args.quiet && watch.throttle.due(cell.state().time) {
             eprintln!(
                 "{}",
@@ -300,6 +302,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         max_force_n: record.max_force_n,
         initial_volume,
         events: &watch.events,
+        first_dough: &watch.first_dough,
         running: &watch.running,
     };
     let mut metrics = Vec::new();
@@ -459,6 +462,35 @@ fn save_world_plots(
             )?;
         }
     }
+    if watch.history.shape_error.len() > 1 {
+        let criterion = |key: &str| {
+            metrics
+                .iter()
+                .find(|m| m.key == key)
+                .and_then(|m| m.criterion)
+        };
+        let bound = match criterion("shape_error") {
+            Some(sous_report::Criterion::AtMost(b)) => Some(b),
+            _ => None,
+        };
+        let band = match criterion("thickness_mean_m") {
+            Some(sous_report::Criterion::Within { target, tolerance }) => Some((target, tolerance)),
+            _ => None,
+        };
+        let step = report.events.first().map_or("step", |e| e.label.as_str());
+        // A value the tree saw at step k's event was measured before that step: its
+        // measurement of step k is the one the next step (or the end) found.
+        let mut history = watch.history.clone();
+        let seen = report.progress.iter().filter(|p| p.unit == "percent");
+        for ((_, values), p) in history.seen.iter_mut().zip(seen) {
+            values.remove(0);
+            values.push(progress_value(p, board).unwrap_or(f64::NAN));
+        }
+        outputs.save_plot(
+            "shape_thickness",
+            &step_progress_plot(&history, step, bound, band).render()?,
+        )?;
+    }
     if let Some(food) = cell.food() {
         let slices = food_truth::slices(food);
         if !slices.thickness_m.is_empty() {
@@ -587,14 +619,25 @@ struct Watch {
     events: BTreeMap<String, Vec<f64>>,
     successes: EventSuccesses,
     outlines: Vec<Outline>,
+    /// The dough as it was at the first event of each label (a probe's measure reads the
+    /// sheet before any probe pressed it).
+    first_dough: BTreeMap<String, sous_sim::dough::DoughSheet>,
+    /// The dough after each step (the first event label), for the progress plot; the
+    /// values the tree saw are those on the blackboard at each step's event.
+    history: StepHistory,
     running: BTreeMap<String, f64>,
     last_t: f64,
     throttle: ProgressThrottle,
 }
 
 impl Watch {
-    fn new(report: &ReportDef, cell: &Cell, successes: EventSuccesses) -> Self {
-        Watch {
+    fn new(
+        report: &ReportDef,
+        cell: &Cell,
+        board: &sous_engine::Blackboard,
+        successes: EventSuccesses,
+    ) -> Self {
+        let mut watch = Watch {
             events: report
                 .events
                 .iter()
@@ -606,13 +649,23 @@ impl Watch {
                 .and_then(dough_truth::outline)
                 .into_iter()
                 .collect(),
+            first_dough: BTreeMap::new(),
+            history: StepHistory::default(),
             running: BTreeMap::new(),
             last_t: 0.0,
             throttle: ProgressThrottle::new(PROGRESS_PERIOD_S),
-        }
+        };
+        watch.record_step(report, cell, board);
+        watch
     }
 
-    fn after_tick(&mut self, report: &ReportDef, cell: &Cell, kind: &str) {
+    fn after_tick(
+        &mut self,
+        report: &ReportDef,
+        cell: &Cell,
+        board: &sous_engine::Blackboard,
+        kind: &str,
+    ) {
         let t = cell.state().time;
         if !kind.is_empty() {
             *self.running.entry(kind.to_string()).or_insert(0.0) += t - self.last_t;
@@ -621,9 +674,44 @@ impl Watch {
         for (event, time) in self.successes.drain() {
             let label = &report.events[event].label;
             self.events.entry(label.clone()).or_default().push(time);
-            if let Some(o) = cell.dough().and_then(dough_truth::outline) {
-                self.outlines.push(o);
+            if let Some(dough) = cell.dough() {
+                self.outlines.extend(dough_truth::outline(dough));
+                if !self.first_dough.contains_key(label) {
+                    self.first_dough.insert(label.clone(), dough.clone());
+                }
             }
+            if event == 0 {
+                self.record_step(report, cell, board);
+            }
+        }
+    }
+
+    /// The dough after a step (an event of the first label of `report.events`, or the start):
+    /// the truth's shape error against the target the report checks, its thickness, and the
+    /// ratios the tree's progress values show (the camera's shape error).
+    fn record_step(&mut self, report: &ReportDef, cell: &Cell, board: &sous_engine::Blackboard) {
+        let Some(dough) = cell.dough() else {
+            return;
+        };
+        let target = report
+            .metrics
+            .iter()
+            .find(|m| m.measure == "dough.shape_error")
+            .and_then(|m| param_f64(m, "target_diameter", board))
+            .unwrap_or(f64::NAN);
+        let truth = dough_truth::measure(dough, target, None);
+        let h = &mut self.history;
+        h.shape_error.push(truth.shape_error);
+        h.thickness_mean_m.push(truth.thickness_mean_m);
+        h.thickness_std_m.push(truth.thickness_std_m);
+        let seen = report.progress.iter().filter(|p| p.unit == "percent");
+        for (k, p) in seen.enumerate() {
+            if h.seen.len() <= k {
+                h.seen.push((p.label.clone(), Vec::new()));
+            }
+            h.seen[k]
+                .1
+                .push(progress_value(p, board).unwrap_or(f64::NAN));
         }
     }
 
@@ -637,17 +725,22 @@ impl Watch {
             })
             .collect();
         for p in &report.progress {
-            let mut v = tree.blackboard().get(&p.key).cloned();
-            for f in &p.fields {
-                v = v.and_then(|v| v.field(f));
-            }
             items.push((
                 p.label.clone(),
-                Progress::value(v.as_ref().and_then(Value::as_f64), &p.unit),
+                Progress::value(progress_value(p, tree.blackboard()), &p.unit),
             ));
         }
         Progress { t, items, node }.line()
     }
+}
+
+/// A progress value of `report.progress` now, when the tree has written it as a number.
+fn progress_value(p: &ProgressItem, board: &sous_engine::Blackboard) -> Option<f64> {
+    let mut v = board.get(&p.key).cloned();
+    for f in &p.fields {
+        v = v.and_then(|v| v.field(f));
+    }
+    v.as_ref().and_then(Value::as_f64)
 }
 
 /// The deepest running node (a leaf, or the control node between two leaves) and its kind,

@@ -19,17 +19,12 @@ use super::spanned::{Yaml, YamlData};
 pub use crate::def::{MetricDef, ProgressItem, ReportDef, ReportEvent};
 
 use crate::def::{NodeDef, Param, ParamValue, TreeDef};
-use crate::value::Value;
 
 const REPORT_KEYS: [&str; 3] = ["events", "progress", "metrics"];
 const PROGRESS_UNITS: [&str; 5] = ["percent", "mm", "n", "s", "number"];
 
 /// Reads `report:`; every problem becomes a diagnostic in `out`.
-pub(crate) fn read_report(
-    section: &Yaml,
-    blackboard: &BTreeMap<String, Value>,
-    out: &mut Vec<Diagnostic>,
-) -> ReportDef {
+pub(crate) fn read_report(section: &Yaml, out: &mut Vec<Diagnostic>) -> ReportDef {
     let mut report = ReportDef::default();
     let Some(entries) = section.as_map() else {
         out.push(Diagnostic::error(
@@ -53,14 +48,14 @@ pub(crate) fn read_report(
             }
             "progress" => {
                 for item in list(value, "report.progress", out) {
-                    if let Some(p) = progress(item, blackboard, out) {
+                    if let Some(p) = progress(item, out) {
                         report.progress.push(p);
                     }
                 }
             }
             "metrics" => {
                 for item in list(value, "report.metrics", out) {
-                    if let Some(m) = metric(item, blackboard, out) {
+                    if let Some(m) = metric(item, out) {
                         report.metrics.push(m);
                     }
                 }
@@ -74,12 +69,39 @@ pub(crate) fn read_report(
     report
 }
 
-/// Checks that every event names a node of the tree: a renamed node must not silently
-/// leave a report counting nothing.
+/// Checks that every event names a node of the tree (a renamed node must not silently leave
+/// a report counting nothing), and that every `$key` a metric reads is an initial blackboard
+/// entry or an entry a node of the main tree binds (the report is read after the run, and a
+/// key nothing declares or binds is a typo; a progress value may show any entry).
 pub(crate) fn check_report_nodes(tree: &TreeDef, out: &mut Vec<Diagnostic>) {
     let Some(report) = &tree.report else {
         return;
     };
+    let mut known: BTreeSet<&str> = tree.blackboard.keys().map(String::as_str).collect();
+    collect_refs(&tree.root, &mut known);
+    for (param, key) in report
+        .metrics
+        .iter()
+        .flat_map(|m| m.params.values())
+        .filter_map(|p| match &p.value {
+            ParamValue::Ref { key, .. } => Some((p, key)),
+            ParamValue::Literal(_) => None,
+        })
+    {
+        if known.contains(key.as_str()) {
+            continue;
+        }
+        let d = Diagnostic::error(
+            &param.span,
+            format!(
+                "`report` reads `${key}`, which the tree's `blackboard:` does not declare and no node of the main tree binds"
+            ),
+        );
+        out.push(match closest(key, known.iter().copied()) {
+            Some(close) => d.with_hint(format!("did you mean `${close}`?")),
+            None => d.with_hint(format!("declare `{key}` under `blackboard:`")),
+        });
+    }
     let mut names = BTreeSet::new();
     collect_names(&tree.root, &mut names);
     for s in tree.subtrees.values() {
@@ -101,6 +123,19 @@ pub(crate) fn check_report_nodes(tree: &TreeDef, out: &mut Vec<Diagnostic>) {
             }
             out.push(d);
         }
+    }
+}
+
+/// The keys that `node` and its descendants bind with `$key` parameters (in the main tree's
+/// scope: a subtree's own nodes are not walked).
+fn collect_refs<'a>(node: &'a NodeDef, keys: &mut BTreeSet<&'a str>) {
+    for p in node.params.values() {
+        if let ParamValue::Ref { key, .. } = &p.value {
+            keys.insert(key);
+        }
+    }
+    for c in &node.children {
+        collect_refs(c, keys);
     }
 }
 
@@ -215,15 +250,9 @@ fn event(v: &Yaml, out: &mut Vec<Diagnostic>) -> Option<ReportEvent> {
     })
 }
 
-/// A literal, or a `$key` reference. A metric's reference must name an initial blackboard
-/// entry (the report is read after the run, but a target nothing declares is a typo far more
-/// often than a late write); a progress value may show what the tree writes as it runs.
-fn reference(
-    v: &Yaml,
-    blackboard: &BTreeMap<String, Value>,
-    declared: bool,
-    out: &mut Vec<Diagnostic>,
-) -> Option<ParamValue> {
+/// A literal, or a `$key` reference (which key it may name is checked with the whole tree,
+/// by [`check_report_nodes`]).
+fn reference(v: &Yaml, out: &mut Vec<Diagnostic>) -> Option<ParamValue> {
     if let Some(s) = v.as_str() {
         if s.starts_with('$') && !s.starts_with("$$") {
             let Some((key, fields)) = parse_ref(s) else {
@@ -233,20 +262,6 @@ fn reference(
                 ));
                 return None;
             };
-            if declared && !blackboard.contains_key(&key) {
-                let mut d = Diagnostic::error(
-                    &v.span,
-                    format!(
-                        "`report` reads `${key}`, which the tree's `blackboard:` does not declare"
-                    ),
-                );
-                d = match closest(&key, blackboard.keys().map(String::as_str)) {
-                    Some(close) => d.with_hint(format!("did you mean `${close}`?")),
-                    None => d.with_hint(format!("declare `{key}` under `blackboard:`")),
-                };
-                out.push(d);
-                return None;
-            }
             return Some(ParamValue::Ref { key, fields });
         }
     }
@@ -259,11 +274,7 @@ fn reference(
     }
 }
 
-fn progress(
-    v: &Yaml,
-    blackboard: &BTreeMap<String, Value>,
-    out: &mut Vec<Diagnostic>,
-) -> Option<ProgressItem> {
+fn progress(v: &Yaml, out: &mut Vec<Diagnostic>) -> Option<ProgressItem> {
     let entries = map(v, "report.progress", out)?;
     unknown_keys(entries, &["label", "value", "unit"], "report.progress", out);
     let label = string_field(v, "label", "report.progress", out)?;
@@ -287,7 +298,7 @@ fn progress(
         ));
         return None;
     };
-    match reference(value, blackboard, false, out)? {
+    match reference(value, out)? {
         ParamValue::Ref { key, fields } => Some(ProgressItem {
             label,
             key,
@@ -305,11 +316,7 @@ fn progress(
     }
 }
 
-fn metric(
-    v: &Yaml,
-    blackboard: &BTreeMap<String, Value>,
-    out: &mut Vec<Diagnostic>,
-) -> Option<MetricDef> {
+fn metric(v: &Yaml, out: &mut Vec<Diagnostic>) -> Option<MetricDef> {
     let entries = map(v, "report.metrics", out)?;
     let measure = string_field(v, "measure", "report.metrics", out)?;
     let mut params = BTreeMap::new();
@@ -324,7 +331,7 @@ fn metric(
             ));
             continue;
         }
-        if let Some(p) = reference(value, blackboard, true, out) {
+        if let Some(p) = reference(value, out) {
             params.insert(
                 k.text.clone(),
                 Param {

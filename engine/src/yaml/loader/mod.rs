@@ -242,7 +242,7 @@ impl Loader<'_> {
         let report = main
             .doc
             .get("report")
-            .map(|r| super::report::read_report(r, &blackboard, &mut self.diagnostics));
+            .map(|r| super::report::read_report(r, &mut self.diagnostics));
         let tree = TreeDef {
             name,
             scene,
