@@ -49,6 +49,9 @@ pub struct Stroke {
     /// Planned height of the pin's underside above the table (m): the thickness the stroke
     /// rolls the dough to.
     pub gap: f64,
+    /// The dough's area the camera saw when the stroke was planned (m²): the next plan tells
+    /// from it whether the stroke spread the dough at all.
+    pub area_seen: f64,
 }
 
 /// How strokes are sized. The gap rule is a one-dimensional volume balance, a planning model
@@ -176,6 +179,10 @@ const LOCAL_STRIPS: [f64; 3] = [0.05, 0.04, 0.03];
 /// A stroke shorter than this (m of axis growth) is not worth rolling: the camera cannot see
 /// it, and the loop would spin on strokes that change nothing.
 const SMALLEST_GROWTH: f64 = 5e-4;
+/// Relative area growth below which the last stroke counts as not having spread the dough:
+/// the camera's area scatters by about 0.1 % between frames, a stroke that lands grows it by
+/// 1 % or more.
+const STALLED_GROWTH: f64 = 0.005;
 
 impl StrokePlanner {
     /// Whether a stroke that lengthens each axis by `growth_of` it (m) keeps every axis within
@@ -273,7 +280,19 @@ impl StrokePlanner {
                 .fold(f64::INFINITY, f64::min);
             mean.min(rolled_before)
         };
-        let lowest_gap = (mean * (1.0 - self.max_reduction)).max(self.min_gap * target.thickness);
+        // A step below the mean thickness; but when the last stroke did not spread the dough
+        // (its area grew by less than STALLED_GROWTH), the mean is an overestimate (the dough
+        // holds less than the target area × thickness: a wider target) and the step is taken
+        // from the gap the stroke starts from, so each repeat goes lower until one bites.
+        // Measured: 68 strokes at 11.2 mm on a 28 cm target, none touching, without it;
+        // always stepping from the start gap made 6 of 20 default seeds fail instead of 4.
+        let stalled = earlier
+            .last()
+            .is_some_and(|e| m.area < e.area_seen * (1.0 + STALLED_GROWTH));
+        let lowest_gap = |t: f64| {
+            let from = if stalled { t } else { mean };
+            (from * (1.0 - self.max_reduction)).max(self.min_gap * target.thickness)
+        };
         let full = short.iter().find_map(|a| {
             growth_for(a).map(|g| {
                 let (angle, reach, back) = steer(m, target, a);
@@ -301,7 +320,7 @@ impl StrokePlanner {
                         .filter(|&&strip| strip < reach)
                         .find_map(|&strip| {
                             let s0 = reach - strip;
-                            let most = strip * (t / lowest_gap - 1.0);
+                            let most = strip * (t / lowest_gap(t) - 1.0);
                             [1.0, 0.5, 0.25]
                                 .into_iter()
                                 .map(|f| (f * wanted).min(most))
@@ -338,7 +357,7 @@ impl StrokePlanner {
         // stroke the strip ahead of where it is set down.
         let rolled = plan.reach - plan.set_down;
         let t = thickness_along(direction);
-        let gap = (t * rolled / (rolled + plan.growth)).max(lowest_gap);
+        let gap = (t * rolled / (rolled + plan.growth)).max(lowest_gap(t));
         // A full stroke is set down on the bare table beyond the near edge (not pressed into
         // the dough, and no step left where it stood) and rolls off the far edge.
         let ahead = plan.reach + self.overrun;
@@ -357,6 +376,7 @@ impl StrokePlanner {
             length,
             deficit: extent_deficit / 2.0,
             gap,
+            area_seen: m.area,
         })
     }
 }
@@ -457,15 +477,42 @@ mod tests {
         assert!((steered.end[0] - (0.5 - 0.12)).abs() < 1e-12);
     }
 
-    #[test]
-    fn the_gap_comes_down_in_steps_and_stops_below_the_target_thickness() {
-        // A small thick lump: the balance asks for more than a 30 % step down.
+    /// A small thick lump, 8 cm across on one axis, 50 cm² seen.
+    fn lump() -> DoughMeasurement {
         let mut lump = dough(vec![AxisExtent {
             angle: 0.0,
             plus: 0.04,
             minus: 0.04,
         }]);
         lump.area = 0.005;
+        lump
+    }
+
+    #[test]
+    fn a_stroke_that_did_not_spread_the_dough_is_followed_by_a_lower_one() {
+        // A small thick lump, held at 85 % of the mean estimate; the camera then sees the
+        // same area: that stroke rolled above the dough. The next one the same way steps down
+        // from its gap, where one after a stroke that spread the dough stays at 85 % of the
+        // (new) mean.
+        let lump = lump();
+        let planner = StrokePlanner::default();
+        let first = planner.plan(&lump, &TARGET, 0.0, &[]).unwrap();
+        let again = planner.plan(&lump, &TARGET, 0.0, &[first]).unwrap();
+        assert!(
+            (again.gap - 0.85 * first.gap).abs() < 1e-12,
+            "{}",
+            again.gap
+        );
+        let mut spread = lump.clone();
+        spread.area = 0.0052;
+        let after = planner.plan(&spread, &TARGET, 0.0, &[first]).unwrap();
+        assert!((after.gap - 0.85 * TARGET.mean_thickness(0.0052)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_gap_comes_down_in_steps_and_stops_below_the_target_thickness() {
+        // A small thick lump: the balance asks for more than a 30 % step down.
+        let lump = lump();
         let s = StrokePlanner::default()
             .plan(&lump, &TARGET, 0.0, &[])
             .unwrap();
