@@ -1,5 +1,6 @@
 //! The dough-rolling mission through the `sous` binary on the simulated cell: the default ball
-//! and three other starts rolled into the target circle (judged on ground truth), a camera that
+//! and three other starts rolled into the target circle (judged on ground truth) to seed 003's
+//! thickness, a target the dough cannot make refused once its volume is probed, a camera that
 //! cannot see the markers fails the mission cleanly (reason, full report, arm parked up), and
 //! the same tree, scene and seed give byte-identical traces and metrics.
 
@@ -191,16 +192,81 @@ fn the_default_ball_is_rolled_into_the_target_circle() {
     assert!(metric(&r, "max_force_n") < 30.0);
     let strokes = metric(&r, "strokes");
     assert!((10.0..=60.0).contains(&strokes), "{strokes} strokes");
+    // Seed 003's thickness, by the truth and by the probes (which read each line's crest).
+    let mean = metric(&r, "thickness_mean_m");
+    assert!((mean - 0.0033).abs() <= 0.0002, "thickness mean {mean} m");
+    let probed = metric(&r, "probe_thickness_mean_m");
+    assert!((probed - mean).abs() <= 0.0002, "probes' mean {probed} m");
+    // Where the pin rests on the sheet's crest, it reads the truth there to 0.1 mm.
+    let centre = metric(&r, "probe_error_centre_m");
+    assert!(centre.abs() <= 1e-4, "centre probe − truth {centre} m");
+}
+
+/// A 28 cm target with the default ball (1.36e-4 m³ makes it 2.2 mm thick): once the sheet
+/// covers 60 % of it, the volume probe fails the mission saying what to change, well before the
+/// hour a blind loop would roll, with the report written and the arm parked.
+#[test]
+fn a_target_the_dough_cannot_make_fails_once_probed_saying_what_to_change() {
+    let out = OutDir::new("mission-infeasible");
+    let tree = fs::read_to_string(repo("trees/dough_rolling.yaml")).expect("tree");
+    let wider = tree.replace("  target_diameter: 0.24\n", "  target_diameter: 0.28\n");
+    assert_ne!(wider, tree, "the tree's target_diameter line moved");
+    let file = out.join("wide_target.yaml");
+    fs::create_dir_all(&*out).expect("out dir");
+    fs::write(&file, wider).expect("write tree");
+    let run = sous(&[
+        "run",
+        file.to_str().expect("utf-8 path"),
+        "--scene",
+        repo("trees/scenes/pizza_ball.yaml")
+            .to_str()
+            .expect("utf-8 path"),
+        "--quiet",
+        "--frames",
+        "none",
+        "--out",
+        out.join("run").to_str().expect("utf-8 path"),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    let r = report(&out.join("run"));
+    let reason = r["reason"].as_str().expect("a reason");
+    assert!(
+        reason.starts_with("volume_fits: infeasible_target") && reason.contains("too thin"),
+        "{reason}"
+    );
+    // The advice: the diameter this dough makes 3.3 mm thick (truth: 229 mm; the probes read
+    // crests, so the estimate runs a little high).
+    let advised: f64 = reason
+        .split("target_diameter: ")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .and_then(|s| s.parse().ok())
+        .expect("an advised target_diameter");
+    assert!((0.225..=0.25).contains(&advised), "advised {advised} m");
+    assert!(r["sim_time_s"].as_f64().expect("time") < 2500.0);
+    let z = last_tcp_z(&out.join("run"));
+    assert!((z - 0.30).abs() < 0.01, "TCP z at the end {z} m");
 }
 
 /// The other starts: the mission succeeds (the camera says within 4 %) and the truth agrees
-/// within seed 003's 5 % bound (measured 3.2–4.4 %), the spread within 0.3 mm (0.08–0.11).
+/// within seed 003's 5 % bound (measured 3.2–4.4 %), the spread within 0.3 mm (0.06–0.11):
+/// an ellipse, a long one (aspect 2.5), a ball 2 cm and one 4 cm off the workspace centre
+/// (steered back inside the markers), a blob, and a stiffer dough.
 #[test]
-fn an_ellipse_an_off_centre_ball_and_a_blob_are_rolled_round_too() {
+fn ellipses_off_centre_balls_a_blob_and_a_stiffer_dough_are_rolled_round_too() {
     for (scene, name) in [
         ("trees/scenes/pizza_ellipse.yaml", "mission-ellipse"),
+        (
+            "trees/scenes/pizza_ellipse_long.yaml",
+            "mission-ellipse-long",
+        ),
         ("trees/scenes/pizza_offcentre.yaml", "mission-offcentre"),
+        (
+            "trees/scenes/pizza_offcentre_far.yaml",
+            "mission-offcentre-far",
+        ),
         ("trees/scenes/pizza_blob.yaml", "mission-blob"),
+        ("trees/scenes/pizza_stiff.yaml", "mission-stiff"),
     ] {
         let r = mission(scene, name);
         assert_eq!(r["status"], "success", "{scene}");
@@ -212,13 +278,14 @@ fn an_ellipse_an_off_centre_ball_and_a_blob_are_rolled_round_too() {
 }
 
 /// The default ball under other camera noise: the seed draws the camera's noise and the
-/// worktop's texture, not the dough. Not met: 16 of seeds 1–20 succeed (truth 3.17–4.97 %);
-/// on seeds 6, 11, 14 and 15 a lobe ends 5.5–7.0 % long. The planner never makes a lobe the
-/// worst axis, but the strokes on the notch beside it grow it up to the notch's deviation,
+/// worktop's texture, not the dough. Not met: 14 of seeds 1–20 succeed (truth 3.28–4.87 %);
+/// on seeds 8, 9, 11, 14, 15 and 20 the planner runs out of strokes with a lobe at 5.0–6.5 %
+/// (seed 14: the camera said 3.8 % where the truth had 5.0 %). The planner never makes a lobe
+/// the worst axis, but the strokes on the notch beside it grow it up to the notch's deviation,
 /// and a stricter limit on lobes blocked every stroke early (see `StrokePlanner::keeps_shape`).
 /// Run with `cargo test --release --test dough_mission -- --ignored`.
 #[test]
-#[ignore = "the mission fails on 4 of 20 camera-noise seeds (a lobe past 5 %)"]
+#[ignore = "the mission fails on 6 of 20 camera-noise seeds (a lobe past 5 %)"]
 fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
     let mut failed = Vec::new();
     for seed in 1..=20 {
@@ -239,4 +306,35 @@ fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
         }
     }
     assert!(failed.is_empty(), "seed, status, shape error: {failed:?}");
+}
+
+/// Every other shipped start succeeds within seed 003's bounds. Not met at the default seed:
+/// the rounder ellipse succeeds (3.8 %), but the disc ends at 5.06 % and the softer dough at
+/// 5.09 % (each accepted by the camera within the bound when no stroke is left), more dough
+/// (1.45e-4 m³) at 6.0 % and the rough blob (roughness 0.35) at 8.3 % (lobes no stroke can
+/// take back). Run with `cargo test --release --test dough_mission -- --ignored`.
+#[test]
+#[ignore = "4 of these 5 starts end past seed 003's 5 % bound"]
+fn a_disc_a_rough_blob_softer_dough_and_more_dough_are_rolled_round() {
+    let mut failed = Vec::new();
+    for scene in ["disc", "blob_rough", "soft", "heavy", "ellipse_round"] {
+        let out = OutDir::new(&format!("mission-{scene}"));
+        sous(&[
+            "run",
+            "trees/dough_rolling.yaml",
+            "--scene",
+            &format!("trees/scenes/pizza_{scene}.yaml"),
+            "--quiet",
+            "--frames",
+            "none",
+            "--out",
+            out.to_str().expect("utf-8 path"),
+        ]);
+        let r = report(&out);
+        let shape = metric(&r, "shape_error");
+        if r["status"] != "success" || shape > 0.05 {
+            failed.push((scene, r["status"].clone(), shape));
+        }
+    }
+    assert!(failed.is_empty(), "scene, status, shape error: {failed:?}");
 }

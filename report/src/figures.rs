@@ -60,25 +60,32 @@ pub fn slice_thickness_plot(thickness_m: &[f64], band: Option<(f64, f64)>) -> Li
     let mut top = thickness_m.iter().copied().fold(0.0, f64::max);
     if let Some((target, tolerance)) = band {
         top = top.max(target + tolerance);
-        panel = panel.series(
-            Series::new("target", &xs, &[target * 1000.0; 2])
-                .color(PALETTE[2])
-                .width(1.5),
-        );
-        if tolerance > 0.0 {
-            for (label, y) in [("tolerance", target + tolerance), ("", target - tolerance)] {
-                panel = panel.series(
-                    Series::new(label, &xs, &[y * 1000.0; 2])
-                        .color(PALETTE[3])
-                        .style(LineStyle::Dashed)
-                        .width(1.2),
-                );
-            }
-        }
+        panel = target_band(panel, xs, target, tolerance);
     }
     LinePlot::new("Slice thickness against the target", "slice")
         .size(900, 500)
         .panel(panel.y_range(0.0, top * 1000.0 * 1.15 + 0.1))
+}
+
+/// A thickness target (m, drawn in mm) across `xs`, with dashed lines at ± `tolerance` when
+/// there is one.
+fn target_band(mut panel: Panel, xs: [f64; 2], target: f64, tolerance: f64) -> Panel {
+    panel = panel.series(
+        Series::new("target", &xs, &[target * 1000.0; 2])
+            .color(PALETTE[2])
+            .width(1.5),
+    );
+    if tolerance > 0.0 {
+        for (label, y) in [("tolerance", target + tolerance), ("", target - tolerance)] {
+            panel = panel.series(
+                Series::new(label, &xs, &[y * 1000.0; 2])
+                    .color(PALETTE[3])
+                    .style(LineStyle::Dashed)
+                    .width(1.2),
+            );
+        }
+    }
+    panel
 }
 
 /// The dough after each step of a run (step 0: before the first), as the truth has it and as
@@ -157,19 +164,7 @@ pub fn step_progress_plot(
                 .width(1.0),
         );
     if let Some((target, tolerance)) = thickness_band {
-        thickness = thickness.series(
-            Series::new("target", &ends, &[target * 1000.0; 2])
-                .color(PALETTE[2])
-                .width(1.5),
-        );
-        for (label, y) in [("tolerance", target + tolerance), ("", target - tolerance)] {
-            thickness = thickness.series(
-                Series::new(label, &ends, &[y * 1000.0; 2])
-                    .color(PALETTE[3])
-                    .style(LineStyle::Dashed)
-                    .width(1.2),
-            );
-        }
+        thickness = target_band(thickness, ends, target, tolerance);
     }
     LinePlot::new(format!("Shape error and thickness, {step} by {step}"), step)
         .size(1000, 800)
@@ -291,6 +286,44 @@ mod tests {
                 40
             ));
         }
+    }
+
+    #[test]
+    fn step_plot_draws_the_truth_and_the_camera_from_its_first_look() {
+        let history = StepHistory {
+            shape_error: vec![0.40, 0.20, 0.08, 0.03],
+            thickness_mean_m: vec![0.012, 0.006, 0.004, 0.0033],
+            thickness_std_m: vec![0.003, 0.001, 0.0003, 0.0001],
+            seen: vec![("camera".into(), vec![f64::NAN, 0.21, 0.09, 0.035])],
+        };
+        let r = step_progress_plot(&history, "stroke", Some(0.05), Some((0.0033, 0.0002)))
+            .render()
+            .expect("render");
+        let (shape, thickness) = (r.axes[0], r.axes[1]);
+        // Inside the frame (the first and last steps lie on its edges).
+        for k in 1..3 {
+            let x = k as f64;
+            let truth = shape.to_px(x, history.shape_error[k] * 100.0);
+            assert!(
+                has_color_near(&r.image, truth, 1, PALETTE[0], 60),
+                "step {k}"
+            );
+            let mean = thickness.to_px(x, history.thickness_mean_m[k] * 1000.0);
+            assert!(
+                has_color_near(&r.image, mean, 1, PALETTE[0], 60),
+                "step {k}"
+            );
+        }
+        // The camera's curve starts at its first measurement (step 1), not at a made-up 0.
+        let seen = shape.to_px(2.0, 9.0);
+        assert!(has_color_near(&r.image, seen, 2, PALETTE[1], 60));
+        assert!(!has_color_near(
+            &r.image,
+            shape.to_px(0.0, 0.0),
+            3,
+            PALETTE[1],
+            60
+        ));
     }
 
     #[test]

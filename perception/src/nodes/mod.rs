@@ -6,7 +6,7 @@ mod dough;
 mod locate_item;
 mod marker;
 
-pub use dough::{DoughWithinTolerance, PlanStroke};
+pub use dough::{DoughVolumeFits, DoughWithinTolerance, PlanStroke};
 pub use locate_item::LocateItem;
 pub use marker::{BoardMoved, MarkerPose, MarkerVisible};
 
@@ -24,6 +24,10 @@ pub fn register<W: Camera + 'static>(registry: &mut Registry<W>) -> Result<(), R
     })?;
     add(registry, PlanStroke::spec(), || {
         Ok(Box::new(PlanStroke::new()?))
+    })?;
+    // A judgement of measurements: no camera, so not `Patient`.
+    registry.register_action(DoughVolumeFits::spec(), |_| {
+        Ok(Box::new(DoughVolumeFits) as Box<dyn Action<W>>)
     })?;
     add(registry, MarkerVisible::spec(), || {
         Ok(Box::new(MarkerVisible::new()?))

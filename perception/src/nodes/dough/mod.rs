@@ -1,5 +1,6 @@
-//! Shared by the dough nodes (`dough_within_tolerance`, `plan_stroke`): the deviation map one
-//! writes and the other reads back, the stroke map, and measuring the dough on a fresh frame.
+//! The dough nodes (`dough_within_tolerance`, `plan_stroke`, `dough_volume_fits`) and what the
+//! first two share: the deviation map one writes and the other reads back, the stroke map, and
+//! measuring the dough on a fresh frame.
 
 use std::collections::BTreeMap;
 
@@ -14,9 +15,11 @@ use crate::nodes::{capture, record};
 use crate::pipeline::VisionPipeline;
 use crate::stroke::{DoughTarget, Stroke, StrokePlanner};
 
+mod dough_volume_fits;
 mod dough_within_tolerance;
 mod plan_stroke;
 
+pub use dough_volume_fits::DoughVolumeFits;
 pub use dough_within_tolerance::DoughWithinTolerance;
 pub use plan_stroke::PlanStroke;
 
