@@ -209,18 +209,25 @@ fn the_default_ball_is_rolled_into_the_target_circle() {
 fn a_target_the_dough_cannot_make_fails_once_probed_saying_what_to_change() {
     let out = OutDir::new("mission-infeasible");
     let tree = fs::read_to_string(repo("trees/dough_rolling.yaml")).expect("tree");
-    let wider = tree.replace("  target_diameter: 0.24\n", "  target_diameter: 0.28\n");
-    assert_ne!(wider, tree, "the tree's target_diameter line moved");
+    // The copy names its scene by its full path: it lives in the scratch directory.
+    let scene = repo("trees/scenes/pizza_ball.yaml");
+    let wider = tree
+        .replacen("  target_diameter: 0.24\n", "  target_diameter: 0.28\n", 1)
+        .replacen(
+            "scene: scenes/pizza_ball.yaml\n",
+            &format!("scene: {}\n", scene.display()),
+            1,
+        );
+    assert!(
+        wider.contains("target_diameter: 0.28") && !wider.contains("scene: scenes/"),
+        "the tree's target_diameter or scene line moved"
+    );
     let file = out.join("wide_target.yaml");
     fs::create_dir_all(&*out).expect("out dir");
     fs::write(&file, wider).expect("write tree");
     let run = sous(&[
         "run",
         file.to_str().expect("utf-8 path"),
-        "--scene",
-        repo("trees/scenes/pizza_ball.yaml")
-            .to_str()
-            .expect("utf-8 path"),
         "--quiet",
         "--frames",
         "none",

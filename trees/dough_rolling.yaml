@@ -37,7 +37,6 @@ blackboard:
   # five-point mean × the area seen is the sheet's volume within ≈ 10 %.
   coverage_for_volume: 0.6
   volume_probed: false
-  early_mean: .nan         # that probe's mean thickness, m (NaN: not probed yet)
 # What the run is judged by: the dough model's truth against seed 003's bounds (the camera
 # above stops at 4 % so that its own error stays inside them).
 report:
@@ -57,8 +56,8 @@ report:
     # The hybrid force/position probe against the dough model where it touched (located by
     # the F/T torque along the pin), as the sheet was before the final probes dented it.
     # Shown, not checked: a level pin rests on the crest of its line, and where it rests on
-    # two the torque locates their middle (measured: within 0.03 mm on the sheet, 0.5 mm off
-    # on a rim).
+    # two the torque locates their middle (measured over 125 probes of 25 runs: 114 within
+    # 0.1 mm, median 0.03 mm; up to 2.3 mm off where the pin rested on a rim).
     - { measure: dough.probe_error, reading: $t_centre, point: $p_centre, before: sheet, key: probe_error_centre_m, label_text: "probe − truth, centre" }
     - { measure: dough.probe_error, reading: $t_east, point: $p_east, before: sheet, key: probe_error_east_m, label_text: "probe − truth, east" }
     - { measure: dough.probe_error, reading: $t_north, point: $p_north, before: sheet, key: probe_error_north_m, label_text: "probe − truth, north" }
@@ -82,6 +81,7 @@ tree:
           children:
             - dough_volume_fits:
                 name: volume_fits
+                probed: $volume_probed
                 deviation: $probed_deviation
                 thickness: $early_mean
                 target_diameter: $target_diameter

@@ -112,6 +112,17 @@ pub fn check(def: &MetricDef) -> Result<(), String> {
     })
 }
 
+/// Whether the metric is a check: it states a criterion, or its measure has a default one
+/// (`evaluate`'s: the scene's force limit, the slices asked for).
+pub fn is_check(def: &MetricDef) -> bool {
+    let has = |k: &str| def.params.contains_key(k);
+    match def.measure.as_str() {
+        "arm.max_force" => true,
+        "slices.cut" if has("slices") => true,
+        _ => ["max", "min", "abs_max", "target"].into_iter().any(has),
+    }
+}
+
 /// A parameter's value at the end of the run, a `$ref` resolved from the blackboard.
 pub(super) fn param(
     def: &MetricDef,

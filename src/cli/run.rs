@@ -310,7 +310,10 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     for def in &report.metrics {
         match measures::evaluate(def, &run) {
             Ok(m) => metrics.push(m),
-            Err(e) => unmeasured.push(e),
+            // A metric shown, not checked, that the run never reached (probes of a mission
+            // stopped before them) is not a failed check.
+            Err(e) if measures::is_check(def) => unmeasured.push(e),
+            Err(_) => {}
         }
     }
     save_world_plots(

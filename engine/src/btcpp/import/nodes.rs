@@ -452,7 +452,9 @@ pub(super) fn parse_literal(text: &str, ty: ValueType) -> Value {
             return Value::Int(i);
         }
         if let Ok(f) = s.parse::<f64>() {
-            if f.is_finite() {
+            // `NaN` is how the export writes a float not yet measured (a tree's `.nan`);
+            // other spellings of infinities and NaN stay text.
+            if f.is_finite() || s == "NaN" {
                 return Value::Float(f);
             }
         }

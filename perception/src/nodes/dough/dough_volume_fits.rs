@@ -20,7 +20,7 @@ impl DoughVolumeFits {
             "Bounds the dough's volume by the camera's area × the probes' mean thickness and \
              succeeds when that volume spread over the target circle can give the target \
              thickness (± `tolerance`); otherwise fails with infeasible_target and what to \
-             change. Succeeds without judging while `thickness` is NaN (not probed yet).",
+             change. Succeeds without judging until `probed`.",
         )
         .port(PortDecl::input(
             "deviation",
@@ -28,9 +28,14 @@ impl DoughVolumeFits {
             "the camera's last measurement (`dough_within_tolerance`): its `area`, m²",
         ))
         .port(PortDecl::input(
+            "probed",
+            ValueType::Bool,
+            "whether `thickness` and `deviation` hold a probing yet (false: nothing to judge)",
+        ))
+        .port(PortDecl::input(
             "thickness",
             ValueType::Float,
-            "the mean of probes across the sheet (`measure_thickness`), m; NaN: not yet",
+            "the mean of probes across the sheet (`measure_thickness`), m",
         ))
         .port(PortDecl::input("target_diameter", ValueType::Float, "m").above(0.0))
         .port(PortDecl::input("target_thickness", ValueType::Float, "m").above(0.0))
@@ -65,10 +70,11 @@ fn thickness_over(volume: f64, diameter: f64) -> f64 {
 impl<W> Action<W> for DoughVolumeFits {
     fn on_start(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
         let judged = (|| -> Result<Option<String>, String> {
-            let thickness: f64 = ctx.input("thickness").map_err(|e| e.to_string())?;
-            if thickness.is_nan() {
+            let probed: bool = ctx.input("probed").map_err(|e| e.to_string())?;
+            if !probed {
                 return Ok(None);
             }
+            let thickness: f64 = ctx.input("thickness").map_err(|e| e.to_string())?;
             let deviation: sous_engine::Value =
                 ctx.input("deviation").map_err(|e| e.to_string())?;
             let area = deviation
