@@ -294,25 +294,33 @@ fn ellipses_off_centre_balls_a_blob_and_a_stiffer_dough_are_rolled_round_too() {
 #[test]
 #[ignore = "the mission fails on 6 of 20 camera-noise seeds (a lobe past 5 %)"]
 fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
-    let mut failed = Vec::new();
-    for seed in 1..=20 {
-        let out = OutDir::new(&format!("mission-ball-seed-{seed}"));
-        sous(&[
-            "run",
-            "trees/dough_rolling.yaml",
-            "--seed",
-            &seed.to_string(),
-            "--quiet",
-            "--out",
-            out.to_str().expect("utf-8 path"),
-        ]);
-        let r = report(&out);
-        let shape = metric(&r, "shape_error");
-        if r["status"] != "success" || shape > 0.05 {
-            failed.push((seed, r["status"].clone(), shape));
-        }
-    }
-    assert!(failed.is_empty(), "seed, status, shape error: {failed:?}");
+    let failed: Vec<_> = (1..=20)
+        .filter_map(|seed| {
+            let seed = seed.to_string();
+            off_bound(&format!("mission-ball-seed-{seed}"), &["--seed", &seed])
+                .map(|miss| (seed, miss))
+        })
+        .collect();
+    assert!(failed.is_empty(), "seed, (status, shape error): {failed:?}");
+}
+
+/// Runs the dough tree with `args` into the scratch directory `name`; `None` when it succeeded
+/// within seed 003's 5 % bound, else its status and truth shape error.
+fn off_bound(name: &str, args: &[&str]) -> Option<(serde_json::Value, f64)> {
+    let out = OutDir::new(name);
+    let mut all = vec![
+        "run",
+        "trees/dough_rolling.yaml",
+        "--quiet",
+        "--frames",
+        "none",
+    ];
+    all.extend_from_slice(args);
+    all.extend_from_slice(&["--out", out.to_str().expect("utf-8 path")]);
+    sous(&all);
+    let r = report(&out);
+    let shape = metric(&r, "shape_error");
+    (r["status"] != "success" || shape > 0.05).then(|| (r["status"].clone(), shape))
 }
 
 /// Every other shipped start succeeds within seed 003's bounds. Not met at the default seed:
@@ -323,25 +331,15 @@ fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
 #[test]
 #[ignore = "4 of these 5 starts end past seed 003's 5 % bound"]
 fn a_disc_a_rough_blob_softer_dough_and_more_dough_are_rolled_round() {
-    let mut failed = Vec::new();
-    for scene in ["disc", "blob_rough", "soft", "heavy", "ellipse_round"] {
-        let out = OutDir::new(&format!("mission-{scene}"));
-        sous(&[
-            "run",
-            "trees/dough_rolling.yaml",
-            "--scene",
-            &format!("trees/scenes/pizza_{scene}.yaml"),
-            "--quiet",
-            "--frames",
-            "none",
-            "--out",
-            out.to_str().expect("utf-8 path"),
-        ]);
-        let r = report(&out);
-        let shape = metric(&r, "shape_error");
-        if r["status"] != "success" || shape > 0.05 {
-            failed.push((scene, r["status"].clone(), shape));
-        }
-    }
-    assert!(failed.is_empty(), "scene, status, shape error: {failed:?}");
+    let failed: Vec<_> = ["disc", "blob_rough", "soft", "heavy", "ellipse_round"]
+        .into_iter()
+        .filter_map(|scene| {
+            let file = format!("trees/scenes/pizza_{scene}.yaml");
+            off_bound(&format!("mission-{scene}"), &["--scene", &file]).map(|miss| (scene, miss))
+        })
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "scene, (status, shape error): {failed:?}"
+    );
 }

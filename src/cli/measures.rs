@@ -280,8 +280,8 @@ pub fn evaluate(def: &MetricDef, run: &RunRecord<'_>) -> Result<Metric, String> 
                     _ => None,
                 })
                 .ok_or("`dough.probe_error` needs `point`: [x, y, z] (m, world), where the probe touched")?;
+            let key = text(def, board, "key")?.unwrap_or_else(|| "probe_error_m".into());
             if !(reading.is_finite() && point.iter().all(|c| c.is_finite())) {
-                let key = text(def, board, "key")?.unwrap_or_else(|| "probe_error_m".into());
                 return Err(format!("`{key}`: the probe wrote no reading (did it run?)"));
             }
             // A probe dents the dough it reads: the truth is the sheet before any probe.
@@ -293,7 +293,6 @@ pub fn evaluate(def: &MetricDef, run: &RunRecord<'_>) -> Result<Metric, String> 
             };
             let truth = sheet.thickness_at(point[0], point[1]);
             let label = text(def, board, "label_text")?.unwrap_or_else(|| "probe − truth".into());
-            let key = text(def, board, "key")?.unwrap_or_else(|| "probe_error_m".into());
             let label = format!(
                 "{label} ({:.2} vs {:.2} mm at {:.0}, {:.0} mm)",
                 reading * 1e3,

@@ -13,7 +13,8 @@ use crate::robot::RobotState;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct ProbeResult {
     /// TCP pose when the contact force first exceeded the threshold (m): the tool's shape
-    /// turns it into the point that touched ([`crate::tool::ToolShape::lowest_point`]).
+    /// and `contact_wrench` turn it into the point that touched
+    /// ([`crate::tool::ToolShape::touch_point`]).
     pub contact: Option<Isometry3<f64>>,
     /// The F/T reading at that moment (`RobotState::wrench`: world frame, about the TCP, N and
     /// N·m): its torque locates the touch along a pin or a blade.

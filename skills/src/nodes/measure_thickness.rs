@@ -1,6 +1,7 @@
 //! `measure_thickness`: hybrid force/position probe (seed 003): descend along z pressing with
 //! a small force until contact, and report thickness = height of the point that touched −
-//! table height. The robot's tool shape says which point touched (a tilted pin's low end).
+//! table height. The tool's shape and the F/T torque say which point touched (where along a
+//! pin it rests).
 
 use sous_engine::{
     Action, Capability, Category, NodeSpec, PortDecl, Status, TickContext, ValueType,

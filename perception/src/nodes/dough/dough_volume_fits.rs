@@ -104,7 +104,8 @@ impl<W> Action<W> for DoughVolumeFits {
             } else {
                 ("thick", least)
             };
-            let fitting = (4.0 * reached * diameter * diameter / 4.0 / target).sqrt();
+            // Over the circle where this volume is `target` thick.
+            let fitting = diameter * (reached / target).sqrt();
             Ok(Some(format!(
                 "infeasible_target: this dough (area {area:.4} m² seen × {:.2} mm probed) \
                  makes a {:.0} mm circle {:.2}–{:.2} mm thick, too {too} for {:.2} ± {:.2} mm; \
