@@ -69,10 +69,77 @@ fn time_steps(cell: &mut Cell, seconds: f64) -> RealtimeFactor {
     }
 }
 
+/// What integrates the arm in a timed cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ArmIntegrator {
+    /// Rapier's reduced-coordinate multibody, as every mission runs.
+    Rapier,
+    /// The prototype [`crate::arm::chain::ChainDynamics`] in its place (issue 18): the rest
+    /// of the loop (controller, safety, sensor, contact models) unchanged.
+    ChainPrototype,
+}
+
+fn cell(scene: &Scene, integrator: ArmIntegrator) -> Result<Cell, CellError> {
+    let builder = Cell::builder(scene.clone());
+    match integrator {
+        ArmIntegrator::Rapier => builder.build(),
+        ArmIntegrator::ChainPrototype => builder.chain_integrator().build(),
+    }
+}
+
 /// The arm holding its start pose for `seconds` of simulated time.
-pub fn realtime_factor_hold(scene: &Scene, seconds: f64) -> Result<RealtimeFactor, CellError> {
-    let mut cell = Cell::builder(scene.clone()).build()?;
+pub fn realtime_factor_hold(
+    scene: &Scene,
+    seconds: f64,
+    integrator: ArmIntegrator,
+) -> Result<RealtimeFactor, CellError> {
+    let mut cell = cell(scene, integrator)?;
     Ok(time_steps(&mut cell, seconds))
+}
+
+/// Rapier's own share of the loop: the scene's arm and tool as the cell builds them, alone in
+/// a Rapier world with the cell's integration parameters, held by gravity torques; only
+/// setting the torques, `PhysicsWorld::step` and reading the joints back are timed, so this
+/// is the least any loop stepping this multibody in Rapier can cost.
+pub fn rapier_multibody_alone(scene: &Scene, seconds: f64) -> Result<RealtimeFactor, CellError> {
+    use crate::arm::multibody::{to_vector, ArmMultibody};
+    let (_, kinematics, inertia) =
+        crate::cell::arm_with_tool(scene, &crate::arm::ArmModel::panda());
+    let mut world = rapier3d::pipeline::PhysicsWorld::new();
+    world.gravity = to_vector(&crate::cell::GRAVITY);
+    world.integration_parameters.dt = crate::cell::CONTROL_DT;
+    world.integration_parameters.num_solver_iterations = 1;
+    world.integration_parameters.contact_clustering = false;
+    let mut q = sous_skills::JointVector::from(scene.arm.initial_joints);
+    let arm = ArmMultibody::insert(&mut world, &kinematics, &inertia.links, &q)?;
+    let mut dq = sous_skills::JointVector::zeros();
+    let steps = (seconds / crate::cell::CONTROL_DT).round() as u64;
+    let (mut wall, cpu_start) = (0.0, thread_cpu_time());
+    let mut untimed = 0.0;
+    for _ in 0..steps {
+        let before = Instant::now();
+        let frames = kinematics.frames(&q);
+        let tau = inertia.gravity_torques(&frames, &crate::cell::GRAVITY);
+        let axes: [Vector3<f64>; sous_skills::DOF] =
+            std::array::from_fn(|i| frames.links[i].rotation * Vector3::z());
+        let start = Instant::now();
+        untimed += (start - before).as_secs_f64();
+        arm.set_torques(&mut world, &tau, &axes);
+        world.step();
+        arm.read_joints(&world, &mut q, &mut dq);
+        wall += start.elapsed().as_secs_f64();
+    }
+    let cpu = match (cpu_start, thread_cpu_time()) {
+        // The thread's CPU time less the untimed torque computation.
+        (Some(a), Some(b)) => Some(b - a - untimed),
+        _ => None,
+    };
+    Ok(RealtimeFactor {
+        simulated: steps as f64 * crate::cell::CONTROL_DT,
+        wall,
+        cpu,
+        steps,
+    })
 }
 
 /// Back-and-forth ±10 cm along y, sinusoidal with period 2 s (setpoint velocity fed forward).
@@ -106,8 +173,12 @@ impl MotionGenerator for Shuttle {
 }
 
 /// The arm tracking a continuous ±10 cm move for `seconds` of simulated time.
-pub fn realtime_factor_track(scene: &Scene, seconds: f64) -> Result<RealtimeFactor, CellError> {
-    let mut cell = Cell::builder(scene.clone()).build()?;
+pub fn realtime_factor_track(
+    scene: &Scene,
+    seconds: f64,
+    integrator: ArmIntegrator,
+) -> Result<RealtimeFactor, CellError> {
+    let mut cell = cell(scene, integrator)?;
     let shuttle = Shuttle {
         centre: cell.state().tcp,
         t: 0.0,
@@ -126,11 +197,50 @@ mod tests {
     fn benchmarks_count_the_simulated_time_they_ran() {
         let scene = Scene::from_yaml(include_str!("../../trees/scenes/arm_default.yaml"), "s")
             .expect("scene");
-        let hold = realtime_factor_hold(&scene, 0.05).expect("hold");
-        assert_eq!(hold.steps, 50);
-        assert!((hold.simulated - 0.05).abs() < 1e-12);
-        let track = realtime_factor_track(&scene, 0.05).expect("track");
-        assert_eq!(track.steps, 50);
-        assert!(track.wall > 0.0 && track.factor() > 0.0);
+        for integrator in [ArmIntegrator::Rapier, ArmIntegrator::ChainPrototype] {
+            let hold = realtime_factor_hold(&scene, 0.05, integrator).expect("hold");
+            assert_eq!(hold.steps, 50);
+            assert!((hold.simulated - 0.05).abs() < 1e-12);
+            let track = realtime_factor_track(&scene, 0.05, integrator).expect("track");
+            assert_eq!(track.steps, 50);
+            assert!(track.wall > 0.0 && track.factor() > 0.0);
+        }
+        let alone = rapier_multibody_alone(&scene, 0.05).expect("rapier alone");
+        assert_eq!(alone.steps, 50);
+        assert!(alone.wall > 0.0);
+    }
+
+    #[test]
+    fn the_prototype_integrator_tracks_as_the_rapier_arm_does() {
+        // The same shuttle, controller and sensor on both integrators: over 3 s (1.5 periods
+        // of ±10 cm at up to 0.31 m/s) the TCP paths agree within 0.05 mm (measured 0.007 mm).
+        let scene = Scene::from_yaml(include_str!("../../trees/scenes/arm_default.yaml"), "s")
+            .expect("scene");
+        let mut cells = [ArmIntegrator::Rapier, ArmIntegrator::ChainPrototype].map(|i| {
+            let mut c = cell(&scene, i).expect("cell");
+            let shuttle = Shuttle {
+                centre: c.state().tcp,
+                t: 0.0,
+                gains: scene.arm.gains.gains(),
+            };
+            let _ = c.execute(Box::new(shuttle));
+            c
+        });
+        let (mut worst, mut travel): (f64, f64) = (0.0, 0.0);
+        let start = cells[0].state().tcp.translation.vector;
+        for _ in 0..3000 {
+            for c in cells.iter_mut() {
+                c.step();
+            }
+            let [a, b] = &cells;
+            let (pa, pb) = (
+                a.state().tcp.translation.vector,
+                b.state().tcp.translation.vector,
+            );
+            worst = worst.max((pa - pb).norm());
+            travel = travel.max((pa - start).norm());
+        }
+        assert!(travel > 0.09, "the shuttle moved the TCP only {travel} m");
+        assert!(worst < 5e-5, "TCP paths differ by up to {worst} m");
     }
 }

@@ -22,6 +22,7 @@ use sous_skills::{
     Gains, JointVector, MotionGenerator, MotionStatus, Robot, RobotError, RobotState, Setpoint, DOF,
 };
 
+use crate::arm::chain::ChainDynamics;
 use crate::arm::dynamics::ArmInertia;
 use crate::arm::kinematics::{ArmFrames, Kinematics, PointJacobian};
 use crate::arm::multibody::{from_vector, to_vector, ArmMultibody, MultibodyError};
@@ -45,7 +46,7 @@ const RECOVERY_SPEED_FRACTION: f64 = 0.1;
 pub const CONTROL_DT: f64 = 1e-3;
 
 /// Gravity, world frame, m/s².
-const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
+pub(crate) const GRAVITY: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
 /// Damping of the pseudo-inverse in the nullspace projector (see `CartesianImpedance`): small
 /// enough that posture torques barely leak into the task (the stiffness test measures F/K to
@@ -121,15 +122,37 @@ pub enum CellError {
     Food(String),
 }
 
+/// The scene's tool, the arm's kinematics to its TCP and the links' inertias with the tool's
+/// merged into link 7 (in DH frame 7, where it rides).
+pub(crate) fn arm_with_tool(scene: &Scene, model: &ArmModel) -> (Tool, Kinematics, ArmInertia) {
+    let tool = Tool::new(scene.tool.shape(), scene.tool.mass(), scene.tool.offset());
+    let kinematics = Kinematics::new(model.clone(), scene.arm.base.isometry(), tool.tcp_in_flange);
+    let mut tool_in_link7 = tool.inertia_in_flange();
+    tool_in_link7.com = kinematics.flange_in_link7() * tool_in_link7.com;
+    let mut links = model.links;
+    links[DOF - 1] = links[DOF - 1].combined(&tool_in_link7);
+    (tool, kinematics, ArmInertia { links })
+}
+
 /// Builds a [`Cell`] from a scene.
 pub struct CellBuilder {
     scene: Scene,
     model: ArmModel,
     models: Vec<Box<dyn RegisteredModel>>,
     obstacles: Vec<(Vector3<f64>, Isometry3<f64>)>,
+    chain: bool,
 }
 
 impl CellBuilder {
+    /// Integrates the arm with [`ChainDynamics`] instead of Rapier's multibody: the prototype
+    /// `sous bench control` times (issue 18). No joint limits and no Rapier contact on the
+    /// tool, so not for missions.
+    #[must_use]
+    pub(crate) fn chain_integrator(mut self) -> Self {
+        self.chain = true;
+        self
+    }
+
     /// Replaces the arm model (the Panda by default).
     #[must_use]
     pub fn arm_model(mut self, model: ArmModel) -> Self {
@@ -169,17 +192,14 @@ impl CellBuilder {
                 });
             }
         }
-        let tool = Tool::new(scene.tool.shape(), scene.tool.mass(), scene.tool.offset());
-        let kinematics =
-            Kinematics::new(model.clone(), scene.arm.base.isometry(), tool.tcp_in_flange);
-
-        // The tool rides on link 7: its inertia joins link 7's in the DH frame 7.
+        let (tool, kinematics, inertia) = arm_with_tool(&scene, &model);
         let flange_in_link7 = kinematics.flange_in_link7();
-        let mut tool_in_link7 = tool.inertia_in_flange();
-        tool_in_link7.com = flange_in_link7 * tool_in_link7.com;
-        let mut links = model.links;
-        links[DOF - 1] = links[DOF - 1].combined(&tool_in_link7);
-        let inertia = ArmInertia { links };
+        let links = inertia.links;
+        let chain = self.chain.then_some(ChainDynamics {
+            links,
+            armature: model.armature,
+            damping: model.joint_damping,
+        });
 
         let mut physics = PhysicsWorld::new();
         physics.gravity = to_vector(&GRAVITY);
@@ -284,6 +304,7 @@ impl CellBuilder {
         Ok(Cell {
             physics,
             arm,
+            chain,
             kinematics,
             inertia,
             controller,
@@ -322,6 +343,8 @@ impl CellBuilder {
 pub struct Cell {
     physics: PhysicsWorld,
     arm: ArmMultibody,
+    /// The arm's own integrator in place of Rapier's multibody (`chain_integrator`).
+    chain: Option<ChainDynamics>,
     kinematics: Kinematics,
     inertia: ArmInertia,
     controller: CartesianImpedance,
@@ -367,6 +390,7 @@ impl Cell {
     /// A builder for the cell of `scene`, with the Panda arm model and no extra models.
     pub fn builder(scene: Scene) -> CellBuilder {
         CellBuilder {
+            chain: false,
             scene,
             model: ArmModel::panda(),
             models: Vec::new(),
@@ -449,33 +473,33 @@ impl Cell {
         };
         self.tau = self.controller.torques(&measurement, &sp, &self.tau);
 
-        let axes: [Vector3<f64>; DOF] =
-            std::array::from_fn(|i| self.frames.links[i].rotation * Vector3::z());
-        self.arm.set_torques(&mut self.physics, &self.tau, &axes);
-        // The material models' reaction from the last step acts on the tool (link 7) body.
-        if let Some(rb) = self.physics.bodies.get_mut(self.arm.links[DOF - 1]) {
-            let tcp = self.frames.tcp.translation.vector;
-            rb.add_force_at_point(
-                to_vector(&self.model_wrench.fixed_rows::<3>(0).into_owned()),
-                to_vector(&tcp),
-                false,
-            );
-            rb.add_torque(
-                to_vector(&self.model_wrench.fixed_rows::<3>(3).into_owned()),
-                false,
-            );
-        }
-
         self.steps += 1;
         let time = self.steps as f64 * dt;
         self.furniture.update(&mut self.physics, time);
         self.carry_food();
-        self.arm
-            .watch_limits(&mut self.physics, &self.state.q, &self.state.dq, dt);
-        self.physics.step();
-
         let (mut q, mut dq) = (self.state.q, self.state.dq);
-        self.arm.read_joints(&self.physics, &mut q, &mut dq);
+        match &self.chain {
+            Some(chain) => {
+                // Semi-implicit Euler, as Rapier integrates; a singular mass matrix (never for
+                // a real chain) holds the arm still.
+                let ddq = chain
+                    .acceleration(
+                        &self.frames,
+                        &dq,
+                        &self.tau,
+                        &self.model_wrench,
+                        &GRAVITY,
+                        dt,
+                    )
+                    .unwrap_or_else(|| -dq / dt);
+                dq += ddq * dt;
+                q += dq * dt;
+            }
+            None => {
+                self.step_multibody(dt);
+                self.arm.read_joints(&self.physics, &mut q, &mut dq);
+            }
+        }
         self.frames = self.kinematics.frames(&q);
         self.jacobian = Kinematics::tcp_jacobian(&self.frames);
         let twist = self.jacobian * dq;
@@ -520,6 +544,29 @@ impl Cell {
             wrench: *self.sensor.filtered(),
         };
         self.monitor();
+    }
+
+    /// Rapier's step of the arm under this step's torques and the material models' reaction.
+    fn step_multibody(&mut self, dt: f64) {
+        let axes: [Vector3<f64>; DOF] =
+            std::array::from_fn(|i| self.frames.links[i].rotation * Vector3::z());
+        self.arm.set_torques(&mut self.physics, &self.tau, &axes);
+        // The material models' reaction from the last step acts on the tool (link 7) body.
+        if let Some(rb) = self.physics.bodies.get_mut(self.arm.links[DOF - 1]) {
+            let tcp = self.frames.tcp.translation.vector;
+            rb.add_force_at_point(
+                to_vector(&self.model_wrench.fixed_rows::<3>(0).into_owned()),
+                to_vector(&tcp),
+                false,
+            );
+            rb.add_torque(
+                to_vector(&self.model_wrench.fixed_rows::<3>(3).into_owned()),
+                false,
+            );
+        }
+        self.arm
+            .watch_limits(&mut self.physics, &self.state.q, &self.state.dq, dt);
+        self.physics.step();
     }
 
     /// The food model's board follows the furniture's board when a disturbance moves it.

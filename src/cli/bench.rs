@@ -10,7 +10,9 @@ use std::process::Command;
 use serde_json::json;
 use sous_engine::bench;
 use sous_sim::arm::ArmModel;
-use sous_sim::bench::{realtime_factor_hold, realtime_factor_track};
+use sous_sim::bench::{
+    rapier_multibody_alone, realtime_factor_hold, realtime_factor_track, ArmIntegrator,
+};
 use sous_sim::camera::bench::{run_vision_bench, VisionBenchConfig};
 use sous_sim::{Scene, CONTROL_DT};
 
@@ -126,8 +128,11 @@ fn tick(args: &Options) -> CliResult {
 
 fn control(args: &Options) -> CliResult {
     let scene = Scene::load(&args.scene)?;
-    let hold = realtime_factor_hold(&scene, args.seconds)?;
-    let track = realtime_factor_track(&scene, args.seconds)?;
+    let hold = realtime_factor_hold(&scene, args.seconds, ArmIntegrator::Rapier)?;
+    let track = realtime_factor_track(&scene, args.seconds, ArmIntegrator::Rapier)?;
+    let rapier = rapier_multibody_alone(&scene, args.seconds)?;
+    let chain_hold = realtime_factor_hold(&scene, args.seconds, ArmIntegrator::ChainPrototype)?;
+    let chain_track = realtime_factor_track(&scene, args.seconds, ArmIntegrator::ChainPrototype)?;
     let peer = args
         .peer
         .map(|Peer::Mujoco| run_mujoco(&args.python, &scene, args.seconds));
@@ -141,6 +146,12 @@ fn control(args: &Options) -> CliResult {
             "cpu_realtime_factor_track": track.cpu_factor(),
             "step_us_hold": hold.step_micros(),
             "step_us_track": track.step_micros(),
+            "rapier_multibody_step_us": rapier.step_micros(),
+            "rapier_multibody_realtime_factor": rapier.factor(),
+            "chain_prototype_realtime_factor_hold": chain_hold.factor(),
+            "chain_prototype_realtime_factor_track": chain_track.factor(),
+            "chain_prototype_step_us_hold": chain_hold.step_micros(),
+            "chain_prototype_step_us_track": chain_track.step_micros(),
         });
         match peer {
             Some(Ok(m)) => out["mujoco"] = m,
@@ -154,16 +165,28 @@ fn control(args: &Options) -> CliResult {
             args.seconds,
             args.scene.display()
         );
-        for (name, r) in [("hold", &hold), ("track", &track)] {
+        let row = |name: &str, r: &sous_sim::bench::RealtimeFactor, what: &str| {
             let cpu = r
                 .cpu_factor()
                 .map_or("n/a".to_string(), |f| format!("{f:.1}x"));
             println!(
-                "  {name:<6} {:>7.1}x real time (wall)  {cpu:>8} per CPU second  {:>6.1} µs/step",
+                "  {name:<6} {:>7.1}x real time (wall)  {cpu:>8} per CPU second  {:>6.1} µs/step{what}",
                 r.factor(),
                 r.step_micros()
             );
-        }
+        };
+        row("hold", &hold, "");
+        row("track", &track, "");
+        row(
+            "rapier",
+            &rapier,
+            "  (Rapier's multibody step alone: the floor of the loop above)",
+        );
+        println!(
+            "  the same loop with the prototype chain integrator in place of Rapier's multibody:"
+        );
+        row("hold", &chain_hold, "");
+        row("track", &chain_track, "");
         match &peer {
             Some(Ok(m)) => {
                 let num = |k: &str| m.get(k).and_then(|x| x.as_f64()).unwrap_or(f64::NAN);

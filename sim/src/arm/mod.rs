@@ -2,6 +2,7 @@
 //! kinematics and Jacobians from that table in f64, gravity torques, and the Rapier multibody
 //! built from the same table.
 
+pub mod chain;
 pub mod dynamics;
 pub mod kinematics;
 pub mod multibody;
