@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use sous_engine::Registry;
+use sous_sim::scene::ArmIntegrator;
 use sous_sim::{Cell, Scene};
 
 /// The world every command builds trees for.
@@ -25,27 +26,43 @@ pub fn registry() -> Result<Registry<World>, String> {
 /// many, from this time (s) to the end of the window the run gives, drawn from its seed.
 pub const RANDOM_FAULTS: (usize, f64) = (5, 5.0);
 
-/// The cell `scene_file` describes, its seed replaced by `seed` when one is given.
-pub fn world(scene_file: &Path, seed: Option<u64>) -> Result<World, String> {
-    world_with_faults(scene_file, seed, None)
+/// What a run changes in the scene it loads.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SceneOverrides {
+    /// Replaces the scene's seed.
+    pub seed: Option<u64>,
+    /// Adds [`RANDOM_FAULTS`], drawn up to this time (s), to the scene's own.
+    pub random_faults: Option<f64>,
+    /// Replaces the scene's `arm.integrator`.
+    pub integrator: Option<ArmIntegrator>,
 }
 
-/// [`world`], with [`RANDOM_FAULTS`] up to `random_faults` s added to the scene's own.
-pub fn world_with_faults(
-    scene_file: &Path,
-    seed: Option<u64>,
-    random_faults: Option<f64>,
-) -> Result<World, String> {
+/// The cell `scene_file` describes, its seed replaced by `seed` when one is given.
+pub fn world(scene_file: &Path, seed: Option<u64>) -> Result<World, String> {
+    world_with(
+        scene_file,
+        &SceneOverrides {
+            seed,
+            ..SceneOverrides::default()
+        },
+    )
+}
+
+/// The cell `scene_file` describes, changed by `overrides`.
+pub fn world_with(scene_file: &Path, overrides: &SceneOverrides) -> Result<World, String> {
     let mut scene = Scene::load(scene_file).map_err(|e| e.to_string())?;
-    if let Some(seed) = seed {
+    if let Some(seed) = overrides.seed {
         scene.seed = seed;
     }
-    if let Some(to) = random_faults {
+    if let Some(to) = overrides.random_faults {
         let (count, from) = RANDOM_FAULTS;
         scene.faults.extend(sous_sim::faults::random_schedule(
             scene.seed, count, from, to,
         ));
         scene.faults.sort_by(|a, b| a.at.total_cmp(&b.at));
+    }
+    if let Some(integrator) = overrides.integrator {
+        scene.arm.integrator = integrator;
     }
     Cell::builder(scene)
         .build()

@@ -8,7 +8,7 @@ use nalgebra::{Isometry3, Translation3, Vector3};
 use sous_skills::{MotionGenerator, MotionStatus, Robot, RobotState, Setpoint};
 
 use crate::cell::{Cell, CellError};
-use crate::scene::Scene;
+use crate::scene::{ArmIntegrator, Scene};
 
 /// One benchmark measurement.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -69,22 +69,11 @@ fn time_steps(cell: &mut Cell, seconds: f64) -> RealtimeFactor {
     }
 }
 
-/// What integrates the arm in a timed cell.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ArmIntegrator {
-    /// Rapier's reduced-coordinate multibody, as every mission runs.
-    Rapier,
-    /// The prototype [`crate::arm::chain::ChainDynamics`] in its place (issue 18): the rest
-    /// of the loop (controller, safety, sensor, contact models) unchanged.
-    ChainPrototype,
-}
-
+/// `scene`'s cell with its arm integrated by `integrator`.
 fn cell(scene: &Scene, integrator: ArmIntegrator) -> Result<Cell, CellError> {
-    let builder = Cell::builder(scene.clone());
-    match integrator {
-        ArmIntegrator::Rapier => builder.build(),
-        ArmIntegrator::ChainPrototype => builder.chain_integrator().build(),
-    }
+    let mut scene = scene.clone();
+    scene.arm.integrator = integrator;
+    Cell::builder(scene).build()
 }
 
 /// The arm holding its start pose for `seconds` of simulated time.
@@ -197,7 +186,7 @@ mod tests {
     fn benchmarks_count_the_simulated_time_they_ran() {
         let scene = Scene::from_yaml(include_str!("../../trees/scenes/arm_default.yaml"), "s")
             .expect("scene");
-        for integrator in [ArmIntegrator::Rapier, ArmIntegrator::ChainPrototype] {
+        for integrator in [ArmIntegrator::Rapier, ArmIntegrator::Chain] {
             let hold = realtime_factor_hold(&scene, 0.05, integrator).expect("hold");
             assert_eq!(hold.steps, 50);
             assert!((hold.simulated - 0.05).abs() < 1e-12);
@@ -211,12 +200,12 @@ mod tests {
     }
 
     #[test]
-    fn the_prototype_integrator_tracks_as_the_rapier_arm_does() {
+    fn the_chain_integrator_tracks_as_the_rapier_arm_does() {
         // The same shuttle, controller and sensor on both integrators: over 3 s (1.5 periods
         // of ±10 cm at up to 0.31 m/s) the TCP paths agree within 0.05 mm (measured 0.007 mm).
         let scene = Scene::from_yaml(include_str!("../../trees/scenes/arm_default.yaml"), "s")
             .expect("scene");
-        let mut cells = [ArmIntegrator::Rapier, ArmIntegrator::ChainPrototype].map(|i| {
+        let mut cells = [ArmIntegrator::Rapier, ArmIntegrator::Chain].map(|i| {
             let mut c = cell(&scene, i).expect("cell");
             let shuttle = Shuttle {
                 centre: c.state().tcp,

@@ -32,7 +32,7 @@ use crate::contact::{wrench_at, ContactModel, ToolShape, ToolState, Wrench};
 use crate::dough::{DoughConfig, DoughSheet};
 use crate::food::CuttingBoard;
 use crate::safety::Safety;
-use crate::scene::Scene;
+use crate::scene::{ArmIntegrator, Scene};
 use crate::sensors::FtSensor;
 use crate::tools::Tool;
 use crate::world::{BoardBody, Furniture, Table};
@@ -120,6 +120,9 @@ pub enum CellError {
     /// The `items:` could not be put on the board.
     #[error("items: {0}")]
     Food(String),
+    /// The arm's integrator cannot run this cell.
+    #[error("arm: {0}")]
+    Integrator(String),
 }
 
 /// The scene's tool, the arm's kinematics to its TCP and the links' inertias with the tool's
@@ -140,19 +143,9 @@ pub struct CellBuilder {
     model: ArmModel,
     models: Vec<Box<dyn RegisteredModel>>,
     obstacles: Vec<(Vector3<f64>, Isometry3<f64>)>,
-    chain: bool,
 }
 
 impl CellBuilder {
-    /// Integrates the arm with [`ChainDynamics`] instead of Rapier's multibody: the prototype
-    /// `sous bench control` times (issue 18). No joint limits and no Rapier contact on the
-    /// tool, so not for missions.
-    #[must_use]
-    pub(crate) fn chain_integrator(mut self) -> Self {
-        self.chain = true;
-        self
-    }
-
     /// Replaces the arm model (the Panda by default).
     #[must_use]
     pub fn arm_model(mut self, model: ArmModel) -> Self {
@@ -195,7 +188,14 @@ impl CellBuilder {
         let (tool, kinematics, inertia) = arm_with_tool(&scene, &model);
         let flange_in_link7 = kinematics.flange_in_link7();
         let links = inertia.links;
-        let chain = self.chain.then_some(ChainDynamics {
+        if scene.arm.integrator == ArmIntegrator::Chain && !self.obstacles.is_empty() {
+            return Err(CellError::Integrator(
+                "`integrator: chain` has no Rapier contact on the tool, so it cannot meet the \
+                 cell's rigid obstacles: use `integrator: rapier`"
+                    .into(),
+            ));
+        }
+        let chain = (scene.arm.integrator == ArmIntegrator::Chain).then_some(ChainDynamics {
             links,
             armature: model.armature,
             damping: model.joint_damping,
@@ -343,7 +343,7 @@ impl CellBuilder {
 pub struct Cell {
     physics: PhysicsWorld,
     arm: ArmMultibody,
-    /// The arm's own integrator in place of Rapier's multibody (`chain_integrator`).
+    /// The sim's own chain dynamics in place of Rapier's multibody (`arm.integrator: chain`).
     chain: Option<ChainDynamics>,
     kinematics: Kinematics,
     inertia: ArmInertia,
@@ -390,7 +390,6 @@ impl Cell {
     /// A builder for the cell of `scene`, with the Panda arm model and no extra models.
     pub fn builder(scene: Scene) -> CellBuilder {
         CellBuilder {
-            chain: false,
             scene,
             model: ArmModel::panda(),
             models: Vec::new(),
@@ -494,6 +493,18 @@ impl Cell {
                     .unwrap_or_else(|| -dq / dt);
                 dq += ddq * dt;
                 q += dq * dt;
+                // A joint limit is an inelastic stop: the joint stays at it, its velocity into
+                // it gone (Rapier's limit constraint, with no restitution, does the same).
+                let model = &self.kinematics.model;
+                for i in 0..DOF {
+                    if q[i] < model.q_min[i] {
+                        q[i] = model.q_min[i];
+                        dq[i] = dq[i].max(0.0);
+                    } else if q[i] > model.q_max[i] {
+                        q[i] = model.q_max[i];
+                        dq[i] = dq[i].min(0.0);
+                    }
+                }
             }
             None => {
                 self.step_multibody(dt);

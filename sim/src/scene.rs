@@ -130,6 +130,24 @@ pub struct ArmConfig {
     pub posture: Option<[f64; 7]>,
     /// Gains the arm holds with when no skill runs.
     pub gains: GainsConfig,
+    /// What integrates the arm's dynamics (default `rapier`).
+    #[serde(default)]
+    pub integrator: ArmIntegrator,
+}
+
+/// What integrates the arm's joint dynamics under the controller's torques.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ArmIntegrator {
+    /// Rapier's reduced-coordinate multibody (8–9 µs a step on the 2-core machine).
+    #[default]
+    Rapier,
+    /// The sim's own reduced-coordinate chain (`sim/src/arm/chain.rs`, ≈ 1 µs a step),
+    /// validated against Rapier's: the same joints, inertias, armature and friction; joint
+    /// limits as inelastic stops; the tool meets the table, board, dough and food as with
+    /// `rapier` (those contacts are the sim's models), but no rigid obstacle (a cell with one
+    /// is refused).
+    Chain,
 }
 
 /// Cartesian impedance gains; damping is `2·ζ·√K` per axis.

@@ -10,10 +10,9 @@ use std::process::Command;
 use serde_json::json;
 use sous_engine::bench;
 use sous_sim::arm::ArmModel;
-use sous_sim::bench::{
-    rapier_multibody_alone, realtime_factor_hold, realtime_factor_track, ArmIntegrator,
-};
+use sous_sim::bench::{rapier_multibody_alone, realtime_factor_hold, realtime_factor_track};
 use sous_sim::camera::bench::{run_vision_bench, VisionBenchConfig};
+use sous_sim::scene::ArmIntegrator;
 use sous_sim::{Scene, CONTROL_DT};
 
 use super::{CliResult, Outcome};
@@ -71,6 +70,10 @@ pub struct Options {
     /// Also time the same arm in another simulator and print both figures (control).
     #[arg(long, value_enum)]
     pub peer: Option<Peer>,
+    /// What integrates the arm in the mission, instead of its scene's (mission; see `sous run
+    /// --help`).
+    #[arg(long, value_enum)]
+    pub integrator: Option<super::run::Integrator>,
 }
 
 pub fn run(args: &Args) -> CliResult {
@@ -78,6 +81,16 @@ pub fn run(args: &Args) -> CliResult {
     {
         if o.peer.is_some() {
             return Err("`--peer` applies to `sous bench control` only".into());
+        }
+    }
+    if let Target::Tick(o) | Target::Dmp(o) | Target::Vision(o) | Target::Control(o) = &args.target
+    {
+        if o.integrator.is_some() {
+            return Err(
+                "`--integrator` applies to `sous bench mission` only (`sous bench control` \
+                 times both)"
+                    .into(),
+            );
         }
     }
     match &args.target {
@@ -131,8 +144,8 @@ fn control(args: &Options) -> CliResult {
     let hold = realtime_factor_hold(&scene, args.seconds, ArmIntegrator::Rapier)?;
     let track = realtime_factor_track(&scene, args.seconds, ArmIntegrator::Rapier)?;
     let rapier = rapier_multibody_alone(&scene, args.seconds)?;
-    let chain_hold = realtime_factor_hold(&scene, args.seconds, ArmIntegrator::ChainPrototype)?;
-    let chain_track = realtime_factor_track(&scene, args.seconds, ArmIntegrator::ChainPrototype)?;
+    let chain_hold = realtime_factor_hold(&scene, args.seconds, ArmIntegrator::Chain)?;
+    let chain_track = realtime_factor_track(&scene, args.seconds, ArmIntegrator::Chain)?;
     let peer = args
         .peer
         .map(|Peer::Mujoco| run_mujoco(&args.python, &scene, args.seconds));
@@ -148,10 +161,10 @@ fn control(args: &Options) -> CliResult {
             "step_us_track": track.step_micros(),
             "rapier_multibody_step_us": rapier.step_micros(),
             "rapier_multibody_realtime_factor": rapier.factor(),
-            "chain_prototype_realtime_factor_hold": chain_hold.factor(),
-            "chain_prototype_realtime_factor_track": chain_track.factor(),
-            "chain_prototype_step_us_hold": chain_hold.step_micros(),
-            "chain_prototype_step_us_track": chain_track.step_micros(),
+            "chain_realtime_factor_hold": chain_hold.factor(),
+            "chain_realtime_factor_track": chain_track.factor(),
+            "chain_step_us_hold": chain_hold.step_micros(),
+            "chain_step_us_track": chain_track.step_micros(),
         });
         match peer {
             Some(Ok(m)) => out["mujoco"] = m,
@@ -207,8 +220,9 @@ fn control(args: &Options) -> CliResult {
                     );
                 }
                 println!(
-                    "  side by side: hold sous {:.1}x, mujoco {:.1}x (bare mujoco {:.1}x)",
+                    "  side by side: hold sous {:.1}x (chain {:.1}x), mujoco {:.1}x (bare mujoco {:.1}x)",
                     hold.factor(),
+                    chain_hold.factor(),
                     num("hold_realtime_factor"),
                     num("bare_realtime_factor")
                 );
@@ -339,6 +353,7 @@ fn mission(args: &Options) -> CliResult {
         seed: None,
         out: Some(out.clone()),
         frames: super::run::Frames::default(),
+        integrator: args.integrator,
         max_seconds: 3600.0,
         quiet: true,
         faults: None,
@@ -362,6 +377,10 @@ fn mission(args: &Options) -> CliResult {
             "sim_time_s": done.sim_time_s,
             "wall_time_s": done.wall_time_s,
             "realtime_factor": done.realtime_factor(),
+            "integrator": args
+                .integrator
+                .and_then(|i| clap::ValueEnum::to_possible_value(&i))
+                .map_or("the scene's".to_string(), |v| v.get_name().to_string()),
             "events": done.events.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
         });
         println!("{out}");

@@ -27,11 +27,13 @@ use sous_report::{
 };
 use sous_sim::Cell;
 
+use sous_sim::scene::ArmIntegrator;
+
 use super::dough_truth::{self, Outline};
 pub use super::frames::Frames;
 use super::measures::{self, RunRecord};
 use super::{check, food_truth, interrupt, CliResult, Outcome};
-use sous::registry::{registry, world_with_faults, World};
+use sous::registry::{registry, world_with, SceneOverrides, World};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -54,6 +56,11 @@ pub struct Args {
     /// in one tick, named after the last of them.
     #[arg(long, value_enum, default_value_t)]
     pub frames: Frames,
+    /// What integrates the arm, instead of the scene's `arm.integrator`: `rapier` (Rapier's
+    /// multibody, the default) or `chain` (the sim's own chain dynamics, validated against
+    /// Rapier's and about twice as fast a mission; its traces differ from `rapier`'s).
+    #[arg(long, value_enum)]
+    pub integrator: Option<Integrator>,
     /// Stop the run after this many seconds of simulation time.
     #[arg(long, default_value_t = 3600.0)]
     pub max_seconds: f64,
@@ -77,6 +84,24 @@ pub struct Args {
     /// With --view: where the viewer listens.
     #[command(flatten)]
     pub serve: super::view::Serve,
+}
+
+/// `--integrator`: the scene's [`ArmIntegrator`] as a command-line value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Integrator {
+    /// Rapier's multibody.
+    Rapier,
+    /// The sim's own chain dynamics.
+    Chain,
+}
+
+impl From<Integrator> for ArmIntegrator {
+    fn from(i: Integrator) -> ArmIntegrator {
+        match i {
+            Integrator::Rapier => ArmIntegrator::Rapier,
+            Integrator::Chain => ArmIntegrator::Chain,
+        }
+    }
 }
 
 /// Simulation seconds between two progress lines.
@@ -204,11 +229,12 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         );
         return Ok(None);
     };
-    let mut cell = match world_with_faults(
-        &scene_file,
-        args.seed,
-        args.faults.as_ref().map(|_| args.fault_window),
-    ) {
+    let overrides = SceneOverrides {
+        seed: args.seed,
+        random_faults: args.faults.as_ref().map(|_| args.fault_window),
+        integrator: args.integrator.map(Into::into),
+    };
+    let mut cell = match world_with(&scene_file, &overrides) {
         Ok(cell) => cell,
         Err(e) => {
             eprintln!("error: {e}");

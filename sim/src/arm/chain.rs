@@ -1,8 +1,9 @@
 //! Reduced-coordinate forward dynamics of the arm's DH chain in fixed-size maths: the mass
 //! matrix by composite rigid bodies and the bias torques by recursive Newton–Euler (Featherstone,
 //! *Rigid Body Dynamics Algorithms*, 2008, ch. 5–6), written in world axes on the frames the
-//! kinematics already computes. The prototype of the way past Rapier's multibody step (issue
-//! 18): validated against Rapier in the tests below, timed by `sous bench control`.
+//! kinematics already computes: what a scene's `arm: { integrator: chain }` steps instead of
+//! Rapier's multibody, validated against Rapier in the tests below, timed by `sous bench
+//! control`.
 
 use nalgebra::{Cholesky, Matrix3, Point3, SMatrix, Vector3, Vector6};
 use sous_skills::{JointVector, DOF};
@@ -17,8 +18,8 @@ pub type MassMatrix = SMatrix<f64, DOF, DOF>;
 ///
 /// Model (assumptions, as the Rapier multibody has them): rigid links, ideal revolute joints,
 /// armature (reflected rotor inertia, kg·m²) added to each joint's diagonal as MuJoCo and
-/// Rapier 0.36 do, viscous friction τ = −d·q̇ (N·m·s/rad); no joint limits (the cell's
-/// multibody has them, this prototype does not), no contacts but a wrench at the TCP.
+/// Rapier 0.36 do, viscous friction τ = −d·q̇ (N·m·s/rad); no contacts but a wrench at the
+/// TCP. Joint limits are the integrating cell's (`Cell::step`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChainDynamics {
     /// Links 1…7 in their DH frames (the tool merged into link 7).
@@ -142,57 +143,6 @@ impl ChainDynamics {
     }
 }
 
-/// A chain integrated on its own, semi-implicit Euler as Rapier integrates its multibodies
-/// (q̇ ← q̇ + h·q̈, then q ← q + h·q̇).
-#[derive(Clone, Debug)]
-pub struct ChainSimulation {
-    /// The chain's geometry.
-    pub kinematics: Kinematics,
-    /// Its dynamics.
-    pub dynamics: ChainDynamics,
-    /// Joint positions, rad.
-    pub q: JointVector,
-    /// Joint velocities, rad/s.
-    pub dq: JointVector,
-    /// Frames at `q`.
-    pub frames: ArmFrames,
-}
-
-impl ChainSimulation {
-    /// The chain at rest at `q0`.
-    pub fn new(kinematics: Kinematics, dynamics: ChainDynamics, q0: JointVector) -> Self {
-        let frames = kinematics.frames(&q0);
-        ChainSimulation {
-            kinematics,
-            dynamics,
-            q: q0,
-            dq: JointVector::zeros(),
-            frames,
-        }
-    }
-
-    /// One step of `dt` s under `tau` and `tcp_wrench`; false (and no step) if the dynamics
-    /// could not be solved.
-    pub fn step(
-        &mut self,
-        tau: &JointVector,
-        tcp_wrench: &Vector6<f64>,
-        gravity: &Vector3<f64>,
-        dt: f64,
-    ) -> bool {
-        let Some(ddq) =
-            self.dynamics
-                .acceleration(&self.frames, &self.dq, tau, tcp_wrench, gravity, dt)
-        else {
-            return false;
-        };
-        self.dq += ddq * dt;
-        self.q += self.dq * dt;
-        self.frames = self.kinematics.frames(&self.q);
-        true
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -296,7 +246,8 @@ mod tests {
         let (k, d) = chain();
         let q0 = q0();
         let (mut world, arm) = rapier(&k, &d, &q0);
-        let mut sim = ChainSimulation::new(k.clone(), d.clone(), q0);
+        // The chain, integrated as the cell integrates it (semi-implicit Euler).
+        let (mut q_chain, mut dq_chain) = (q0, JointVector::zeros());
         let gravity_of = ArmInertia { links: d.links };
         let (mut q, mut dq) = (q0, JointVector::zeros());
         let mut worst: f64 = 0.0;
@@ -312,9 +263,14 @@ mod tests {
             arm.set_torques(&mut world, &tau_rapier, &axes);
             world.step();
             arm.read_joints(&world, &mut q, &mut dq);
-            let tau_chain = gravity_of.gravity_torques(&sim.frames, &G) + swing;
-            assert!(sim.step(&tau_chain, &Vector6::zeros(), &G, 1e-3));
-            worst = worst.max((sim.q - q).amax());
+            let frames = k.frames(&q_chain);
+            let tau_chain = gravity_of.gravity_torques(&frames, &G) + swing;
+            let ddq = d
+                .acceleration(&frames, &dq_chain, &tau_chain, &Vector6::zeros(), &G, 1e-3)
+                .expect("a positive definite mass matrix");
+            dq_chain += ddq * 1e-3;
+            q_chain += dq_chain * 1e-3;
+            worst = worst.max((q_chain - q).amax());
         }
         let moved = (q - q0).amax();
         assert!(moved > 0.1, "the swing moved the arm only {moved} rad");
