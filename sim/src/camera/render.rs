@@ -35,7 +35,7 @@ impl From<opencv::Error> for RenderError {
 }
 
 /// Colour of whatever is beyond the table (BGR).
-const FLOOR: [f64; 3] = [35.0, 35.0, 38.0];
+const FLOOR: [u8; 3] = [35, 35, 38];
 /// Dough colour at full brightness (BGR).
 const DOUGH: [f64; 3] = [170.0, 215.0, 235.0];
 /// Dough looks lighter where it is thicker (more scattering depth). An appearance cue of the
@@ -58,6 +58,11 @@ pub struct CameraRenderer {
     /// The last worktop drawn (texture and workspace markers), which a fixed camera sees the
     /// same in every frame: generating it is most of a frame's drawing.
     worktop: Mutex<Option<(Worktop, Mat)>>,
+    /// The last table plane drawn without dough (see [`CameraRenderer::table_plane`]).
+    plane: Mutex<Option<(PlaneKey, Mat)>>,
+    /// The sensor noise of the frame after the last one rendered, drawn on another thread
+    /// while the world moves on (see [`CameraRenderer::render`]).
+    next_noise: Mutex<Option<NoisePrefetch>>,
 }
 
 /// What the orthographic worktop image depends on.
@@ -199,6 +204,8 @@ impl CameraRenderer {
                 aruco::PREDEFINED_DICTIONARY_NAME::DICT_4X4_50,
             )?,
             worktop: Mutex::new(None),
+            plane: Mutex::new(None),
+            next_noise: Mutex::new(None),
         })
     }
 
@@ -234,7 +241,7 @@ impl CameraRenderer {
         let mut bits = Mat::default();
         aruco::draw_marker(&self.dictionary, id, side, &mut bits, 1)?;
         let full = 8 * MARKER_CELL_PX;
-        let mut img = Mat::new_rows_cols_with_default(full, full, CV_8UC1, Scalar::all(255.0))?;
+        let mut img = filled(full, full, &[255])?;
         let mut roi = Mat::roi_mut(
             &mut img,
             Rect::new(MARKER_CELL_PX, MARKER_CELL_PX, side, side),
@@ -276,29 +283,49 @@ impl CameraRenderer {
     /// Renders one frame; `frame_index` varies the sensor noise between frames of a scene.
     pub fn render(&self, scene: &TableScene, frame_index: u64) -> Result<Mat, RenderError> {
         let k = &self.model.intrinsics;
-        let samples = k.width as usize * k.height as usize * 3;
-        // The sensor noise depends on the scene's seed and the frame only: it is drawn on a
-        // second thread while this one draws the frame.
-        std::thread::scope(|threads| {
-            let noise = threads.spawn(|| sensor_noise(scene, frame_index, samples));
-            let frame = self.draw(scene)?;
+        let key = NoiseKey {
+            seed: scene.seed,
+            sigma: scene.effects.noise_sigma.to_bits(),
+            frame_index,
+            samples: k.width as usize * k.height as usize * 3,
+        };
+        // The sensor noise depends on the scene's seed, σ and the frame only (Box–Muller
+        // costs ≈ 19 ms a 640×480 frame): the next frame's is drawn on another thread as soon
+        // as this one is rendered, and this frame's, if nobody drew it ahead, on a second
+        // thread while this one draws the frame. Either way the same numbers.
+        let ahead = self
+            .next_noise
+            .lock()
+            .ok()
+            .and_then(|mut next| next.take())
+            .filter(|p| p.key == key);
+        let noise = match ahead {
+            Some(p) => p.handle,
+            None => std::thread::spawn(move || key.noise()),
+        };
+        let frame = self.draw(scene).and_then(|frame| {
             let noise = noise
                 .join()
                 .map_err(|_| RenderError::InvalidScene("the noise thread failed".into()))?;
             self.apply_effects(scene, frame, &noise)
-        })
+        });
+        if let Ok(mut next) = self.next_noise.lock() {
+            let key = NoiseKey {
+                frame_index: frame_index.wrapping_add(1),
+                ..key
+            };
+            *next = Some(NoisePrefetch {
+                key,
+                handle: std::thread::spawn(move || key.noise()),
+            });
+        }
+        frame
     }
 
     /// The noiseless frame: everything in view, drawn at the supersampled size and averaged
     /// down to the camera's.
     fn draw(&self, scene: &TableScene) -> Result<Mat, RenderError> {
-        let size = self.canvas_size();
-        let mut canvas = Mat::new_size_with_default(
-            size,
-            CV_8UC3,
-            Scalar::new(FLOOR[0], FLOOR[1], FLOOR[2], 0.0),
-        )?;
-        self.draw_table_plane(scene, &mut canvas)?;
+        let mut canvas = self.table_plane(scene)?;
         for layer in self.raised_layers(scene)? {
             self.composite(&layer, &mut canvas)?;
         }
@@ -315,8 +342,9 @@ impl CameraRenderer {
         Ok(frame)
     }
 
-    /// The table plane's visible part as an ortho image, warped into the canvas.
-    fn draw_table_plane(&self, scene: &TableScene, canvas: &mut Mat) -> Result<(), RenderError> {
+    /// The part of the table plane in view: its bounds (world x0, y0, x1, y1, m), its ortho
+    /// image's size (px) and world xy → ortho px; `None` when the table is out of view.
+    fn table_view(&self, scene: &TableScene) -> Result<Option<TableView>, RenderError> {
         let z = scene.layout.table_z;
         let k = &self.model.intrinsics;
         let (w, h) = (k.width as f64, k.height as f64);
@@ -353,7 +381,7 @@ impl CameraRenderer {
             scene.table.extent
         };
         if !(x1 > x0 && y1 > y0) {
-            return Ok(()); // the table is out of view
+            return Ok(None);
         }
         let s = self.ortho_px_per_m;
         let ow = ((x1 - x0) * s).ceil() as i32;
@@ -363,25 +391,75 @@ impl CameraRenderer {
                 "visible table {ow}×{oh} px at {s} px/m is too large to draw"
             )));
         }
-        // world xy → ortho px, and back.
-        let world_to_ortho =
-            Matrix3::new(s, 0.0, -x0 * s - 0.5, 0.0, -s, y1 * s - 0.5, 0.0, 0.0, 1.0);
-        let mut ortho = self.worktop(scene, [x0, y0, x1, y1], (ow, oh), &world_to_ortho)?;
-        if let Some(dough) = &scene.dough {
-            draw_dough(&mut ortho, dough, &world_to_ortho)?;
+        Ok(Some(TableView {
+            bounds: [x0, y0, x1, y1],
+            size: (ow, oh),
+            world_to_ortho: Matrix3::new(
+                s,
+                0.0,
+                -x0 * s - 0.5,
+                0.0,
+                -s,
+                y1 * s - 0.5,
+                0.0,
+                0.0,
+                1.0,
+            ),
+        }))
+    }
+
+    /// The canvas with the floor and the table plane's visible part (worktop, markers and the
+    /// dough on it) warped in. Without dough, a fixed camera sees the same plane in every
+    /// frame, and warping it is the bulk of drawing one: that canvas is kept and copied.
+    fn table_plane(&self, scene: &TableScene) -> Result<Mat, RenderError> {
+        let size = self.canvas_size();
+        let mut canvas = filled(size.height, size.width, &FLOOR)?;
+        let Some(view) = self.table_view(scene)? else {
+            return Ok(canvas); // the table is out of view
+        };
+        let key = PlaneKey {
+            worktop: self.worktop_key(scene, view.bounds),
+            z: scene.layout.table_z,
+        };
+        let mut cached = self.plane.lock().unwrap_or_else(|e| e.into_inner());
+        if scene.dough.is_none() {
+            if let Some((k, image)) = cached.as_ref() {
+                if *k == key {
+                    return Ok(image.try_clone()?);
+                }
+            }
         }
-        let ortho_to_world = world_to_ortho
+        let mut ortho = self.worktop(scene, key.worktop, view.size, &view.world_to_ortho)?;
+        if let Some(dough) = &scene.dough {
+            draw_dough(&mut ortho, dough, &view.world_to_ortho)?;
+        }
+        let ortho_to_world = view
+            .world_to_ortho
             .try_inverse()
             .ok_or_else(|| RenderError::InvalidScene("degenerate ortho view".into()))?;
-        let m = self.canvas_homography(z) * ortho_to_world;
+        let m = self.canvas_homography(key.z) * ortho_to_world;
         warp_into(
             &ortho,
-            canvas,
+            &mut canvas,
             &m,
             imgproc::INTER_LINEAR,
             core::BORDER_TRANSPARENT,
         )?;
-        Ok(())
+        if scene.dough.is_none() {
+            *cached = Some((key, canvas.try_clone()?));
+        }
+        Ok(canvas)
+    }
+
+    /// What the worktop image over `bounds` depends on.
+    fn worktop_key(&self, scene: &TableScene, bounds: [f64; 4]) -> Worktop {
+        Worktop {
+            table: scene.table,
+            markers: scene.workspace_markers(),
+            seed: scene.seed,
+            bounds,
+            px_per_m: self.ortho_px_per_m,
+        }
     }
 
     /// The worktop with the workspace markers on it, `size` px over `bounds`: the cached
@@ -389,17 +467,10 @@ impl CameraRenderer {
     fn worktop(
         &self,
         scene: &TableScene,
-        bounds: [f64; 4],
+        key: Worktop,
         (w, h): (i32, i32),
         world_to_ortho: &Matrix3<f64>,
     ) -> Result<Mat, RenderError> {
-        let key = Worktop {
-            table: scene.table,
-            markers: scene.workspace_markers(),
-            seed: scene.seed,
-            bounds,
-            px_per_m: self.ortho_px_per_m,
-        };
         let mut cached = self.worktop.lock().unwrap_or_else(|e| e.into_inner());
         if let Some((k, image)) = cached.as_ref() {
             if *k == key {
@@ -453,17 +524,7 @@ impl CameraRenderer {
         let mut layers = Vec::new();
         if let Some(board) = &scene.board {
             let (w, h) = (px(board.size[0], s)?, px(board.size[1], s)?);
-            let mut image = Mat::new_rows_cols_with_default(
-                h,
-                w,
-                CV_8UC3,
-                Scalar::new(
-                    board.colour[0] as f64,
-                    board.colour[1] as f64,
-                    board.colour[2] as f64,
-                    0.0,
-                ),
-            )?;
+            let mut image = filled(h, w, &board.colour)?;
             // The marker's pose relative to the board: board-local metres → board image px.
             let local_to_image = image_to_local(s, w, h)
                 .try_inverse()
@@ -475,7 +536,7 @@ impl CameraRenderer {
             };
             self.draw_marker(&mut image, &local_marker, &local_to_image)?;
             layers.push(Layer {
-                alpha: Mat::new_rows_cols_with_default(h, w, CV_8UC1, Scalar::all(255.0))?,
+                alpha: filled(h, w, &[255])?,
                 image,
                 centre: board.centre,
                 yaw: board.yaw,
@@ -603,27 +664,88 @@ impl CameraRenderer {
     }
 }
 
-/// Gaussian sensor noise of the scene's σ for `samples` channel samples of frame
-/// `frame_index` (grey levels), seeded by scene and frame; empty when σ is 0 or invalid.
-fn sensor_noise(scene: &TableScene, frame_index: u64, samples: usize) -> Vec<f64> {
-    let sigma = scene.effects.noise_sigma;
-    if sigma.is_nan() || sigma <= 0.0 {
-        return Vec::new();
+/// The table plane's part in view (see [`CameraRenderer::table_view`]).
+struct TableView {
+    bounds: [f64; 4],
+    size: (i32, i32),
+    world_to_ortho: Matrix3<f64>,
+}
+
+/// What the canvas of the bare table plane depends on, besides the camera.
+#[derive(Clone, Copy, PartialEq)]
+struct PlaneKey {
+    worktop: Worktop,
+    /// The table's height, m.
+    z: f64,
+}
+
+/// What a frame's sensor noise is drawn from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct NoiseKey {
+    seed: u64,
+    /// σ in grey levels, as bits (σ is compared, not computed with).
+    sigma: u64,
+    frame_index: u64,
+    samples: usize,
+}
+
+/// The noise of a frame not rendered yet, being drawn.
+struct NoisePrefetch {
+    key: NoiseKey,
+    handle: std::thread::JoinHandle<Vec<f64>>,
+}
+
+impl NoiseKey {
+    /// Gaussian sensor noise of σ for `samples` channel samples of frame `frame_index`
+    /// (grey levels), seeded by scene and frame; empty when σ is 0 or invalid.
+    fn noise(&self) -> Vec<f64> {
+        let sigma = f64::from_bits(self.sigma);
+        if sigma.is_nan() || sigma <= 0.0 {
+            return Vec::new();
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(
+            self.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ self.frame_index.wrapping_add(1),
+        );
+        let mut noise = Vec::with_capacity(self.samples + 1);
+        while noise.len() < self.samples {
+            // Box–Muller: two independent standard normals from two uniforms.
+            let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+            let u2: f64 = rng.random::<f64>();
+            let r = (-2.0 * u1.ln()).sqrt() * sigma;
+            let t = std::f64::consts::TAU * u2;
+            noise.extend([r * t.cos(), r * t.sin()]);
+        }
+        noise.truncate(self.samples);
+        noise
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(
-        scene.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ frame_index.wrapping_add(1),
-    );
-    let mut noise = Vec::with_capacity(samples + 1);
-    while noise.len() < samples {
-        // Box–Muller: two independent standard normals from two uniforms.
-        let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
-        let u2: f64 = rng.random::<f64>();
-        let r = (-2.0 * u1.ln()).sqrt() * sigma;
-        let t = std::f64::consts::TAU * u2;
-        noise.extend([r * t.cos(), r * t.sin()]);
+}
+
+/// A `rows × cols` 8-bit image of 1 or 3 channels, every pixel `value` (its channels' bytes).
+/// OpenCV's fill from a `Scalar` goes element by element (3.1–3.8 ms for the 1280×960
+/// canvas); a zeroed image whose first pixel is copied onto the rest in doubling runs takes
+/// 0.1 ms, with the same bytes.
+fn filled(rows: i32, cols: i32, value: &[u8]) -> Result<Mat, RenderError> {
+    let kind = match value.len() {
+        1 => CV_8UC1,
+        3 => CV_8UC3,
+        n => {
+            return Err(RenderError::InvalidScene(format!(
+                "an image of {n} channels cannot be filled"
+            )))
+        }
+    };
+    let mut image = Mat::new_rows_cols_with_default(rows, cols, kind, Scalar::all(0.0))?;
+    let bytes = image.data_bytes_mut()?;
+    if bytes.len() >= value.len() {
+        bytes[..value.len()].copy_from_slice(value);
+        let mut done = value.len();
+        while done < bytes.len() {
+            let run = done.min(bytes.len() - done);
+            bytes.copy_within(0..run, done);
+            done += run;
+        }
     }
-    noise.truncate(samples);
-    noise
+    Ok(image)
 }
 
 fn px(length: f64, px_per_m: f64) -> Result<i32, RenderError> {
@@ -644,10 +766,9 @@ fn flat_shape(
     s: f64,
 ) -> Result<(Mat, Mat), RenderError> {
     let (w, h) = (px(size[0], s)?, px(size[1], s)?);
-    let bgr = Scalar::new(colour[0] as f64, colour[1] as f64, colour[2] as f64, 0.0);
-    let image = Mat::new_rows_cols_with_default(h, w, CV_8UC3, bgr)?;
+    let image = filled(h, w, &colour)?;
     let alpha = match outline {
-        Outline::Rectangle => Mat::new_rows_cols_with_default(h, w, CV_8UC1, Scalar::all(255.0))?,
+        Outline::Rectangle => filled(h, w, &[255])?,
         Outline::Ellipse => {
             let mut a = Mat::new_rows_cols_with_default(h, w, CV_8UC1, Scalar::all(0.0))?;
             let shift = 4;
@@ -815,5 +936,34 @@ impl Camera for SimCamera {
 
     fn frame_log(&mut self) -> Option<&mut FrameLog> {
         self.frame_log.as_mut()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_filled_image_has_the_bytes_opencv_fills_it_with() {
+        for (rows, cols, value) in [
+            (5, 7, vec![1u8, 2, 3]),
+            (3, 1, vec![255]),
+            (1, 1, vec![9, 8, 7]),
+        ] {
+            let ours = filled(rows, cols, &value).expect("filled");
+            let kind = if value.len() == 1 { CV_8UC1 } else { CV_8UC3 };
+            let mut scalar = [0.0; 4];
+            for (s, v) in scalar.iter_mut().zip(&value) {
+                *s = *v as f64;
+            }
+            let theirs =
+                Mat::new_rows_cols_with_default(rows, cols, kind, scalar.into()).expect("opencv");
+            assert_eq!(ours.typ(), theirs.typ());
+            assert_eq!(
+                ours.data_bytes().expect("bytes"),
+                theirs.data_bytes().expect("bytes")
+            );
+        }
+        assert!(filled(2, 2, &[1, 2]).is_err());
     }
 }
