@@ -75,7 +75,7 @@ impl<W: Camera> Action<W> for DoughWithinTolerance {
                     Status::Success
                 } else {
                     ctx.fail(format!(
-                        "out_of_tolerance: shape error {:.1} % > {:.1} %",
+                        "out_of_tolerance: shape error {:.2} % > {:.2} %",
                         d.shape_error * 100.0,
                         tolerance * 100.0
                     ))
