@@ -75,6 +75,7 @@ fn main() {
             tree: "viewer_bench.yaml".into(),
             scene: None,
             seed: 0,
+            integrator: None,
             sim_time_s: outcome.time,
             wall_time_s: 0.0,
             metrics: Vec::new(),

@@ -50,6 +50,7 @@ fn run(dir: &Path, limit: &str, wall_time_s: f64) -> RunReport {
             tree: "trees/trace_demo.yaml".to_string(),
             scene: None,
             seed: 42,
+            integrator: None,
             sim_time_s: outcome.time,
             wall_time_s,
             metrics: Vec::new(),

@@ -29,6 +29,7 @@
 //!     tree: "trees/demo.yaml".into(),
 //!     scene: None,
 //!     seed: 0,
+//!     integrator: None,
 //!     sim_time_s: outcome.time,
 //!     wall_time_s: 0.0,
 //!     metrics: Vec::new(),

@@ -402,6 +402,7 @@ mod tests {
             tree: "trees/dough_rolling.yaml".to_string(),
             scene: Some("trees/scenes/pizza_dough.yaml".to_string()),
             seed,
+            integrator: None,
             sim_time_s: t,
             wall_time_s: seed as f64 * 0.37,
             metrics,

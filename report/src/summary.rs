@@ -57,6 +57,9 @@ pub struct RunResult {
     pub scene: Option<String>,
     /// Seed of the world's random numbers.
     pub seed: u64,
+    /// What integrated the arm when the run chose it over the scene's (`sous run
+    /// --integrator`): `rapier` or `chain`.
+    pub integrator: Option<String>,
     /// Simulation time at the end of the run, s.
     pub sim_time_s: f64,
     /// Wall-clock duration, s: the one field that differs between identical runs.
@@ -86,6 +89,9 @@ impl Serialize for RunReport {
         m.serialize_entry("tree", &self.outcome.tree)?;
         m.serialize_entry("scene", &self.outcome.scene)?;
         m.serialize_entry("seed", &self.outcome.seed)?;
+        if let Some(integrator) = &self.outcome.integrator {
+            m.serialize_entry("integrator", integrator)?;
+        }
         m.serialize_entry(
             "sim_time_s",
             &JsonFloat(quantize_time(self.outcome.sim_time_s)),
@@ -127,6 +133,10 @@ impl RunReport {
         }
         words.push("--seed".to_string());
         words.push(self.outcome.seed.to_string());
+        if let Some(integrator) = &self.outcome.integrator {
+            words.push("--integrator".to_string());
+            words.push(shell_word(integrator));
+        }
         words.join(" ")
     }
 
@@ -159,8 +169,13 @@ impl RunReport {
             .scene
             .as_deref()
             .map_or("none".to_string(), |s| format!("`{s}`"));
+        let arm = self
+            .outcome
+            .integrator
+            .as_deref()
+            .map_or(String::new(), |i| format!(" · arm integrated by `{i}`"));
         md.push_str(&format!(
-            "Scene {scene} · {} s simulated · {} s wall time\n\n",
+            "Scene {scene}{arm} · {} s simulated · {} s wall time\n\n",
             fixed(quantize_time(self.outcome.sim_time_s), 3),
             fixed(self.outcome.wall_time_s, 1)
         ));
@@ -288,6 +303,7 @@ mod tests {
             tree: "trees/dough_rolling.yaml".to_string(),
             scene: Some("trees/scenes/pizza dough.yaml".to_string()),
             seed: 7,
+            integrator: None,
             sim_time_s: 12.340000000000002,
             wall_time_s: 3.2468,
             metrics: vec![
@@ -354,6 +370,24 @@ mod tests {
         assert!(v["checks"].get("strokes").is_none());
         let ok = report(RunStatus::Success, None).to_json().expect("json");
         assert!(!ok.contains("\"reason\""));
+    }
+
+    #[test]
+    fn a_run_that_chose_its_integrator_says_so_and_reruns_with_it() {
+        let mut r = report(RunStatus::Success, None);
+        assert!(!r.to_markdown().contains("integrated by"));
+        assert!(!r.to_json().expect("json").contains("integrator"));
+        r.outcome.integrator = Some("chain".to_string());
+        assert!(
+            r.command().ends_with("--seed 7 --integrator chain"),
+            "{}",
+            r.command()
+        );
+        assert!(r.to_markdown().contains("· arm integrated by `chain` ·"));
+        assert!(r
+            .to_json()
+            .expect("json")
+            .contains("\"integrator\": \"chain\""));
     }
 
     #[test]

@@ -377,10 +377,7 @@ fn mission(args: &Options) -> CliResult {
             "sim_time_s": done.sim_time_s,
             "wall_time_s": done.wall_time_s,
             "realtime_factor": done.realtime_factor(),
-            "integrator": args
-                .integrator
-                .and_then(|i| clap::ValueEnum::to_possible_value(&i))
-                .map_or("the scene's".to_string(), |v| v.get_name().to_string()),
+            "integrator": args.integrator.map_or("the scene's", |i| i.name()),
             "events": done.events.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
         });
         println!("{out}");

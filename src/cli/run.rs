@@ -95,6 +95,16 @@ pub enum Integrator {
     Chain,
 }
 
+impl Integrator {
+    /// The value as written on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Integrator::Rapier => "rapier",
+            Integrator::Chain => "chain",
+        }
+    }
+}
+
 impl From<Integrator> for ArmIntegrator {
     fn from(i: Integrator) -> ArmIntegrator {
         match i {
@@ -370,6 +380,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         tree: args.file.display().to_string(),
         scene: Some(scene_file.display().to_string()),
         seed,
+        integrator: args.integrator.map(|i| i.name().to_string()),
         sim_time_s: outcome.time,
         wall_time_s: wall,
         metrics,
