@@ -161,7 +161,7 @@ fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_be
         position: 0.1,
         yaw: 20f64.to_radians(),
     };
-    let bench = Bench::new(spec, &scene, placement).expect("bench");
+    let bench = Bench::new(spec, &scene, placement, None).expect("bench");
     let table = bench
         .run(None, 2, || false, |_| {})
         .expect("runs")

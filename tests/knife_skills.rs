@@ -19,7 +19,7 @@ fn bench() -> Bench {
         position: 0.1,
         yaw: 20f64.to_radians(),
     };
-    Bench::new(spec, &scene, placement).expect("bench")
+    Bench::new(spec, &scene, placement, None).expect("bench")
 }
 
 fn run(bench: &Bench, shard: Option<Shard>, jobs: usize) -> Table {

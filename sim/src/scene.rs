@@ -150,6 +150,16 @@ pub enum ArmIntegrator {
     Chain,
 }
 
+impl ArmIntegrator {
+    /// The name scenes and the command line write (`rapier`, `chain`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ArmIntegrator::Rapier => "rapier",
+            ArmIntegrator::Chain => "chain",
+        }
+    }
+}
+
 /// Cartesian impedance gains; damping is `2·ζ·√K` per axis.
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]

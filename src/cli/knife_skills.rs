@@ -73,6 +73,10 @@ pub struct RunArgs {
     /// The knife scene (its disturbances are ignored; the board is placed at random).
     #[arg(long, default_value = "trees/scenes/arm_knife.yaml")]
     pub scene: PathBuf,
+    /// What integrates the arm, instead of the scene's `arm.integrator` (see `sous run
+    /// --help`): `chain` runs the matrix in about half the time, with its own traces.
+    #[arg(long, value_enum)]
+    pub integrator: Option<super::run::Integrator>,
     /// The board's random placement: ± this many metres along x and y.
     #[arg(long, default_value_t = 0.10)]
     pub placement_m: f64,
@@ -143,7 +147,8 @@ fn bench_of(args: &RunArgs) -> Result<(Bench, Option<Shard>), String> {
         position: args.placement_m,
         yaw: args.placement_deg.to_radians(),
     };
-    Ok((Bench::new(spec, &args.scene, placement)?, shard))
+    let integrator = args.integrator.map(Into::into);
+    Ok((Bench::new(spec, &args.scene, placement, integrator)?, shard))
 }
 
 fn run_matrix(args: &RunArgs) -> CliResult {

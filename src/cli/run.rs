@@ -98,10 +98,7 @@ pub enum Integrator {
 impl Integrator {
     /// The value as written on the command line.
     pub fn name(self) -> &'static str {
-        match self {
-            Integrator::Rapier => "rapier",
-            Integrator::Chain => "chain",
-        }
+        ArmIntegrator::from(self).name()
     }
 }
 

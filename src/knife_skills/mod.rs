@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 use sous_sim::demo::{DemoItem, DEMO_FOOD, DEMO_ITEM_ON_BOARD};
-use sous_sim::scene::RandomPlacement;
+use sous_sim::scene::{ArmIntegrator, RandomPlacement};
 use sous_sim::Scene;
 use sous_skills::demo::{Demonstration, SkillDemo};
 use sous_skills::generators::{Method, SkillLibrary};
@@ -202,13 +202,18 @@ pub struct Bench {
 
 impl Bench {
     /// The matrix `spec` on the knife scene `scene_file` (the scene the shipped
-    /// demonstrations were recorded in), the board placed within ±`placement`.
+    /// demonstrations were recorded in), the board placed within ±`placement`, the arm
+    /// integrated by `integrator` instead of the scene's when one is given.
     pub fn new(
         spec: MatrixSpec,
         scene_file: &Path,
         placement: RandomPlacement,
+        integrator: Option<ArmIntegrator>,
     ) -> Result<Bench, String> {
-        let scene = Scene::load(scene_file).map_err(|e| e.to_string())?;
+        let mut scene = Scene::load(scene_file).map_err(|e| e.to_string())?;
+        if let Some(integrator) = integrator {
+            scene.arm.integrator = integrator;
+        }
         if !matches!(scene.tool, sous_sim::scene::ToolConfig::Knife { .. }) {
             return Err(format!(
                 "{}: the scene's tool is not a knife (the knife skills need `tool: {{ knife: … }}`, \
@@ -245,6 +250,7 @@ impl Bench {
             placement_deg: placement.yaw.to_degrees(),
             scene_digest: digest(&[scene_file.to_path_buf()])?,
             demos_digest: digest(&demo_files)?,
+            integrator: integrator.map(|i| i.name().to_string()),
         };
         Ok(Bench {
             spec,

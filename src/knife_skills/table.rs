@@ -39,6 +39,9 @@ pub struct MatrixInfo {
     /// FNV-1a digest of the skills' demonstration files (in the matrix's order) followed by
     /// `approach.csv`, 16 hex digits.
     pub demos_digest: String,
+    /// What integrated the arm when the command chose it over the scene's (`--integrator`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub integrator: Option<String>,
 }
 
 /// One food × skill × method over its trials.
@@ -218,7 +221,7 @@ impl Table {
             if t.matrix != first.matrix {
                 return Err(format!(
                     "{name} was run on another matrix than {first_name} (foods, skills, methods, \
-                     trials, seed, placement, scene or demonstrations differ)"
+                     trials, seed, placement, scene, demonstrations or integrator differ)"
                 ));
             }
             let shard = t
@@ -300,10 +303,14 @@ impl Table {
         let shard = self.shard.map_or(String::new(), |sh| {
             format!(" — shard {}/{} only", sh.index, sh.count)
         });
+        let arm = m
+            .integrator
+            .as_deref()
+            .map_or(String::new(), |i| format!("; arm integrated by `{i}`"));
         let _ = writeln!(
             s,
             "{} foods × {} skills × {} methods × {} trials = {} runs, seed {}; board placed at \
-             random within ±{} cm and ±{}° per trial{shard}.\n",
+             random within ±{} cm and ±{}° per trial{arm}{shard}.\n",
             m.foods.len(),
             m.skills.len(),
             m.methods.len(),
@@ -517,6 +524,7 @@ mod tests {
             placement_deg: 20.0,
             scene_digest: "s".into(),
             demos_digest: "d".into(),
+            integrator: None,
         }
     }
 
