@@ -212,6 +212,80 @@ fn the_ft_sensor_reads_rapier_contact_with_an_obstacle() {
     );
 }
 
+#[test]
+fn the_chain_integrator_refuses_rigid_obstacles_it_cannot_feel() {
+    let mut s = scene();
+    s.arm.integrator = sous_sim::scene::ArmIntegrator::Chain;
+    let refused = Cell::builder(s)
+        .obstacle(
+            Vector3::new(0.05, 0.05, 0.05),
+            Isometry3::translation(0.8, 0.0, 0.3),
+        )
+        .build();
+    match refused {
+        Err(e) => assert!(e.to_string().contains("integrator: rapier"), "{e}"),
+        Ok(_) => panic!("a chain-integrated cell took a rigid obstacle"),
+    }
+}
+
+/// Holds a TCP position with no rotational stiffness and twists the tool about world z
+/// with a feed-forward torque (N·m).
+struct Twist(Isometry3<f64>, f64);
+
+impl MotionGenerator for Twist {
+    fn step(&mut self, state: &RobotState, _dt: f64) -> Setpoint {
+        let gains = Gains {
+            rotational: Vector3::zeros(),
+            ..Gains::default()
+        };
+        let pose = Isometry3::from_parts(self.0.translation, state.tcp.rotation);
+        let mut sp = Setpoint::hold(pose, gains);
+        sp.wrench[5] = self.1;
+        sp
+    }
+    fn status(&self) -> MotionStatus {
+        MotionStatus::Running { progress: 0.0 }
+    }
+    fn name(&self) -> &str {
+        "twist"
+    }
+}
+
+#[test]
+fn a_chain_integrated_joint_stops_at_its_limit() {
+    // Joint 7 (±2.8973 rad) turns the flange about the vertical; twisted by 2 N·m for 3 s it
+    // runs into a stop, where the chain must hold it, as Rapier's limit constraint does.
+    let mut s = scene();
+    s.arm.integrator = sous_sim::scene::ArmIntegrator::Chain;
+    let mut cell = Cell::builder(s).build().expect("cell");
+    let hold = cell.state().tcp;
+    cell.execute(Box::new(Twist(hold, 2.0))).expect("execute");
+    cell.advance(3.0).expect("advance");
+    let q7 = cell.state().q[6];
+    let limit = 2.8973;
+    assert!(
+        q7.abs() <= limit + 1e-9,
+        "joint 7 at {q7} rad, past ±{limit}"
+    );
+    assert!(
+        q7.abs() > limit - 1e-3,
+        "joint 7 at {q7} rad: not at its stop"
+    );
+    assert!(
+        cell.state().dq[6].abs() < 1e-9,
+        "joint 7 still turns at its stop"
+    );
+    // Rapier's multibody, twisted alike, rests at the same stop.
+    let mut rapier = Cell::builder(scene()).build().expect("cell");
+    rapier.execute(Box::new(Twist(hold, 2.0))).expect("execute");
+    rapier.advance(3.0).expect("advance");
+    let r7 = rapier.state().q[6];
+    assert!(
+        (r7 - q7).abs() < 0.01,
+        "Rapier's joint 7 at {r7} rad, the chain's at {q7}"
+    );
+}
+
 /// Emits NaN after a while.
 struct Faulty(u32);
 
