@@ -54,6 +54,10 @@ pub struct CommonArgs {
     /// The knife scene.
     #[arg(long, default_value = "trees/scenes/arm_knife.yaml")]
     pub scene: PathBuf,
+    /// What integrates the arm, instead of the scene's `arm.integrator` (see `sous run
+    /// --help`): `chain` runs the episodes in about half the time, with its own traces.
+    #[arg(long, value_enum)]
+    pub integrator: Option<super::run::Integrator>,
     /// Initial step size σ0 of the search [default: 0.1 for cut, 0.5 for slice].
     #[arg(long)]
     pub sigma: Option<f64>,
@@ -234,6 +238,9 @@ struct Learned<'a> {
 #[derive(Serialize)]
 struct Report<'a> {
     food: &'a str,
+    /// The arm's integrator when the command chose it (`--integrator`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    integrator: Option<&'a str>,
     options: &'a LearnOptions,
     initial: &'a Episode,
     learned: &'a Episode,
@@ -288,6 +295,9 @@ fn learn_and_write(
         return Ok(None);
     }
     scene.seed = common.seed;
+    if let Some(integrator) = common.integrator {
+        scene.arm.integrator = integrator.into();
+    }
     let setup = EpisodeSetup {
         scene,
         food: common.food.clone(),
@@ -519,6 +529,7 @@ fn write_outputs(
     write("learned.yaml", &yaml)?;
     let report = Report {
         food: &common.food,
+        integrator: common.integrator.map(|i| i.name()),
         options,
         initial: first,
         learned: last,
@@ -557,6 +568,9 @@ fn summary(common: &CommonArgs, learner: &Learner, done: &Outcomes, wall: f64) -
         first.reward,
         last.reward
     );
+    if let Some(i) = common.integrator {
+        let _ = writeln!(s, "The arm integrated by `{}`.\n", i.name());
+    }
     let _ = writeln!(
         s,
         "| policy | θ | reward | cut through | energy (J) | time (s) | peak force (N) |"
