@@ -91,14 +91,10 @@ pub fn realtime_factor_hold(
 /// setting the torques, `PhysicsWorld::step` and reading the joints back are timed, so this
 /// is the least any loop stepping this multibody in Rapier can cost.
 pub fn rapier_multibody_alone(scene: &Scene, seconds: f64) -> Result<RealtimeFactor, CellError> {
-    use crate::arm::multibody::{to_vector, ArmMultibody};
+    use crate::arm::multibody::ArmMultibody;
     let (_, kinematics, inertia) =
         crate::cell::arm_with_tool(scene, &crate::arm::ArmModel::panda());
-    let mut world = rapier3d::pipeline::PhysicsWorld::new();
-    world.gravity = to_vector(&crate::cell::GRAVITY);
-    world.integration_parameters.dt = crate::cell::CONTROL_DT;
-    world.integration_parameters.num_solver_iterations = 1;
-    world.integration_parameters.contact_clustering = false;
+    let mut world = crate::cell::physics_world();
     let mut q = sous_skills::JointVector::from(scene.arm.initial_joints);
     let arm = ArmMultibody::insert(&mut world, &kinematics, &inertia.links, &q)?;
     let mut dq = sous_skills::JointVector::zeros();

@@ -137,6 +137,21 @@ pub(crate) fn arm_with_tool(scene: &Scene, model: &ArmModel) -> (Tool, Kinematic
     (tool, kinematics, ArmInertia { links })
 }
 
+/// An empty Rapier world stepped as the cell steps it: gravity, one 1 ms step per control
+/// step.
+pub(crate) fn physics_world() -> PhysicsWorld {
+    let mut physics = PhysicsWorld::new();
+    physics.gravity = to_vector(&GRAVITY);
+    physics.integration_parameters.dt = CONTROL_DT;
+    // One solver substep: at 1 kHz the arm needs no substepping (no stacks to settle), and
+    // each substep rebuilds the multibody mass matrix, the bulk of a step's cost.
+    physics.integration_parameters.num_solver_iterations = 1;
+    // Clustering merges contact manifolds for the solver and leaves the per-point impulses of
+    // the pair's manifolds unwritten; the F/T sensor reads those.
+    physics.integration_parameters.contact_clustering = false;
+    physics
+}
+
 /// Builds a [`Cell`] from a scene.
 pub struct CellBuilder {
     scene: Scene,
@@ -201,15 +216,7 @@ impl CellBuilder {
             damping: model.joint_damping,
         });
 
-        let mut physics = PhysicsWorld::new();
-        physics.gravity = to_vector(&GRAVITY);
-        physics.integration_parameters.dt = CONTROL_DT;
-        // One solver substep: at 1 kHz the arm needs no substepping (no stacks to settle), and
-        // each substep rebuilds the multibody mass matrix, the bulk of a step's cost.
-        physics.integration_parameters.num_solver_iterations = 1;
-        // Clustering merges contact manifolds for the solver and leaves the per-point
-        // impulses of the pair's manifolds unwritten; the F/T sensor reads those.
-        physics.integration_parameters.contact_clustering = false;
+        let mut physics = physics_world();
         let arm = ArmMultibody::insert(&mut physics, &kinematics, &inertia.links, &q0)?;
         let tool_collider = physics.colliders.insert_with_parent(
             tool.collider(&flange_in_link7),
@@ -481,15 +488,10 @@ impl Cell {
             Some(chain) => {
                 // Semi-implicit Euler, as Rapier integrates; a singular mass matrix (never for
                 // a real chain) holds the arm still.
+                // The material models' reaction acts at the TCP, as on Rapier's link 7.
+                let tau = self.tau + self.jacobian.transpose() * self.model_wrench;
                 let ddq = chain
-                    .acceleration(
-                        &self.frames,
-                        &dq,
-                        &self.tau,
-                        &self.model_wrench,
-                        &GRAVITY,
-                        dt,
-                    )
+                    .acceleration(&self.frames, &dq, &tau, &GRAVITY, dt)
                     .unwrap_or_else(|| -dq / dt);
                 dq += ddq * dt;
                 q += dq * dt;

@@ -196,7 +196,7 @@ fn control(args: &Options) -> CliResult {
             "  (Rapier's multibody step alone: the floor of the loop above)",
         );
         println!(
-            "  the same loop with the prototype chain integrator in place of Rapier's multibody:"
+            "  the same loop with `arm: {{ integrator: chain }}`, the sim's own chain dynamics:"
         );
         row("hold", &chain_hold, "");
         row("track", &chain_track, "");

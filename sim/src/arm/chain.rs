@@ -5,10 +5,10 @@
 //! Rapier's multibody, validated against Rapier in the tests below, timed by `sous bench
 //! control`.
 
-use nalgebra::{Cholesky, Matrix3, Point3, SMatrix, Vector3, Vector6};
+use nalgebra::{Cholesky, Matrix3, Point3, SMatrix, Vector3};
 use sous_skills::{JointVector, DOF};
 
-use super::kinematics::{ArmFrames, Kinematics};
+use super::kinematics::ArmFrames;
 use super::panda::LinkInertia;
 
 /// Joint-space mass matrix, kg·m².
@@ -118,23 +118,19 @@ impl ChainDynamics {
         tau
     }
 
-    /// Joint accelerations (rad/s²) over a step of `dt` s under joint torques `tau` (N·m) and
-    /// the wrench `tcp_wrench` ([force N; torque N·m], world) the world exerts at the TCP, the
-    /// friction taken at the step's end velocity (implicit, as Rapier does: (M + d·h)·q̈ =
-    /// τ − c − g − d·q̇ + Jᵀw); `None` if M(q) is not positive definite (never for a real
-    /// chain).
+    /// Joint accelerations (rad/s²) over a step of `dt` s under joint torques `tau` (N·m: the
+    /// motors' plus those of any external wrench, Jᵀw), the friction taken at the step's end
+    /// velocity (implicit, as Rapier does: (M + d·h)·q̈ = τ − c − g − d·q̇); `None` if M(q) is
+    /// not positive definite (never for a real chain).
     pub fn acceleration(
         &self,
         frames: &ArmFrames,
         dq: &JointVector,
         tau: &JointVector,
-        tcp_wrench: &Vector6<f64>,
         gravity: &Vector3<f64>,
         dt: f64,
     ) -> Option<JointVector> {
-        let jacobian = Kinematics::tcp_jacobian(frames);
-        let rhs = tau - self.bias_torques(frames, dq, gravity) - dq * self.damping
-            + jacobian.transpose() * tcp_wrench;
+        let rhs = tau - self.bias_torques(frames, dq, gravity) - dq * self.damping;
         let mut m = self.mass_matrix(frames);
         for i in 0..DOF {
             m[(i, i)] += self.damping * dt;
@@ -147,12 +143,12 @@ impl ChainDynamics {
 mod tests {
     use super::*;
     use crate::arm::dynamics::ArmInertia;
-    use crate::arm::multibody::{to_vector, ArmMultibody};
+    use crate::arm::kinematics::Kinematics;
+    use crate::arm::multibody::ArmMultibody;
     use crate::arm::panda::ArmModel;
+    use crate::cell::GRAVITY as G;
     use nalgebra::Isometry3;
     use rapier3d::pipeline::PhysicsWorld;
-
-    const G: Vector3<f64> = Vector3::new(0.0, 0.0, -9.81);
 
     fn chain() -> (Kinematics, ChainDynamics) {
         let model = ArmModel::panda();
@@ -230,10 +226,7 @@ mod tests {
 
     /// Rapier's multibody of the same chain, stepped as the cell steps it.
     fn rapier(k: &Kinematics, d: &ChainDynamics, q0: &JointVector) -> (PhysicsWorld, ArmMultibody) {
-        let mut world = PhysicsWorld::new();
-        world.gravity = to_vector(&G);
-        world.integration_parameters.dt = 1e-3;
-        world.integration_parameters.num_solver_iterations = 1;
+        let mut world = crate::cell::physics_world();
         let arm = ArmMultibody::insert(&mut world, k, &d.links, q0).expect("multibody");
         (world, arm)
     }
@@ -266,7 +259,7 @@ mod tests {
             let frames = k.frames(&q_chain);
             let tau_chain = gravity_of.gravity_torques(&frames, &G) + swing;
             let ddq = d
-                .acceleration(&frames, &dq_chain, &tau_chain, &Vector6::zeros(), &G, 1e-3)
+                .acceleration(&frames, &dq_chain, &tau_chain, &G, 1e-3)
                 .expect("a positive definite mass matrix");
             dq_chain += ddq * 1e-3;
             q_chain += dq_chain * 1e-3;
