@@ -4,6 +4,7 @@
 
 pub mod bench;
 pub mod model;
+mod noise;
 pub mod render;
 
 pub use model::{default_intrinsics, CameraModel};

@@ -14,6 +14,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use sous_perception::{Camera, CameraError, Frame, FrameLog, MarkerPlacement, WorkspaceLayout};
 
+use super::noise::{FrameNoise, NoiseKey};
 use super::{CameraModel, Outline, TableScene, TableSurface, ThicknessMap, DOUGH_EDGE_THICKNESS};
 
 /// Why a frame could not be rendered.
@@ -289,8 +290,8 @@ impl CameraRenderer {
             frame_index,
             samples: k.width as usize * k.height as usize * 3,
         };
-        // The sensor noise depends on the scene's seed, σ and the frame only (Box–Muller
-        // costs ≈ 19 ms a 640×480 frame): the next frame's is drawn on another thread as soon
+        // The sensor noise depends on the scene's seed, σ and the frame only (≈ 4 ms a
+        // 640×480 frame): the next frame's is drawn on another thread as soon
         // as this one is rendered, and this frame's, if nobody drew it ahead, on a second
         // thread while this one draws the frame. Either way the same numbers.
         let ahead = self
@@ -619,13 +620,13 @@ impl CameraRenderer {
         Ok(())
     }
 
-    /// Exposure gain, optical blur, then the sensor noise `noise` (grey levels, one value per
-    /// channel sample, from [`sensor_noise`]).
+    /// Exposure gain, optical blur, then the sensor noise `noise` (one value per channel
+    /// sample).
     fn apply_effects(
         &self,
         scene: &TableScene,
         frame: Mat,
-        noise: &[f64],
+        noise: &FrameNoise,
     ) -> Result<Mat, RenderError> {
         let fx = scene.effects;
         if !(fx.exposure.is_finite()
@@ -656,9 +657,7 @@ impl CameraRenderer {
             out = b;
         }
         if !noise.is_empty() {
-            for (d, n) in out.data_bytes_mut()?.iter_mut().zip(noise) {
-                *d = (*d as f64 + n).round().clamp(0.0, 255.0) as u8;
-            }
+            noise.add_to(out.data_bytes_mut()?);
         }
         Ok(out)
     }
@@ -679,45 +678,10 @@ struct PlaneKey {
     z: f64,
 }
 
-/// What a frame's sensor noise is drawn from.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct NoiseKey {
-    seed: u64,
-    /// σ in grey levels, as bits (σ is compared, not computed with).
-    sigma: u64,
-    frame_index: u64,
-    samples: usize,
-}
-
 /// The noise of a frame not rendered yet, being drawn.
 struct NoisePrefetch {
     key: NoiseKey,
-    handle: std::thread::JoinHandle<Vec<f64>>,
-}
-
-impl NoiseKey {
-    /// Gaussian sensor noise of σ for `samples` channel samples of frame `frame_index`
-    /// (grey levels), seeded by scene and frame; empty when σ is 0 or invalid.
-    fn noise(&self) -> Vec<f64> {
-        let sigma = f64::from_bits(self.sigma);
-        if sigma.is_nan() || sigma <= 0.0 {
-            return Vec::new();
-        }
-        let mut rng = ChaCha8Rng::seed_from_u64(
-            self.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ self.frame_index.wrapping_add(1),
-        );
-        let mut noise = Vec::with_capacity(self.samples + 1);
-        while noise.len() < self.samples {
-            // Box–Muller: two independent standard normals from two uniforms.
-            let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
-            let u2: f64 = rng.random::<f64>();
-            let r = (-2.0 * u1.ln()).sqrt() * sigma;
-            let t = std::f64::consts::TAU * u2;
-            noise.extend([r * t.cos(), r * t.sin()]);
-        }
-        noise.truncate(self.samples);
-        noise
-    }
+    handle: std::thread::JoinHandle<FrameNoise>,
 }
 
 /// A `rows × cols` 8-bit image of 1 or 3 channels, every pixel `value` (its channels' bytes).
