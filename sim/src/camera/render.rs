@@ -613,7 +613,7 @@ impl CameraRenderer {
                 }
                 let f = ap as f64 / 255.0;
                 for ch in 0..3 {
-                    dp[ch] = (dp[ch] as f64 * (1.0 - f) + cp[ch] as f64 * f).round() as u8;
+                    dp[ch] = round_byte(dp[ch] as f64 * (1.0 - f) + cp[ch] as f64 * f);
                 }
             }
         }
@@ -682,6 +682,14 @@ struct PlaneKey {
 struct NoisePrefetch {
     key: NoiseKey,
     handle: std::thread::JoinHandle<FrameNoise>,
+}
+
+/// `v.round() as u8` for a grey level v ≥ 0 (halves away from zero, saturating at 255),
+/// without libm's `round`, which the portable x86-64 build calls for every channel sample
+/// (no rounding instruction): the whole part by truncation, the fraction exactly.
+fn round_byte(v: f64) -> u8 {
+    let whole = v as i32;
+    (whole + (v - whole as f64 >= 0.5) as i32).clamp(0, 255) as u8
 }
 
 /// A `rows × cols` 8-bit image of 1 or 3 channels, every pixel `value` (its channels' bytes).
@@ -766,7 +774,7 @@ fn shade_cylinder(image: &mut Mat) -> Result<(), RenderError> {
         let f = 0.75 + 0.25 * (1.0 - across * across).sqrt();
         for p in image.at_row_mut::<Vec3b>(r)? {
             for ch in 0..3 {
-                p[ch] = (p[ch] as f64 * f).round() as u8;
+                p[ch] = round_byte(p[ch] as f64 * f);
             }
         }
     }
@@ -840,7 +848,7 @@ fn draw_dough(
             if th >= DOUGH_EDGE_THICKNESS {
                 let f = dough_shade(th);
                 for ch in 0..3 {
-                    dp[ch] = (DOUGH[ch] * f).round() as u8;
+                    dp[ch] = round_byte(DOUGH[ch] * f);
                 }
             }
         }
@@ -905,6 +913,26 @@ impl Camera for SimCamera {
 
 #[cfg(test)]
 mod tests {
+    use super::round_byte;
+
+    #[test]
+    fn bytes_round_as_f64_round_does() {
+        let mut v = 0.0f64;
+        while v < 257.0 {
+            for x in [
+                v,
+                v + 0.5,
+                f64::from_bits((v + 0.5).to_bits() - 1),
+                v + 0.4999,
+            ] {
+                assert_eq!(round_byte(x), x.round() as u8, "{x}");
+            }
+            v += 1.0;
+        }
+        assert_eq!(round_byte(0.49999999999999994), 0);
+        assert_eq!(round_byte(f64::NAN), f64::NAN.round() as u8);
+    }
+
     use super::*;
 
     #[test]
