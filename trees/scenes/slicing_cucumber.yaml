@@ -10,6 +10,10 @@ arm:
   # 28 cm the knife lifted from the board folds the elbow within 0.01 rad of it.
   # Franka's "ready" pose: flange at (0.257, 0, 0.590) m pointing down.
   initial_joints: [0.0, -0.7854, 0.0, -2.3562, 0.0, 1.5708, 0.7854]
+  # The sim's own chain dynamics (validated against Rapier's multibody to 0.01 mm of TCP
+  # path, docs/architecture.md): the cell has no rigid obstacle, and the mission runs
+  # 1.5× faster. `sous run --integrator rapier` steps Rapier's multibody instead.
+  integrator: chain
   gains:
     translational: [1000.0, 1000.0, 1000.0]   # N/m
     rotational: [30.0, 30.0, 30.0]            # N·m/rad
