@@ -336,6 +336,8 @@ fn vision(args: &Options) -> CliResult {
             "pipeline_ms": report.pipeline_ms.median,
             "detect_ms": report.detect_ms.median,
             "ratio": report.pipeline_over_detect,
+            "render_ms": report.render_ms.median,
+            "noise_ms": report.noise_ms.median,
         });
         out["detail"] = serde_json::to_value(&report)?;
         println!("{out}");

@@ -1,6 +1,7 @@
 //! `sous bench vision`: times the whole dough pipeline per frame (detect, rectify, segment,
 //! measure, plan a stroke, locate the board) beside `aruco::detect_markers` alone on the same
-//! rendered frames, in one run. Wall-clock timing lives here and only here.
+//! rendered frames, and the renderer that makes them (a frame, and its sensor noise alone), in
+//! one run. Wall-clock timing lives here and only here.
 
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -9,6 +10,7 @@ use opencv::core::Mat;
 use serde::Serialize;
 use sous_perception::{DoughTarget, StrokePlanner, VisionPipeline, WorkspaceLayout};
 
+use super::noise::NoiseKey;
 use super::{
     BoardAppearance, CameraModel, CameraRenderer, SensorEffects, TableScene, ThicknessMap,
 };
@@ -83,6 +85,11 @@ pub struct VisionBenchReport {
     pub markers_ms: Timing,
     /// The whole pipeline on one frame.
     pub pipeline_ms: Timing,
+    /// Rendering a frame as a mission's camera does, one after another (each frame's noise
+    /// drawn ahead on another thread while the previous one is used).
+    pub render_ms: Timing,
+    /// Drawing one frame's sensor noise alone, on one thread.
+    pub noise_ms: Timing,
     /// Median pipeline time over median detect time (target ≤ 2).
     pub pipeline_over_detect: f64,
     /// Frames on which the pipeline refused to measure (should be 0 on these scenes).
@@ -102,7 +109,7 @@ impl VisionBenchReport {
             )
         };
         format!(
-            "vision: {} frames × {} passes at {}×{}{}\n{}{}{}pipeline / detect_markers = {:.2} (target ≤ 2), refusals {}\n",
+            "vision: {} frames × {} passes at {}×{}{}\n{}{}{}{}{}pipeline / detect_markers = {:.2} (target ≤ 2), refusals {}\n",
             self.frames,
             self.passes,
             self.width,
@@ -111,6 +118,8 @@ impl VisionBenchReport {
             line("detect_ms", &self.detect_ms),
             line("markers_ms", &self.markers_ms),
             line("pipeline_ms", &self.pipeline_ms),
+            line("render_ms", &self.render_ms),
+            line("noise_ms", &self.noise_ms),
             self.pipeline_over_detect,
             self.refusals
         )
@@ -217,6 +226,28 @@ pub fn run_vision_bench(config: &VisionBenchConfig) -> Result<VisionBenchReport,
             }
         }
     }
+    let (mut render, mut noise) = (Vec::new(), Vec::new());
+    let samples = k.width as usize * k.height as usize * 3;
+    for pass in 0..config.passes {
+        for i in 0..config.frames {
+            let index = (pass * config.frames + i) as u64;
+            // One seed for all, as a mission's camera has: the noise drawn ahead for the
+            // next frame index is the one it asks for.
+            let scene = scene(i, config.seed).with_seed(config.seed);
+            let t = Instant::now();
+            renderer.render(&scene, index).map_err(|e| setup(&e))?;
+            render.push(ms(t));
+            let key = NoiseKey {
+                seed: scene.seed,
+                sigma: scene.effects.noise_sigma.to_bits(),
+                frame_index: index,
+                samples,
+            };
+            let t = Instant::now();
+            std::hint::black_box(key.noise());
+            noise.push(ms(t));
+        }
+    }
     let (detect_ms, markers_ms, pipeline_ms) =
         (Timing::of(detect), Timing::of(markers), Timing::of(full));
     Ok(VisionBenchReport {
@@ -228,6 +259,8 @@ pub fn run_vision_bench(config: &VisionBenchConfig) -> Result<VisionBenchReport,
         detect_ms,
         markers_ms,
         pipeline_ms,
+        render_ms: Timing::of(render),
+        noise_ms: Timing::of(noise),
         refusals: refusals / config.passes,
         release_build: !cfg!(debug_assertions),
     })
