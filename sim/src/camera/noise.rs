@@ -199,23 +199,17 @@ const INV_FACTORIAL: [f64; 13] = {
 
 fn sin_taylor(a: f64) -> f64 {
     let c = &INV_FACTORIAL;
-    let a2 = a * a;
-    let p = c[9] - a2 * c[11];
-    let p = c[7] - a2 * p;
-    let p = c[5] - a2 * p;
-    let p = c[3] - a2 * p;
-    a * (c[1] - a2 * p)
+    a * alternating(a * a, [c[1], c[3], c[5], c[7], c[9], c[11]])
 }
 
 fn cos_taylor(a: f64) -> f64 {
     let c = &INV_FACTORIAL;
-    let a2 = a * a;
-    let p = c[10] - a2 * c[12];
-    let p = c[8] - a2 * p;
-    let p = c[6] - a2 * p;
-    let p = c[4] - a2 * p;
-    let p = c[2] - a2 * p;
-    c[0] - a2 * p
+    alternating(a * a, [c[0], c[2], c[4], c[6], c[8], c[10], c[12]])
+}
+
+/// c₀ − x·(c₁ − x·(c₂ − …)): an alternating series in x = a², by Horner's rule.
+fn alternating<const N: usize>(x: f64, c: [f64; N]) -> f64 {
+    c.iter().rev().fold(0.0, |acc, &k| k - x * acc)
 }
 
 #[cfg(test)]
