@@ -46,6 +46,8 @@ fn a_cucumber_is_cut_into_five_slices_within_tolerance_and_the_run_repeats_exact
         serde_json::to_string_pretty(&r).unwrap_or_default()
     );
     assert_eq!(r["status"], "success");
+    // The scene's choice of integrator is reported, not only a command line's.
+    assert_eq!(r["integrator"], "chain");
     assert_eq!(r["metrics"]["slices_requested"], 5);
     assert_eq!(r["metrics"]["slices_cut"], 5);
     let slices = r["slices"].as_array().expect("per-slice results");

@@ -57,8 +57,8 @@ pub struct RunResult {
     pub scene: Option<String>,
     /// Seed of the world's random numbers.
     pub seed: u64,
-    /// What integrated the arm when the run chose it over the scene's (`sous run
-    /// --integrator`): `rapier` or `chain`.
+    /// What integrated the arm, when it was not Rapier's multibody or the run chose it
+    /// (`sous run --integrator`): `rapier` or `chain`.
     pub integrator: Option<String>,
     /// Simulation time at the end of the run, s.
     pub sim_time_s: f64,

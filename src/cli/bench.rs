@@ -379,7 +379,7 @@ fn mission(args: &Options) -> CliResult {
             "sim_time_s": done.sim_time_s,
             "wall_time_s": done.wall_time_s,
             "realtime_factor": done.realtime_factor(),
-            "integrator": args.integrator.map_or("the scene's", |i| i.name()),
+            "integrator": done.integrator.name(),
             "events": done.events.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
         });
         println!("{out}");

@@ -176,6 +176,8 @@ pub struct Finished {
     pub out: PathBuf,
     /// Each metric's key and its value as the summary shows it.
     pub metrics: Vec<(String, String)>,
+    /// What integrated the arm: the scene's choice or `--integrator`.
+    pub integrator: ArmIntegrator,
 }
 
 impl Finished {
@@ -249,6 +251,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         }
     };
     let seed = cell.scene().seed;
+    let integrator = cell.scene().arm.integrator;
     let out = args
         .out
         .clone()
@@ -377,7 +380,10 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
         tree: args.file.display().to_string(),
         scene: Some(scene_file.display().to_string()),
         seed,
-        integrator: args.integrator.map(|i| i.name().to_string()),
+        // Said whenever it is not Rapier's multibody, so a reader of a slicing report sees
+        // the chain dynamics its scene chose; the reproduce command then repeats it.
+        integrator: (args.integrator.is_some() || integrator != ArmIntegrator::Rapier)
+            .then(|| integrator.name().to_string()),
         sim_time_s: outcome.time,
         wall_time_s: wall,
         metrics,
@@ -395,6 +401,7 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     }
 
     Ok(Some(Finished {
+        integrator,
         name,
         status,
         reason,
