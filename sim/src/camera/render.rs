@@ -290,7 +290,7 @@ impl CameraRenderer {
             frame_index,
             samples: k.width as usize * k.height as usize * 3,
         };
-        // The sensor noise depends on the scene's seed, σ and the frame only (≈ 4 ms a
+        // The sensor noise depends on the scene's seed, σ and the frame only (≈ 9 ms a
         // 640×480 frame): the next frame's is drawn on another thread as soon
         // as this one is rendered, and this frame's, if nobody drew it ahead, on a second
         // thread while this one draws the frame. Either way the same numbers.
