@@ -2,8 +2,8 @@
 //! frame (Box–Muller on ChaCha8 uniforms). Only the rounded 8-bit image is ever seen, so a
 //! sample is kept as the whole number of grey levels it moves a pixel by, computed with fast
 //! polynomials, and exactly (libm) only where that number could differ: the bytes are the
-//! exact Box–Muller's, at a third of its cost (sous bench vision: 9–10 ms a 640×480 frame
-//! against 28–32 ms).
+//! exact Box–Muller's, at a third of its cost (a 640×480 frame: 9–10 ms, `sous bench
+//! vision`'s `noise_ms`, where libm's took 28–32 ms on the same machine).
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
