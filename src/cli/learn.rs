@@ -238,7 +238,8 @@ struct Learned<'a> {
 #[derive(Serialize)]
 struct Report<'a> {
     food: &'a str,
-    /// The arm's integrator when the command chose it (`--integrator`).
+    /// The arm's integrator when it was not Rapier's multibody or the command chose it
+    /// (`--integrator`).
     #[serde(skip_serializing_if = "Option::is_none")]
     integrator: Option<&'a str>,
     options: &'a LearnOptions,
@@ -298,6 +299,11 @@ fn learn_and_write(
     if let Some(integrator) = common.integrator {
         scene.arm.integrator = integrator.into();
     }
+    // Named in the outputs when it is not Rapier's multibody or the command chose it, as
+    // `sous run` does.
+    let integrator = (common.integrator.is_some()
+        || scene.arm.integrator != sous_sim::scene::ArmIntegrator::Rapier)
+        .then_some(scene.arm.integrator);
     let setup = EpisodeSetup {
         scene,
         food: common.food.clone(),
@@ -365,7 +371,7 @@ fn learn_and_write(
         learning,
         level,
     };
-    write_outputs(&out, common, learner, &options, &done, wall)?;
+    write_outputs(&out, common, integrator, learner, &options, &done, wall)?;
     println!(
         "initial {}: reward {:.3}{}",
         learner.describe(&done.first.theta),
@@ -500,6 +506,7 @@ fn outcome(e: &Episode) -> String {
 fn write_outputs(
     out: &Path,
     common: &CommonArgs,
+    integrator: Option<sous_sim::scene::ArmIntegrator>,
     learner: &Learner,
     options: &LearnOptions,
     done: &Outcomes,
@@ -529,7 +536,7 @@ fn write_outputs(
     write("learned.yaml", &yaml)?;
     let report = Report {
         food: &common.food,
-        integrator: common.integrator.map(|i| i.name()),
+        integrator: integrator.map(|i| i.name()),
         options,
         initial: first,
         learned: last,
@@ -550,11 +557,20 @@ fn write_outputs(
             .and_then(|r| r.save(&out.join("learning_curve.png")))
             .map_err(|e| format!("learning_curve.png: {e}"))?;
     }
-    write("summary.md", &summary(common, learner, done, wall))?;
+    write(
+        "summary.md",
+        &summary(common, integrator, learner, done, wall),
+    )?;
     Ok(())
 }
 
-fn summary(common: &CommonArgs, learner: &Learner, done: &Outcomes, wall: f64) -> String {
+fn summary(
+    common: &CommonArgs,
+    integrator: Option<sous_sim::scene::ArmIntegrator>,
+    learner: &Learner,
+    done: &Outcomes,
+    wall: f64,
+) -> String {
     let (first, last) = (&done.first, &done.last);
     let mut s = String::new();
     let better = last.reward > first.reward;
@@ -568,7 +584,7 @@ fn summary(common: &CommonArgs, learner: &Learner, done: &Outcomes, wall: f64) -
         first.reward,
         last.reward
     );
-    if let Some(i) = common.integrator {
+    if let Some(i) = integrator {
         let _ = writeln!(s, "The arm integrated by `{}`.\n", i.name());
     }
     let _ = writeln!(

@@ -250,7 +250,10 @@ impl Bench {
             placement_deg: placement.yaw.to_degrees(),
             scene_digest: digest(&[scene_file.to_path_buf()])?,
             demos_digest: digest(&demo_files)?,
-            integrator: integrator.map(|i| i.name().to_string()),
+            // Named when it is not Rapier's multibody or the command chose it, as `sous run`
+            // does; the shipped knife scene's default table stays as it was.
+            integrator: (integrator.is_some() || scene.arm.integrator != ArmIntegrator::Rapier)
+                .then(|| scene.arm.integrator.name().to_string()),
         };
         Ok(Bench {
             spec,

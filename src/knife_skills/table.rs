@@ -39,7 +39,8 @@ pub struct MatrixInfo {
     /// FNV-1a digest of the skills' demonstration files (in the matrix's order) followed by
     /// `approach.csv`, 16 hex digits.
     pub demos_digest: String,
-    /// What integrated the arm when the command chose it over the scene's (`--integrator`).
+    /// What integrated the arm when it was not Rapier's multibody or the command chose it
+    /// (`--integrator`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub integrator: Option<String>,
 }
