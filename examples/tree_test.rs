@@ -127,6 +127,8 @@ fn cases() -> Vec<Case> {
                     set: [("value".to_string(), Value::from("dessert"))].into(),
                     // Places of the `set` ports, for the loader's check; none here.
                     set_spans: Default::default(),
+                    // A scripted failure's reason; `mocked failure` when `None`.
+                    reason: None,
                 })
             },
             expect: Expect {

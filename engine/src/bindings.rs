@@ -77,6 +77,9 @@ pub(crate) struct PortTable {
     pub(crate) blackboard: Blackboard,
     pub(crate) observers: Vec<Box<dyn Observer>>,
     pub(crate) failure: Option<Failure>,
+    /// Failures with a reason recorded so far: a node that ticks a child compares it before
+    /// and after to tell whether the child's failure gave the reason in `failure`.
+    pub(crate) failures: u64,
     /// Each node's name, or its path when unnamed, by pre-order position.
     pub(crate) ids: Vec<Box<str>>,
     pub(crate) ports: Vec<PortBinding>,
@@ -327,6 +330,7 @@ mod tests {
             blackboard,
             observers: vec![Box::new(Writes(Arc::clone(&seen)))],
             failure: None,
+            failures: 0,
             ids: vec!["probe".into()],
             ports,
         };

@@ -161,6 +161,19 @@ impl<W> NodeCx<'_, '_, W> {
         Status::Failure
     }
 
+    /// How many failures with a reason the tree has recorded: see [`NodeCx::failure_since`].
+    pub(crate) fn failures_recorded(&self) -> u64 {
+        self.env.table.failures
+    }
+
+    /// The reason of the latest failure if one was recorded after [`NodeCx::failures_recorded`]
+    /// returned `count`: what a child that just failed (or one of its descendants) gave.
+    pub(crate) fn failure_since(&self, count: u64) -> Option<&str> {
+        (self.env.table.failures != count)
+            .then(|| self.env.table.failure.as_ref().map(|f| f.reason.as_str()))
+            .flatten()
+    }
+
     pub(crate) fn write_entry(&mut self, id: EntryId, value: Value) -> Result<(), TypeMismatch> {
         self.env.table.write_entry(id, value)
     }

@@ -386,6 +386,7 @@ fn report_transition<W>(
             node: node.to_string(),
             reason,
         });
+        table.failures += 1;
     }
 }
 

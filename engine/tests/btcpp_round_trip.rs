@@ -1,7 +1,9 @@
 //! Round trip through BehaviorTree.CPP XML: every tree test under `trees/tests/` whose tree
 //! uses only the engine's built-ins is exported to XML, imported back, loaded from the YAML
 //! the importer wrote, and run again; each case must give the same status, root ticks,
-//! expectations met and status trace as the original tree.
+//! expectations met and status trace as the original tree. A tree the export has to
+//! approximate (a port BT.CPP has no attribute for, such as `retry`'s `give_up_on`) is not
+//! compared, but the export must say what it left out.
 
 use std::path::Path;
 
@@ -23,6 +25,7 @@ fn engine_only_tree_tests_give_the_same_results_after_export_and_import() {
     let registry = Registry::<Clock>::new();
     let mut differ = Vec::new();
     let (mut trees, mut cases) = (0, 0);
+    let mut lossy = Vec::new();
     for file in &files {
         let Ok(loaded) = load_test_file(file, &registry) else {
             // Trees of skill and vision nodes need the binary's registry.
@@ -31,7 +34,11 @@ fn engine_only_tree_tests_give_the_same_results_after_export_and_import() {
         trees += 1;
         let name = file.display();
         let xml = match export(&loaded.tree, &registry) {
-            Ok(e) => e.xml,
+            Ok(e) if e.warnings.is_empty() => e.xml,
+            Ok(e) => {
+                lossy.push(format!("{name}: {:?}", e.warnings));
+                continue;
+            }
             Err(notes) => {
                 differ.push(format!("{name}: export failed: {notes:?}"));
                 continue;
@@ -73,8 +80,15 @@ fn engine_only_tree_tests_give_the_same_results_after_export_and_import() {
             }
         }
     }
-    println!("{trees} tree tests, {cases} cases round-tripped");
-    assert!(trees >= 10, "{trees} engine-only tree tests");
+    println!(
+        "{trees} tree tests, {cases} cases round-tripped; not compared (the export warned):\n{}",
+        lossy.join("\n")
+    );
+    assert!(
+        trees - lossy.len() >= 10,
+        "{trees} engine-only tree tests, {} approximated",
+        lossy.len()
+    );
     assert!(
         differ.is_empty(),
         "{} of {cases} cases differ after the round trip:\n{}",

@@ -40,6 +40,7 @@ fn mock(target: &str, script: &[sous_engine::Status]) -> MockSpec {
         script: script.to_vec(),
         set: BTreeMap::new(),
         set_spans: BTreeMap::new(),
+        reason: None,
     }
 }
 

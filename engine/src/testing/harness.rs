@@ -373,6 +373,7 @@ impl<'r, W: World + 'static> Harness<'r, W> {
             script: script.to_vec(),
             set: BTreeMap::new(),
             set_spans: BTreeMap::new(),
+            reason: None,
         })
     }
 
@@ -413,10 +414,10 @@ impl<'r, W: World + 'static> Harness<'r, W> {
                 .iter()
                 .find(|m| m.target == id || def.name.as_deref() == Some(m.target.as_str()));
             let mock = by_name.or_else(|| mocks.iter().find(|m| m.target == def.kind))?;
-            Some(Box::new(ScriptedMock::new(
-                mock.script.clone(),
-                mock.set.clone(),
-            )))
+            Some(Box::new(
+                ScriptedMock::new(mock.script.clone(), mock.set.clone())
+                    .failing_with(mock.reason.clone()),
+            ))
         };
         let mut tree =
             Tree::build_with(&self.def, self.registry, &mut overrides).map_err(|errors| {

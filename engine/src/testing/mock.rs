@@ -15,6 +15,7 @@ pub struct ScriptedMock {
     script: Vec<Status>,
     position: usize,
     set: BTreeMap<String, Value>,
+    reason: Option<String>,
 }
 
 impl ScriptedMock {
@@ -25,7 +26,15 @@ impl ScriptedMock {
             script,
             position: 0,
             set,
+            reason: None,
         }
+    }
+
+    /// The reason its failures give instead of `mocked failure` (`None` keeps that).
+    #[must_use]
+    pub fn failing_with(mut self, reason: Option<String>) -> Self {
+        self.reason = reason;
+        self
     }
 
     fn next<W>(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
@@ -45,7 +54,8 @@ impl ScriptedMock {
             }
         }
         if status == Status::Failure {
-            return ctx.fail("mocked failure");
+            let reason = self.reason.as_deref().unwrap_or("mocked failure");
+            return ctx.fail(reason.to_string());
         }
         status
     }

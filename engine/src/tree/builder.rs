@@ -98,6 +98,7 @@ pub(crate) fn build<W: 'static>(
             blackboard: builder.blackboard,
             observers: Vec::new(),
             failure: None,
+            failures: 0,
             ids: builder.ids,
             ports: builder.ports,
         },

@@ -69,6 +69,8 @@ pub struct MockSpec {
     pub set: BTreeMap<String, Value>,
     /// Where each port of `set` is named, for the check that the node declares it.
     pub set_spans: BTreeMap<String, Span>,
+    /// The reason a scripted failure gives (default `mocked failure`).
+    pub reason: Option<String>,
 }
 
 /// `ticks: 5`, `ticks: { max: 5 }` or `ticks: { min: 2 }`.

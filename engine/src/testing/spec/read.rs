@@ -259,6 +259,7 @@ impl SpecReader {
         let mut out = Vec::new();
         for (key, value) in entries {
             let mut set_spans = BTreeMap::new();
+            let mut reason = None;
             let (script, set) = match &value.data {
                 YamlData::Map(fields) => {
                     let mut script = None;
@@ -277,7 +278,25 @@ impl SpecReader {
                                     })
                                     .unwrap_or_default();
                             }
-                            other => self.unknown_key(k, other, &["status", "set"], "a mock"),
+                            "reason" => match f.as_str() {
+                                Some(r) if !r.trim().is_empty() => reason = Some(r.to_string()),
+                                _ => self.error(
+                                    Diagnostic::error(
+                                        &f.span,
+                                        format!(
+                                            "a mock's `reason` must be a non-empty string; found {}",
+                                            f.describe()
+                                        ),
+                                    )
+                                    .with_hint("write `reason: \"not_sliceable: corn\"`"),
+                                ),
+                            },
+                            other => self.unknown_key(
+                                k,
+                                other,
+                                &["status", "set", "reason"],
+                                "a mock",
+                            ),
                         }
                     }
                     if script.is_none() && !fields.iter().any(|(k, _)| k.text == "status") {
@@ -297,6 +316,7 @@ impl SpecReader {
                     script,
                     set,
                     set_spans,
+                    reason,
                 });
             }
         }
