@@ -14,7 +14,8 @@ use crate::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
 use crate::food::FoodShape;
 use crate::Scene;
 
-/// The press, as `probe_material` makes it.
+/// The press, as `probe_material` makes it; the default is the slicing mission's (0.8 mm, the
+/// depth at which the press stays elastic on every catalogue food, at 5 mm/s).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Press {
     /// Indentation after contact, m.
@@ -28,7 +29,7 @@ pub struct Press {
 impl Default for Press {
     fn default() -> Self {
         Press {
-            depth: 0.0015,
+            depth: 0.0008,
             speed: 0.005,
             threshold: 0.5,
         }

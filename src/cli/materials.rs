@@ -27,10 +27,10 @@ pub enum MaterialsCommand {
         #[arg(long, value_delimiter = ',')]
         foods: Vec<String>,
         /// Indentation after contact, m (the tree's `probe_material` depth).
-        #[arg(long, default_value_t = 0.0015)]
+        #[arg(long, default_value_t = Press::default().depth)]
         depth: f64,
         /// Probe speed, m/s (the tree's `probe_material` speed).
-        #[arg(long, default_value_t = 0.005)]
+        #[arg(long, default_value_t = Press::default().speed)]
         speed: f64,
         /// Output file (default: stdout).
         #[arg(short, long)]
