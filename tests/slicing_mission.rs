@@ -82,27 +82,38 @@ fn a_cucumber_is_cut_into_five_slices_within_tolerance_and_the_run_repeats_exact
     }
 }
 
-/// Not met yet: the press that judges the material stays elastic on every food only when it
-/// is shallow (0.8 mm), and that deep corn and potato feel alike (references 5.6·10⁴ and
-/// 5.5·10⁴ N/m, 54 and 51 N per metre of edge), so corn is sliced as potato and the saw
-/// reaches the force stop instead of failing with Table 6.1's `not_sliceable`.
+/// Seed 001's two foods it could not cut (Table 6.1: "Not Possible"): the press names them
+/// (corn's reference differs from potato's mostly in the stiffness-to-hardness ratio, which
+/// the camera's width cannot move; the squash's outline is seen 11–13 % wide), the mission
+/// fails with `not_sliceable` after one press (a verdict is not retried), says so in the
+/// summary's first line, and leaves the knife parked clear of the item.
 #[test]
-#[ignore = "not met: a 0.8 mm press cannot tell corn from potato"]
 fn a_material_that_cannot_be_sliced_fails_with_its_reason_and_the_knife_parked_clear() {
-    let out = OutDir::new("slicing-corn");
-    let run = run_slicing(&out, "trees/scenes/slicing_corn.yaml", "1");
-    assert_eq!(run.status.code(), Some(1));
-    let r = report(&out);
-    assert_eq!(r["status"], "failure");
-    let reason = r["reason"].as_str().expect("a reason");
-    assert!(reason.contains("not_sliceable"), "{reason}");
-    assert_eq!(r["metrics"]["slices_cut"], 0);
-    let md = fs::read_to_string(out.join("summary.md")).expect("summary");
-    assert!(
-        md.lines().next().unwrap_or("").contains("not_sliceable"),
-        "{md}"
-    );
-    assert!(last_tcp_z(&out) > 0.05, "the knife was left in the item");
+    for (food, seed) in [("corn", "1"), ("squash", "2")] {
+        let out = OutDir::new(&format!("slicing-{food}"));
+        let run = run_slicing(&out, &format!("trees/scenes/slicing_{food}.yaml"), seed);
+        assert_eq!(run.status.code(), Some(1), "{food}");
+        let r = report(&out);
+        assert_eq!(r["status"], "failure", "{food}");
+        let reason = r["reason"].as_str().expect("a reason");
+        assert!(reason.contains("not_sliceable"), "{food}: {reason}");
+        assert_eq!(r["metrics"]["slices_cut"], 0, "{food}");
+        let md = fs::read_to_string(out.join("summary.md")).expect("summary");
+        assert!(
+            md.lines().next().unwrap_or("").contains("not_sliceable"),
+            "{food}: {md}"
+        );
+        let presses = fs::read_to_string(out.join("trace.jsonl"))
+            .expect("trace")
+            .lines()
+            .filter(|l| l.contains("\"node\":\"press\"") && l.contains("\"to\":\"running\""))
+            .count();
+        assert_eq!(presses, 1, "{food}: the verdict was asked {presses} times");
+        assert!(
+            last_tcp_z(&out) > 0.05,
+            "{food}: the knife was left in the item"
+        );
+    }
 }
 
 /// Runs the slicing mission on `scene` and checks that the press named `material` and took its

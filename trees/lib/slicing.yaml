@@ -24,12 +24,15 @@ subtrees:
   # and height of the material it feels like (seed 001, Table 6.1), and that material's
   # reference hardness w (seed 000), whose firmness level picks a learned policy (seed 002).
   judge_material:
-    # A stop on the way (the arm's reflex) clears, lifts and presses again, up to three times.
+    # A stop on the way (the arm's reflex) clears, lifts and presses again, up to three times;
+    # a verdict is not asked again: a material that cannot be sliced, or a press the
+    # references cannot judge (another depth or speed), ends the judging at once.
     ports: { at: in, board: in, item: in, clearance: in, amplitude: out, height: out, reference_hardness: out }
     tree:
       retry:
         name: judge_attempts
         attempts: 3
+        give_up_on: [not_sliceable, invalid_input]
         child:
           fallback:
             - sequence:

@@ -176,7 +176,7 @@ cases:
       find_board: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       find_item: { status: success, set: { item: { centre: [0.45, 0.0, 0.04], axis: [0.0, 1.0, 0.0], length: 0.2, width: 0.04 } } }
       plan: { status: success, set: { cuts: [ { position: [0.0, -0.09, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] }, { position: [0.0, -0.08, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } ], count: 2, probe: { position: [0.0, 0.05, 0.02], orientation: [0.0, 1.0, 0.0, 0.0] } } }
-      press: failure
+      press: { status: failure, reason: "not_sliceable: corn: seed 001 could not cut corn (Table 6.1: Not Possible)" }
       board_now: { status: success, set: { pose: { position: [0.45, 0.0, 0.02], orientation: [1.0, 0.0, 0.0, 0.0] } } }
       board_again: failure
       board_slid: failure
@@ -189,7 +189,8 @@ cases:
       through: [failure, success, failure, success]
     expect:
       status: failure
-      ticked: { above_cut: 0, stroke: 0, park_last: 0 }
+      # Asked once: a verdict is not a fault to retry.
+      ticked: { press: 1, above_cut: 0, stroke: 0, park_last: 0 }
 
   - name: an item too short for the slices asked is refused before the knife moves to it
     mocks:

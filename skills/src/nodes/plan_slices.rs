@@ -33,7 +33,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("frame", ValueType::Pose, "when given, `cuts` and `probe` are written in this frame (e.g. the board marker's pose), for `to_world` to follow the board").optional())
         .port(PortDecl::output("cuts", ValueType::List, "knife poses, in cutting order"))
         .port(PortDecl::output("count", ValueType::Int, "number of cuts (slices + 1)"))
-        .port(PortDecl::output("probe", ValueType::Pose, "where a press can judge the material without marking a slice: the middle of what is left beyond the last cut (or of the heel, when that is longer)").optional())
+        .port(PortDecl::output("probe", ValueType::Pose, "where a press can judge the material: as near the item's middle (where a round item is widest, as the reference presses were made) as keeping half a slice's thickness from every cut allows").optional())
         .port(PortDecl::output("clearance", ValueType::Float, "height above the board that clears the item, m: its width plus 2 cm (a camera from above sees no height; a food lies on a broad face, so it is no taller than it is wide)").optional())
 }
 
@@ -139,12 +139,7 @@ impl PlanSlices {
             .map(|k| Value::Pose(in_frame(end + axis * (heel + k as f64 * thickness))))
             .collect();
         let count = cuts.len() as i64;
-        let last = heel + slices as f64 * thickness;
-        let probe_at = if length - last >= heel {
-            (last + length) / 2.0
-        } else {
-            heel / 2.0
-        };
+        let probe_at = probe_offset(length, heel, thickness, slices);
         let probe = in_frame(end + axis * probe_at);
         ctx.set_output("cuts", Value::List(cuts)).map_err(invalid)?;
         ctx.set_output("count", count).map_err(invalid)?;
@@ -166,6 +161,28 @@ impl<W> Action<W> for PlanSlices {
     fn on_start(&mut self, ctx: &mut TickContext<'_, W>) -> Status {
         or_fail(ctx, Self::plan)
     }
+}
+
+/// Where along the item (m from the end the heel is cut off) the material press goes: as
+/// near the middle as half a slice's thickness from every cut allows. The middle, because a
+/// round item is widest there and the reference presses were made there
+/// (`sous materials calibrate`); a press near a round item's end meets a shorter, more curved
+/// edge contact and felt another food (a kiwi's end pressed like a banana, a pear's like a
+/// potato). The press stays elastic (0.8 mm), so a slice it lands in keeps no mark.
+fn probe_offset(length: f64, heel: f64, thickness: f64, slices: i64) -> f64 {
+    let mid = length / 2.0;
+    let cuts = (0..=slices).map(|k| heel + k as f64 * thickness);
+    // The gap between cuts (or a cut and an end) that holds the middle.
+    let (mut lo, mut hi) = (0.0, length);
+    for c in cuts {
+        if c <= mid {
+            lo = c;
+        } else {
+            hi = hi.min(c);
+        }
+    }
+    let margin = (thickness / 2.0).min((hi - lo) / 2.0);
+    mid.clamp(lo + margin, hi - margin)
 }
 
 /// `locate_item`'s map for an item at `centre` along `axis` (tests and examples).
@@ -204,5 +221,19 @@ mod tests {
         assert!(item_geometry(&Value::Map(BTreeMap::new()))
             .unwrap_err()
             .contains("`centre`"));
+    }
+
+    #[test]
+    fn the_press_goes_to_the_middle_or_the_middle_of_the_slice_there() {
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        // A cucumber: five 1 cm slices after a 1 cm heel leave its middle uncut.
+        assert!(near(probe_offset(0.2, 0.01, 0.01, 5), 0.1));
+        // A kiwi: its middle (35 mm) is a cut line; the press moves into the slice beyond.
+        assert!(near(probe_offset(0.07, 0.005, 0.01, 5), 0.04));
+        // Its middle inside a slice (cuts at 5, 15, 25, 35 mm of a 60 mm item): that slice's.
+        assert!(near(probe_offset(0.06, 0.005, 0.01, 3), 0.03));
+        // Just past the last cut: half a slice beyond it.
+        assert!(near(probe_offset(0.12, 0.005, 0.01, 5), 0.06));
+        assert!(near(probe_offset(0.11, 0.005, 0.01, 5), 0.06));
     }
 }

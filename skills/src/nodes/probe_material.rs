@@ -67,12 +67,23 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
             speed * 1e3
         ));
     }
+    // A reading that is not positive is a sensing fault, not a setting: another press may
+    // read well (a frozen lemon's skin can give way within the press and leave a falling
+    // force).
+    if !(stiffness > 0.0 && hardness > 0.0 && width > 0.0 && width.is_finite()) {
+        return Err(format!(
+            "no_reading: a press of {stiffness:.0} N/m and {hardness:.2} N over {:.1} mm of edge cannot be classified (each must be positive)",
+            width * 1e3
+        ));
+    }
     // Only a material the slicing table knows can give slicing parameters: the references
     // may hold more (they are measured for every catalogue food).
     let table = SlicingTable::embedded();
     let (found, _) = refs
         .classify(stiffness, hardness, width, |m| table.get(m).is_some())
-        .ok_or_else(|| format!("invalid_input: cannot classify a press of {stiffness} N/m, {hardness} N over {width} m among the slicing table's materials"))?;
+        .ok_or_else(|| {
+            "invalid_input: none of the references is a material of the slicing table".to_string()
+        })?;
     let material = found.material.clone();
     let reference_w = found.reference_hardness_w;
     ctx.set_output("material", material.clone())
