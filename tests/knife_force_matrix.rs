@@ -1,32 +1,37 @@
-//! Every shipped knife skill on every catalogue food, run by the skill nodes on the simulated
-//! arm as a tree runs them: none may reach the cell's force limit (the safety layer's stop, or
-//! a true contact force at the limit), since a skill that needs more force than the cell
-//! allows cannot be part of a mission.
+//! Every shipped knife skill on every catalogue food, run on the simulated arm as a tree runs
+//! them: none may reach the cell's force limit (the safety layer's stop, or a true contact
+//! force at the limit), since a skill that needs more force than the cell allows cannot be
+//! part of a mission. cut_off, cut_in and shear run by cr-DMP through the ablation's own
+//! trial (`sous bench knife-skills`: the demonstration's start above the item's top, its goal
+//! as the `cut` node gets it); slice as the slicing mission runs it, after a guarded touch.
 
 use std::path::Path;
 
+use sous::knife_skills::{run_trials, Bench, KnifeSkill, MatrixSpec};
 use sous_engine::yaml::loader::load_str;
 use sous_engine::{Registry, Runner, Tree};
 use sous_sim::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
 use sous_sim::food::catalogue::CATALOGUE;
+use sous_sim::scene::RandomPlacement;
 use sous_sim::{Cell, Scene};
+use sous_skills::generators::Method;
+
+const KNIFE_SCENE: &str = "trees/scenes/arm_knife.yaml";
 
 fn knife_scene() -> Scene {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/arm_knife.yaml");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(KNIFE_SCENE);
     let mut scene = Scene::load(&path).expect("knife scene");
     scene.disturbances.clear();
     scene
 }
 
-/// The skill as a tree node, above the item at `above` and ending on the board at `board`.
-fn skill_tree(skill: &str, above: [f64; 3], board: [f64; 3]) -> String {
+/// The slice skill as the slicing mission runs it: down to a touch, then the saw, from above
+/// the item at `above`.
+fn slice_tree(above: [f64; 3]) -> String {
     let to = format!("[{}, {}, {}]", above[0], above[1], above[2]);
-    let target = format!("[{}, {}, {}]", board[0], board[1], board[2]);
-    let act = match skill {
-        "slice" => "- reach_until_contact: { speed: 0.01, threshold: 1.0 }\n    - slice: { height: 0.03, max_force: 40.0 }".to_string(),
-        cut => format!("- cut: {{ skill: {cut}, method: cr, target: {target}, max_force: 40.0 }}"),
-    };
-    format!("tree:\n  sequence:\n    - approach: {{ to: {to}, tau: 2.0 }}\n    {act}\n")
+    format!(
+        "tree:\n  sequence:\n    - approach: {{ to: {to}, tau: 2.0 }}\n    - reach_until_contact: {{ speed: 0.01, threshold: 1.0 }}\n    - slice: {{ height: 0.03, max_force: 40.0 }}\n"
+    )
 }
 
 struct Outcome {
@@ -34,7 +39,7 @@ struct Outcome {
     stop: Option<String>,
 }
 
-fn run(registry: &Registry<Cell>, food: &str, skill: &str) -> Outcome {
+fn run_slice(registry: &Registry<Cell>, food: &str) -> Outcome {
     let BoardCell {
         mut cell,
         board,
@@ -47,11 +52,7 @@ fn run(registry: &Registry<Cell>, food: &str, skill: &str) -> Outcome {
         .expect("item")
         .translation
         .vector;
-    let text = skill_tree(
-        skill,
-        [item.x, item.y, item.z + item_height + 0.02],
-        [item.x, item.y, item.z],
-    );
+    let text = slice_tree([item.x, item.y, item.z + item_height + 0.02]);
     let loaded = load_str(&text, Path::new("matrix.yaml"), registry).expect("tree loads");
     let mut tree = Tree::build(&loaded.tree, registry).expect("tree builds");
     let mut max_force: f64 = 0.0;
@@ -65,48 +66,80 @@ fn run(registry: &Registry<Cell>, food: &str, skill: &str) -> Outcome {
     }
 }
 
-/// Not met yet (measured 2026-12-24, second session): 8 of 128 runs stop at the 30 N
-/// predictive force limit. Six are corn (cut_off, cut_in) and spaghetti squash (all four
-/// skills), which seed 001's Table 6.1 calls not sliceable: on the squash's hard rind the
-/// flank friction flips with each stroke reversal and the monitor's rate term reads the flip
-/// as a force about to cross the limit. The others: potato cut_off, whose sawing sticks and
-/// slips along the edge (the knife lurches 50 mm/s sideways when the crack gives and meets
-/// the flesh again at 21 N), and watermelon shear. Was 10 before the uncracked press lost its
-/// slice force (potato and both watermelons' cut_in: a rind's first contact); 21 before the
-/// slice force was limited to an advancing edge, 49 with the kinematic cell's
-/// demonstrations. `cut`'s push bound (10 N) leaves the count at 8. A safety layer that also
-/// slowed every descent onto food (not only onto the board) brought it to 4 and was left
-/// out for now: it moved the learning test's initial ramp 0.1 s earlier, and that ramp's
-/// impact on the board then tripped the force stop (a marginal case either way), and a
-/// position clamp is the wrong tool for generators whose setpoint follows the knife. Run
-/// with `--ignored --nocapture` for the table.
+/// cut_off, cut_in and shear by cr-DMP on every food, one trial each with the item where the
+/// demonstration's lay (no random placement), through the ablation's trial.
+fn run_cuts(foods: &[&str]) -> Vec<(String, String, Outcome)> {
+    let spec = MatrixSpec {
+        foods: foods.iter().map(|f| f.to_string()).collect(),
+        skills: KnifeSkill::ALL.to_vec(),
+        methods: vec![Method::CompensatedReplanning],
+        trials: 1,
+        seed: 1,
+    };
+    let still = RandomPlacement {
+        position: 0.0,
+        yaw: 0.0,
+    };
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join(KNIFE_SCENE);
+    let bench = Bench::new(spec, &scene, still, None).expect("bench");
+    let trials = bench.trials(None);
+    let records = run_trials(&bench.setup, &bench.profiles, &trials, 2, || false, |_| {})
+        .expect("trials")
+        .expect("not stopped");
+    records
+        .into_iter()
+        .map(|r| {
+            let stop = r
+                .failure
+                .as_deref()
+                .and_then(|f| f.strip_prefix("stopped: "))
+                .map(str::to_string);
+            let outcome = Outcome {
+                max_force: r.peak_force_n,
+                stop,
+            };
+            (r.food, r.skill, outcome)
+        })
+        .collect()
+}
+
+/// Not met yet (measured 2026-12-25): 6 of 128 runs stop at the 30 N predictive force limit.
+/// Five are on the two foods seed 001's Table 6.1 could not cut, which the slicing mission's
+/// press now refuses before any skill runs (`not_sliceable`): spaghetti squash with all four
+/// skills (the knife meets its hard rind at the path's 2–4 cm/s, about v·√(k·m) of impact)
+/// and corn cut_off; the sixth is potato cut_off, whose saw sticks in the kerf (15–18 N of
+/// flank friction along the edge at 15 mm deep) and lurches 3–4 cm/s along and into the
+/// flesh when it breaks loose. Was 8 while cut_in and shear were sent to the board instead
+/// of the goal the ablation and a tree give them (watermelon shear and corn cut_in came
+/// down at up to 15 cm/s); 10 before the uncracked press lost its slice force; 21 before
+/// the slice force was limited to an advancing edge, 49 with the kinematic cell's
+/// demonstrations. Tried and left out: capping the knife's descent in food at 1–1.5 cm/s
+/// (under the push bound) left 3 stops but cut cut_off's ablation successes from 94 % to
+/// 57–71 %; capping it at 1.5–3× the path's own speed changed nothing. Run with
+/// `--ignored --nocapture` for the table.
 #[test]
-#[ignore = "not met: 8 of 128 skill/food runs reach the 30 N stop"]
+#[ignore = "not met: 6 of 128 skill/food runs reach the 30 N stop, 5 on not-sliceable foods"]
 fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
     let mut registry = Registry::new();
     sous_skills::register(&mut registry).expect("skills");
     let limit = knife_scene().limits.contact_force;
-    let skills = ["cut_off", "cut_in", "shear", "slice"];
     let foods: Vec<&str> = CATALOGUE.iter().map(|e| e.material.name).collect();
-    // Two workers: the matrix is independent runs, and CI has two cores.
-    let jobs: Vec<(&str, &str)> = foods
-        .iter()
-        .flat_map(|f| skills.iter().map(move |k| (*f, *k)))
-        .collect();
-    let (first, second) = jobs.split_at(jobs.len() / 2);
-    let results: Vec<(String, String, Outcome)> = std::thread::scope(|s| {
+    let mut results = run_cuts(&foods);
+    // Two workers: the slices are independent runs, and CI has two cores.
+    let (first, second) = foods.split_at(foods.len() / 2);
+    let slices: Vec<(String, String, Outcome)> = std::thread::scope(|s| {
         let registry = &registry;
-        let work = |part: &[(&str, &str)]| {
+        let work = |part: &[&str]| {
             part.iter()
-                .map(|(f, k)| (f.to_string(), k.to_string(), run(registry, f, k)))
+                .map(|f| (f.to_string(), "slice".to_string(), run_slice(registry, f)))
                 .collect::<Vec<_>>()
         };
         let a = s.spawn(move || work(first));
-        let b = s.spawn(move || work(second));
-        let mut all = a.join().expect("worker");
-        all.extend(b.join().expect("worker"));
+        let mut all = work(second);
+        all.extend(a.join().expect("worker"));
         all
     });
+    results.extend(slices);
     eprintln!("peak contact force per food and skill (limit {limit} N):");
     let mut over = Vec::new();
     for (food, skill, o) in &results {
