@@ -118,9 +118,15 @@ impl Metric {
         self.criterion.map(|c| c.holds(self.value.as_f64()))
     }
 
-    /// The value for people, in the display unit (`3.1 %`, `241.3 mm`).
+    /// The value for people, in the display unit (`3.1 %`, `241.3 mm`); `not measured` when
+    /// there was nothing to measure (no slice cut: no thickness).
     pub fn display_value(&self) -> String {
-        display(self.unit, self.value.as_f64())
+        let x = self.value.as_f64();
+        if x.is_nan() {
+            "not measured".to_string()
+        } else {
+            display(self.unit, x)
+        }
     }
 
     /// The criterion for people (`≤ 5.0 %`, `240.0 ± 12.0 mm`), `—` without one.
@@ -353,6 +359,8 @@ mod tests {
         assert_eq!(m[1].display_target(), "240.00 ± 12.00 mm");
         assert_eq!(m[4].display_value(), "8");
         assert_eq!(m[5].display_target(), "≤ ±1.00 %");
+        // Nothing measured: said so, not "NaN N"; the check fails and JSON keeps "NaN".
+        assert_eq!(m[6].display_value(), "not measured");
         let json = serde_json::to_string(&MetricValues(&m)).unwrap_or_default();
         assert!(
             json.starts_with("{\"shape_error\":0.031,\"diameter_m\":0.2431,"),
