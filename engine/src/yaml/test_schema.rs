@@ -51,6 +51,11 @@ pub fn tree_test_schema() -> Json {
                                         "set": {
                                             "description": "Values written to the node's output ports when the mock finishes.",
                                             "allOf": [values]
+                                        },
+                                        "reason": {
+                                            "description": "Why its failures fail (default `mocked failure`); the text before the first `:` is the code `retry`'s `give_up_on` reads.",
+                                            "type": "string",
+                                            "minLength": 1
                                         }
                                     },
                                     "required": ["status"],
