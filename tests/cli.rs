@@ -203,3 +203,50 @@ fn a_reader_that_goes_away_stops_sous_quietly_with_141() {
     assert_eq!(out.status.code(), Some(141), "{}", text(&out.stderr));
     assert!(out.stderr.is_empty(), "{}", text(&out.stderr));
 }
+
+/// `sous materials calibrate --size` presses an item of that size: a 2.5 cm cucumber's row,
+/// marked with its size, reads apart from the shipped 2 cm one; a size out of range is refused.
+#[test]
+fn calibrate_presses_an_item_of_the_size_asked() {
+    let out = sous(&[
+        "materials",
+        "calibrate",
+        "--foods",
+        "cucumber",
+        "--size",
+        "{ radius: 0.025 }",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    let row = table
+        .lines()
+        .find(|l| l.contains("material: cucumber"))
+        .expect("a cucumber row");
+    assert!(row.ends_with("# size { radius: 0.025 }"), "{row}");
+    let number = |key: &str| -> f64 {
+        let from = row.find(key).expect(key) + key.len();
+        row[from..]
+            .split([',', ' ', '}'])
+            .find(|s| !s.is_empty())
+            .and_then(|s| s.parse().ok())
+            .expect("a number")
+    };
+    // The shipped 2 cm row: 7.9657e4 N/m² (a round section's press grows as about √r, so
+    // per metre of width the larger one reads lower).
+    let k = number("stiffness_per_m: ");
+    assert!(k > 6.0e4 && k < 7.6e4, "{row}");
+    let bad = sous(&[
+        "materials",
+        "calibrate",
+        "--foods",
+        "cucumber",
+        "--size",
+        "{ radius: -0.01 }",
+    ]);
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(
+        text(&bad.stderr).contains("radius"),
+        "{}",
+        text(&bad.stderr)
+    );
+}

@@ -11,7 +11,7 @@ use sous_skills::probe_reference::ProbeReference;
 use sous_skills::{Gains, MotionStatus, Robot};
 
 use crate::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
-use crate::food::FoodShape;
+use crate::food::{FoodShape, SizeOverride};
 use crate::Scene;
 
 /// The press, as `probe_material` makes it; the default is the slicing mission's (0.8 mm, the
@@ -41,8 +41,14 @@ impl Default for Press {
 const START_CLEARANCE: f64 = 0.02;
 
 /// Presses the knife of `scene` (which must have a board) into a catalogue `food` laid across
-/// the blade and returns its reference reading. Simulates about 10 s.
-pub fn reference_press(scene: Scene, food: &str, press: Press) -> Result<ProbeReference, String> {
+/// the blade, of the catalogue's size or `size`, and returns its reference reading. Simulates
+/// about 10 s.
+pub fn reference_press(
+    scene: Scene,
+    food: &str,
+    size: Option<SizeOverride>,
+    press: Press,
+) -> Result<ProbeReference, String> {
     let mut scene = scene;
     scene.disturbances.clear();
     let BoardCell {
@@ -50,7 +56,7 @@ pub fn reference_press(scene: Scene, food: &str, press: Press) -> Result<ProbeRe
         board,
         item_height,
         ..
-    } = BoardCell::new(scene, food, DEMO_ITEM_ON_BOARD)?;
+    } = BoardCell::sized(scene, food, DEMO_ITEM_ON_BOARD, size)?;
     let (item_pose, width) = {
         let b = cell
             .contact_model(board)

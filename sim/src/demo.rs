@@ -5,7 +5,7 @@ use nalgebra::{Isometry3, Vector3};
 use sous_skills::demo::script::{DemoScene, DemoScript, Variability};
 use sous_skills::demo::{record, Demonstration, SkillDemo};
 
-use crate::food::{CuttingBoard, ItemConfig};
+use crate::food::{CuttingBoard, ItemConfig, SizeOverride};
 use crate::{Cell, ModelHandle, Scene};
 
 /// Where a demonstration's item lies on the board (board frame, m).
@@ -67,6 +67,17 @@ impl BoardCell {
     /// axis, so a blade sawing along its edge stays in one kerf. The scene's disturbances
     /// stay as they are; callers that move the board themselves clear them.
     pub fn new(scene: Scene, food: &str, position: [f64; 2]) -> Result<BoardCell, String> {
+        BoardCell::sized(scene, food, position, None)
+    }
+
+    /// [`BoardCell::new`] with the catalogue's size overridden by `size` (checked as a scene's
+    /// `items:` entry is).
+    pub fn sized(
+        scene: Scene,
+        food: &str,
+        position: [f64; 2],
+        item_size: Option<SizeOverride>,
+    ) -> Result<BoardCell, String> {
         let mut cell = Cell::builder(scene).build().map_err(|e| e.to_string())?;
         let furniture = cell.board().ok_or("the scene has no board")?;
         let board_pose = furniture.pose;
@@ -76,7 +87,7 @@ impl BoardCell {
             food: food.into(),
             position,
             yaw: edge.y.atan2(edge.x) + std::f64::consts::FRAC_PI_2,
-            size: None,
+            size: item_size,
             material: None,
         };
         let board =

@@ -29,7 +29,12 @@ fn the_shipped_references_are_what_the_arm_measures_today() {
     let (first, second) = foods.split_at(foods.len() / 2);
     let measure = |part: &[&str]| {
         part.iter()
-            .map(|f| (f.to_string(), reference_press(scene.clone(), f, press)))
+            .map(|f| {
+                (
+                    f.to_string(),
+                    reference_press(scene.clone(), f, None, press),
+                )
+            })
             .collect::<Vec<_>>()
     };
     let measured = std::thread::scope(|s| {

@@ -173,6 +173,22 @@ mod tests {
         assert!(apart > 1.5, "{apart}");
     }
 
+    /// A table may hold one material at several sizes (`sous materials calibrate --size`):
+    /// the nearest row names it.
+    #[test]
+    fn rows_of_one_material_at_two_sizes_both_name_it() {
+        let text = "depth: 0.0008\nspeed: 0.005\nmaterials:\n  \
+            - { material: cucumber, stiffness_per_m: 8.0e4, hardness_per_m: 76.0 }\n  \
+            - { material: cucumber, stiffness_per_m: 7.0e4, hardness_per_m: 65.0 }\n  \
+            - { material: zucchini, stiffness_per_m: 6.5e4, hardness_per_m: 64.0 }\n";
+        let refs = ProbeReferences::from_yaml(text, "sizes.yaml").unwrap();
+        let width = 0.05;
+        let (found, d) = refs
+            .classify(7.0e4 * width, 65.0 * width, width, |_| true)
+            .unwrap();
+        assert_eq!((found.material.as_str(), d), ("cucumber", 0.0));
+    }
+
     #[test]
     fn no_width_or_force_classifies_nothing() {
         let refs = shipped();

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use sous_sim::calibrate::{reference_press, Press};
-use sous_sim::food::catalogue;
+use sous_sim::food::{catalogue, SizeOverride};
 use sous_sim::Scene;
 
 use super::{CliResult, Outcome};
@@ -26,6 +26,11 @@ pub enum MaterialsCommand {
         /// Foods to measure, comma-separated (default: every catalogue food).
         #[arg(long, value_delimiter = ',')]
         foods: Vec<String>,
+        /// Press items of this size instead of the catalogue's, as a scene's `items:` entry
+        /// gives it, e.g. `{ radius: 0.025 }` (m). The table may hold rows of one material at
+        /// several sizes: the press names the material of the nearest row.
+        #[arg(long, value_parser = parse_size)]
+        size: Option<SizeOverride>,
         /// Indentation after contact, m (the tree's `probe_material` depth).
         #[arg(long, default_value_t = Press::default().depth)]
         depth: f64,
@@ -42,6 +47,7 @@ pub fn run(args: &Args) -> CliResult {
     let MaterialsCommand::Calibrate {
         scene,
         foods,
+        size,
         depth,
         speed,
         output,
@@ -74,7 +80,7 @@ pub fn run(args: &Args) -> CliResult {
     let mut failed = 0;
     for (i, food) in foods.iter().enumerate() {
         eprintln!("[{}/{}] {food}", i + 1, foods.len());
-        match reference_press(base.clone(), food, press) {
+        match reference_press(base.clone(), food, *size, press) {
             Ok(r) => {
                 text.push_str(&format!(
                     "  - {{ material: {}, stiffness_per_m: {:.4e}, hardness_per_m: {:.4e}",
@@ -83,7 +89,11 @@ pub fn run(args: &Args) -> CliResult {
                 if let Some(w) = r.reference_hardness_w {
                     text.push_str(&format!(", reference_hardness_w: {w:.4e}"));
                 }
-                text.push_str(" }\n");
+                text.push_str(" }");
+                if let Some(s) = size {
+                    text.push_str(&format!("  # size {}", size_text(s)));
+                }
+                text.push('\n');
             }
             Err(e) => {
                 eprintln!("error: {e}");
@@ -100,4 +110,25 @@ pub fn run(args: &Args) -> CliResult {
     } else {
         Outcome::Failed
     })
+}
+
+/// `--size`: a YAML map of `SizeOverride`'s fields.
+fn parse_size(text: &str) -> Result<SizeOverride, String> {
+    serde_yaml::from_str(text).map_err(|e| {
+        format!("{e}; write a map of length, width, height or radius in metres, e.g. '{{ radius: 0.025 }}'")
+    })
+}
+
+/// The overridden fields, as `--size` takes them.
+fn size_text(s: &SizeOverride) -> String {
+    let fields: Vec<String> = [
+        ("length", s.length),
+        ("width", s.width),
+        ("height", s.height),
+        ("radius", s.radius),
+    ]
+    .iter()
+    .filter_map(|(k, v)| v.map(|v| format!("{k}: {v}")))
+    .collect();
+    format!("{{ {} }}", fields.join(", "))
 }
