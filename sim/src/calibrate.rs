@@ -1,13 +1,14 @@
 //! Reference presses for `probe_material`'s classifier, measured on the simulated arm: the
 //! knife above one catalogue item, down at the probe's speed until contact, pressed on by the
 //! probe's depth, as the mission's press does; stiffness and hardness per metre of edge in
-//! contact. A user re-measures the table the same way for their own knife and foods.
+//! contact, with the width and section of the item pressed. A user re-measures the table the
+//! same way for their own knife and foods.
 
 use nalgebra::{Isometry3, Translation3};
 use sous_skills::demo::script::DemoScript;
 use sous_skills::demo::ScriptedMotion;
 use sous_skills::generators::{GuardedMove, GuardedMoveConfig, ProbeReading};
-use sous_skills::probe_reference::ProbeReference;
+use sous_skills::probe_reference::{ProbeReference, Section};
 use sous_skills::{Gains, MotionStatus, Robot};
 
 use crate::demo::{BoardCell, DEMO_ITEM_ON_BOARD};
@@ -57,17 +58,17 @@ pub fn reference_press(
         item_height,
         ..
     } = BoardCell::sized(scene, food, DEMO_ITEM_ON_BOARD, size)?;
-    let (item_pose, width) = {
+    let (item_pose, (width, section)) = {
         let b = cell
             .contact_model(board)
             .ok_or("the board model is missing")?;
         let item = b.items().first().ok_or("the board holds no item")?;
-        let width = match item.shape {
-            FoodShape::Box { size } => size[1],
-            FoodShape::Cylinder { radius, .. } => 2.0 * radius,
-            FoodShape::Ellipsoid { semi_axes } => 2.0 * semi_axes[1],
+        let (width, section) = match item.shape {
+            FoodShape::Box { size } => (size[1], Section::Flat),
+            FoodShape::Cylinder { radius, .. } => (2.0 * radius, Section::Round),
+            FoodShape::Ellipsoid { semi_axes } => (2.0 * semi_axes[1], Section::Round),
         };
-        (b.item_pose(0).ok_or("no item pose")?, width)
+        (b.item_pose(0).ok_or("no item pose")?, (width, section))
     };
     let start = cell.state().tcp;
     let above = Isometry3::from_parts(
@@ -100,6 +101,8 @@ pub fn reference_press(
             hardness_per_m: w / width,
             reference_hardness_w: crate::food::catalogue::lookup(food)
                 .map(|e| e.material.hardness_w()),
+            width: Some(width),
+            section: Some(section),
         }),
         _ => Err(format!("{food}: the press read no indentation ({r:?})")),
     }

@@ -18,8 +18,8 @@ fn the_shipped_references_are_what_the_arm_measures_today() {
     let refs = ProbeReferences::from_yaml(SHIPPED, "probe_reference.yaml").expect("table");
     let press = Press::default();
     assert_eq!(
-        (refs.depth, refs.speed),
-        (press.depth, press.speed),
+        (refs.depth, refs.speed, refs.threshold),
+        (press.depth, press.speed, press.threshold),
         "the table is pressed otherwise than `sous materials calibrate` presses by default"
     );
     let scene_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../trees/scenes/arm_knife.yaml");
@@ -56,6 +56,8 @@ fn the_shipped_references_are_what_the_arm_measures_today() {
             || m.reference_hardness_w
                 .zip(shipped.reference_hardness_w)
                 .is_none_or(|(a, b)| off(a, b))
+            || m.width.zip(shipped.width).is_none_or(|(a, b)| off(a, b))
+            || m.section != shipped.section
         {
             stale.push(format!(
                 "{food}: measured {:.4e} N/m², {:.4e} N/m; shipped {:.4e}, {:.4e}",

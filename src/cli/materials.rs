@@ -68,14 +68,19 @@ pub fn run(args: &Args) -> CliResult {
     };
     let mut text = format!(
         "# Reference knife presses for `probe_material`'s classifier, per metre of edge in contact:\n\
-         # {} mm past contact at {} mm/s on one catalogue item of each food, laid across the blade of\n\
-         # `{}`. Made by `sous materials calibrate`; re-measure for another knife or other foods.\n\
+         # {} mm past contact (a force of {} N) at {} mm/s on one catalogue item of each food,\n\
+         # laid across the blade of `{}`.\n\
+         # Made by `sous materials calibrate`; re-measure for another knife or other foods.\n\
+         # width, section: the item pressed (the edge across it, m; its top flat or round),\n\
+         # from which a press on an item of another width is predicted.\n\
          # reference_hardness_w: seed 000's w of the catalogue food (N), whose firmness level\n\
          # `lookup_policy` reads.\n\
-         depth: {depth}\nspeed: {speed}\nmaterials:\n",
+         depth: {depth}\nspeed: {speed}\nthreshold: {}\nmaterials:\n",
         depth * 1e3,
+        press.threshold,
         speed * 1e3,
-        scene.display()
+        scene.display(),
+        press.threshold
     );
     let mut failed = 0;
     for (i, food) in foods.iter().enumerate() {
@@ -88,6 +93,9 @@ pub fn run(args: &Args) -> CliResult {
                 ));
                 if let Some(w) = r.reference_hardness_w {
                     text.push_str(&format!(", reference_hardness_w: {w:.4e}"));
+                }
+                if let (Some(w), Some(section)) = (r.width, r.section) {
+                    text.push_str(&format!(", width: {w:.4e}, section: {}", section.as_str()));
                 }
                 text.push_str(" }");
                 if let Some(s) = size {

@@ -58,13 +58,19 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
     .map_err(|e| format!("invalid_input: {e}"))?;
     let depth: f64 = ctx.input("depth").map_err(invalid)?;
     let speed: f64 = ctx.input("speed").map_err(invalid)?;
-    if (depth - refs.depth).abs() > 1e-9 || (speed - refs.speed).abs() > 1e-9 {
+    let threshold: f64 = ctx.input("threshold").map_err(invalid)?;
+    if (depth - refs.depth).abs() > 1e-9
+        || (speed - refs.speed).abs() > 1e-9
+        || (threshold - refs.threshold).abs() > 1e-9
+    {
         return Err(format!(
-            "invalid_input: the references were pressed {} mm deep at {} mm/s; this press is {} mm at {} mm/s",
+            "invalid_input: the references were pressed {} mm deep at {} mm/s from a {} N contact; this press is {} mm at {} mm/s from {} N",
             refs.depth * 1e3,
             refs.speed * 1e3,
+            refs.threshold,
             depth * 1e3,
-            speed * 1e3
+            speed * 1e3,
+            threshold
         ));
     }
     // A reading that is not positive is a sensing fault, not a setting: another press may
