@@ -182,12 +182,14 @@ fn force_compensation_and_replanning_reproduce_the_demonstrated_force_profile_be
             c.e_f
         };
         let (p, f, cr) = (e_f("p"), e_f("f"), e_f("cr"));
-        // Seed 000's Table I: f- and cr-DMP above p-DMP on every food. Measured (seed 1):
-        // tomato 0.569 → 0.728 / 0.725, cucumber 0.570 → 0.785 / 0.770, kiwi 0.354 → 0.592 /
-        // 0.595. The margin is half the smallest gain: one trial per food, the board placed
-        // at random, is a sample, not the mean of Table I.
-        assert!(f > p + 0.07, "{food}: f {f} vs p {p}");
-        assert!(cr > p + 0.07, "{food}: cr {cr} vs p {p}");
+        // Seed 000's Table I: f- and cr-DMP above p-DMP on every food. Measured (seed 1, the
+        // kerf's stick–slip friction): tomato 0.743 → 0.770 / 0.772, cucumber 0.738 → 0.900 /
+        // 0.883, kiwi 0.538 → 0.761 / 0.738 (the speed-regularised friction gave 0.735 →
+        // 0.819 / 0.825 on tomato: the soft tomato's force profile is mostly its flanks'
+        // friction, which no longer creeps). The margin is half the smallest gain: one trial
+        // per food, the board placed at random, is a sample, not the mean of Table I.
+        assert!(f > p + 0.013, "{food}: f {f} vs p {p}");
+        assert!(cr > p + 0.013, "{food}: cr {cr} vs p {p}");
     }
 }
 

@@ -103,13 +103,15 @@ fn run_cuts(foods: &[&str]) -> Vec<(String, String, Outcome)> {
         .collect()
 }
 
-/// Not met yet (measured 2026-12-25): 6 of 128 runs stop at the 30 N predictive force limit.
-/// Five are on the two foods seed 001's Table 6.1 could not cut, which the slicing mission's
-/// press now refuses before any skill runs (`not_sliceable`): spaghetti squash with all four
-/// skills (the knife meets its hard rind at the path's 2–4 cm/s, about v·√(k·m) of impact)
-/// and corn cut_off; the sixth is potato cut_off, whose saw sticks in the kerf (15–18 N of
-/// flank friction along the edge at 15 mm deep) and lurches 3–4 cm/s along and into the
-/// flesh when it breaks loose. Was 8 while cut_in and shear were sent to the board instead
+/// Not met yet (measured 2026-12-25, the kerf's friction stick–slip): 6 of 128 runs stop at
+/// the 30 N predictive force limit. Four are on the two foods seed 001's Table 6.1 could not
+/// cut, which the slicing mission's press refuses before any skill runs (`not_sliceable`):
+/// spaghetti squash with cut_off, cut_in and shear (the knife meets its hard rind at the
+/// path's 2–4 cm/s, about v·√(k·m) of impact) and corn cut_off; the others are potato and
+/// broccoli cut_off, whose saw sticks in the kerf (15–18 N of flank friction along the edge
+/// at 15 mm deep on potato) and lurches along and into the flesh when it breaks loose. With
+/// the speed-regularised friction it was also 6 (squash with all four skills, corn and
+/// potato cut_off). Was 8 while cut_in and shear were sent to the board instead
 /// of the goal the ablation and a tree give them (watermelon shear and corn cut_in came
 /// down at up to 15 cm/s); 10 before the uncracked press lost its slice force; 21 before
 /// the slice force was limited to an advancing edge, 49 with the kinematic cell's
@@ -118,7 +120,7 @@ fn run_cuts(foods: &[&str]) -> Vec<(String, String, Outcome)> {
 /// 57–71 %; capping it at 1.5–3× the path's own speed changed nothing. Run with
 /// `--ignored --nocapture` for the table.
 #[test]
-#[ignore = "not met: 6 of 128 skill/food runs reach the 30 N stop, 5 on not-sliceable foods"]
+#[ignore = "not met: 6 of 128 skill/food runs reach the 30 N stop, 4 on not-sliceable foods"]
 fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
     let mut registry = Registry::new();
     sous_skills::register(&mut registry).expect("skills");

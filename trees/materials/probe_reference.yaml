@@ -31,7 +31,7 @@ materials:
   - { material: bell_pepper, stiffness_per_m: 7.0422e3, hardness_per_m: 1.1570e1, reference_hardness_w: 1.0989e1, width: 8.0000e-2, section: round }
   - { material: broccoli, stiffness_per_m: 8.8481e3, hardness_per_m: 1.2516e1, reference_hardness_w: 1.6484e1, width: 9.0000e-2, section: round }
   - { material: corn, stiffness_per_m: 5.5803e4, hardness_per_m: 5.4404e1, reference_hardness_w: 9.4248e1, width: 5.0000e-2, section: round }
-  - { material: frozen_lemon, stiffness_per_m: 2.7251e5, hardness_per_m: 1.7089e1, reference_hardness_w: 1.2252e2, width: 6.0000e-2, section: round }
+  - { material: frozen_lemon, stiffness_per_m: 2.7251e5, hardness_per_m: 1.7102e1, reference_hardness_w: 1.2252e2, width: 6.0000e-2, section: round }
   - { material: old_banana, stiffness_per_m: 8.0955e3, hardness_per_m: 2.0359e1, reference_hardness_w: 6.2832e0, width: 3.6000e-2, section: round }
   - { material: old_carrot, stiffness_per_m: 1.4004e5, hardness_per_m: 1.2926e2, reference_hardness_w: 9.2677e1, width: 3.0000e-2, section: round }
   - { material: old_celery, stiffness_per_m: 2.1951e5, hardness_per_m: 1.9977e2, reference_hardness_w: 5.6549e1, width: 2.5000e-2, section: flat }

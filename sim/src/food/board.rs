@@ -188,7 +188,7 @@ impl ContactModel for CuttingBoard {
                 let mut wrench = board;
                 for item in &mut self.items {
                     let pose = self.pose * item_offset(item);
-                    wrench += item.knife_step(tool, &pose, &self.law);
+                    wrench += item.knife_step(tool, &pose, &self.law, dt);
                 }
                 self.truth.label(
                     dt,

@@ -20,7 +20,8 @@ pub struct CuttingLaw {
     /// the wedged-open kerf presses p = κ·E* on the blade. κ = 1e-3 (assumption: the slices
     /// bend aside, so the flank strain stays ≈ 0.1 %).
     pub flank_pressure_factor: f64,
-    /// Speed below which friction and the slice/push ratio are regularised (m/s).
+    /// Speed below which the edge's rubbing and the slice/push ratio are regularised (m/s);
+    /// the flanks' friction sticks instead (`flank_friction`).
     pub creep_speed: f64,
     /// The last ligament breaks when the edge comes this close to the lowest flesh under it
     /// (the board, for a flat-bottomed item), m.
@@ -93,7 +94,8 @@ impl FoodItem {
     /// motion along its edge lowers the push force needed to drive the crack; the slice
     /// force ξ·q_c makes up the fracture energy G_c per unit crack area). Flank friction
     /// μ·N, N = κ·E*·(2 flanks × contact length × kerf depth), opposes the blade's in-plane
-    /// motion whatever ξ is, which bounds what slicing saves. The crack is through when the
+    /// motion whatever ξ is, which bounds what slicing saves; it sticks below μ·N and slips
+    /// at it ([`flank_friction`]), so a blade pushed with less stays where it is. The crack is through when the
     /// edge reaches `through_clearance` above the lowest flesh under it: the board for a
     /// flat-bottomed item, higher where a round item curves up off the board (5 mm from an
     /// apple's end, 18 mm above it).
@@ -105,6 +107,7 @@ impl FoodItem {
         tool: &ToolState,
         item_pose: &Isometry3<f64>,
         law: &CuttingLaw,
+        dt: f64,
     ) -> Wrench {
         let ToolShape::Knife {
             length, thickness, ..
@@ -158,6 +161,7 @@ impl FoodItem {
                 cut.front.is_some() && edge_low < cut.top
             });
             self.contact = KnifeContact::default();
+            self.flank_stick = Vector3::zeros();
             return Wrench::zeros();
         }
         let dl = length / EDGE_SAMPLES as f64;
@@ -319,6 +323,8 @@ impl FoodItem {
 
         let mut wrench = Wrench::zeros();
         let kerf_pressure = law.flank_pressure_factor * m.plane_strain_modulus();
+        // The flanks' friction: its bound μ·N and where it acts (N-weighted).
+        let (mut flank_bound, mut flank_at) = (0.0, Vector3::zeros());
         for s in samples.iter().flatten() {
             let u = rate(&s.world);
             // Elastic line load from the flesh still ahead of the edge at this sample.
@@ -346,24 +352,82 @@ impl FoodItem {
             let rubbing = m.friction * (u.dot(&edge_dir).abs() / law.creep_speed).min(1.0);
             let along = advancing * xi_at(&u) + (1.0 - advancing) * rubbing;
             let slice_sign = u.dot(&edge_dir).signum();
-            let mut f = -push_dir * (q * dl) - edge_dir * (slice_sign * along * q * dl);
+            let f = -push_dir * (q * dl) - edge_dir * (slice_sign * along * q * dl);
             // Friction on both flanks over the depth of kerf the blade is in.
             let kerf = (s.top - s.z.max(s.bottom)).min(s.top - front).max(0.0);
             if kerf > 0.0 {
-                let normal = kerf_pressure * 2.0 * kerf * dl;
-                let in_plane = u - tool.pose.rotation
-                    * Vector3::y()
-                    * u.dot(&(tool.pose.rotation * Vector3::y()));
-                let speed = in_plane.norm();
-                f -= in_plane * (m.friction * normal / speed.max(law.creep_speed));
+                let bound = m.friction * kerf_pressure * 2.0 * kerf * dl;
+                flank_bound += bound;
+                flank_at += s.world.coords * bound;
             }
             wrench += wrench_at(&tcp, &s.world.coords, &f);
+        }
+        if flank_bound > 0.0 {
+            let at = flank_at / flank_bound;
+            let face = tool.pose.rotation * Vector3::y();
+            let u = rate(&Point3::from(at));
+            let in_plane = u - face * u.dot(&face);
+            let f = flank_friction(&mut self.flank_stick, &in_plane, &face, flank_bound, dt);
+            wrench += wrench_at(&tcp, &at, &f);
+        } else {
+            self.flank_stick = Vector3::zeros();
         }
         contact.advance = (front_before - cut.front.unwrap_or(cut.top)).max(0.0);
         contact.through = cut.through;
         contact.force = wrench.fixed_rows::<3>(0).norm();
         self.contact = contact;
         wrench
+    }
+}
+
+/// How far the flanks hold the blade before they slip, m: the friction grows elastically
+/// over this displacement (the flesh's shear before it slides; assumption, a few tenths of a
+/// millimetre for wet produce).
+const PRESLIDE: f64 = 2.0e-4;
+/// Stiffest the flanks' stick may be, N/m: a stick spring k with the lightest body it can
+/// act on (the 0.2 kg knife alone) stays well inside the 1 kHz step's stability bound
+/// k·dt²/m < 4 (0.5 here).
+const MAX_STICK_STIFFNESS: f64 = 1.0e5;
+/// Damping of the stick, as a fraction of critical for a 1 kg body on it: settles its
+/// vibration within a few periods; c·dt/m ≤ 0.95 on the knife alone (bound: 2).
+const STICK_DAMPING_RATIO: f64 = 0.3;
+
+/// The kerf flanks' stick–slip friction on the blade (world frame, N), bounded by
+/// `bound` = μ·N: an elastoplastic bristle (Dahl's model, with LuGre's damping of the
+/// bristle) that follows the blade's in-plane velocity `in_plane` (m/s) while it sticks and
+/// slips at the bound. Coulomb friction regularised by speed instead (μ·N·v/max(|v|, v_c))
+/// is a damper of μ·N/v_c: with a kerf holding 9 N and v_c = 1 mm/s, 9000 N·s/m, which the
+/// 1 kHz explicit step cannot integrate on the arm's few kilograms: a blade held still in a
+/// potato's kerf read ±9 N flipping every millisecond (0.8 N through the 30 Hz filter),
+/// and the safety monitor, which watches the raw force, refused to clear its stop.
+fn flank_friction(
+    stick: &mut Vector3<f64>,
+    in_plane: &Vector3<f64>,
+    face: &Vector3<f64>,
+    bound: f64,
+    dt: f64,
+) -> Vector3<f64> {
+    let k = (bound / PRESLIDE).min(MAX_STICK_STIFFNESS);
+    let c = 2.0 * STICK_DAMPING_RATIO * k.sqrt();
+    let before = *stick - face * stick.dot(face);
+    let mut next = before + in_plane * dt;
+    let reach = bound / k;
+    let n = next.norm();
+    if n > reach {
+        next *= reach / n;
+    }
+    *stick = next;
+    let rate = if dt > 0.0 {
+        (next - before) / dt
+    } else {
+        Vector3::zeros()
+    };
+    let f = -(next * k + rate * c);
+    let magnitude = f.norm();
+    if magnitude > bound {
+        f * (bound / magnitude)
+    } else {
+        f
     }
 }
 
@@ -665,5 +729,46 @@ mod tests {
             (pieces[0] - 0.03).abs() < 1e-6 && (pieces[1] - 0.01).abs() < 1e-6,
             "{pieces:?}"
         );
+    }
+
+    /// A body of `mass` kg on the kerf's flanks (friction bound 9 N), pushed along the blade
+    /// plane by `push` N, integrated as the cell does (1 kHz, the friction from the last
+    /// step's velocity): returns its travel after 1 s, m, and how often the friction
+    /// reversed its sign over the last half second.
+    fn on_flanks(mass: f64, push: f64) -> (f64, usize) {
+        let (bound, dt, face) = (9.0, 1.0e-3, Vector3::y());
+        let (mut x, mut v, mut stick, mut f) = (0.0, 0.0, Vector3::zeros(), Vector3::zeros());
+        let mut flips = 0;
+        for k in 0..1000 {
+            let a = (push + f.x) / mass;
+            v += a * dt;
+            x += v * dt;
+            let next = flank_friction(&mut stick, &Vector3::new(v, 0.0, 0.0), &face, bound, dt);
+            if k >= 500 && next.x * f.x < 0.0 {
+                flips += 1;
+            }
+            f = next;
+        }
+        (x, flips)
+    }
+
+    /// Below its bound the flanks hold the blade, without the sign flipping every step that a
+    /// speed-regularised friction (a 9000 N·s/m damper at 1 mm/s) showed on a few kilograms;
+    /// above it the blade slides against the bound.
+    #[test]
+    fn the_flanks_hold_a_blade_pushed_below_their_friction_and_let_it_slide_above() {
+        for mass in [0.2, 1.0, 5.0] {
+            let (x, flips) = on_flanks(mass, 6.0);
+            assert!(x.abs() < PRESLIDE, "{mass} kg: moved {x} m");
+            assert_eq!(flips, 0, "{mass} kg");
+            // 3 N over the bound accelerates it at 3/m: x ≈ ½·(3/m)·t².
+            let (x, flips) = on_flanks(mass, 12.0);
+            let expected = 0.5 * 3.0 / mass;
+            assert!(
+                (x / expected - 1.0).abs() < 0.05,
+                "{mass} kg: {x} m vs {expected}"
+            );
+            assert_eq!(flips, 0, "{mass} kg");
+        }
     }
 }

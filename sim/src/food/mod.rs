@@ -20,6 +20,8 @@ pub use hardness::{measure_hardness, HardnessError, HardnessMeasurement};
 pub use probe::FlatPunch;
 pub use truth::{CutTruth, TruthThresholds};
 
+use nalgebra::Vector3;
+
 /// Mechanical figures of one food (SI units; sources in [`catalogue::CATALOGUE`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct FoodMaterial {
@@ -222,6 +224,9 @@ pub struct FoodItem {
     dents: Vec<probe::Dent>,
     /// What the knife did to this item in the last knife step (ground truth for events).
     contact: KnifeContact,
+    /// How far the blade has moved in its plane since the kerf's flanks last slipped on it
+    /// (world frame, m): the state of the flanks' stick–slip friction (`cutting.rs`).
+    flank_stick: Vector3<f64>,
 }
 
 /// Cuts an item keeps without reallocating; more only allocate when a cut starts.
@@ -239,6 +244,7 @@ impl FoodItem {
             in_kerf: None,
             dents: Vec::new(),
             contact: KnifeContact::default(),
+            flank_stick: Vector3::zeros(),
         }
     }
 
