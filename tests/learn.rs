@@ -167,3 +167,49 @@ fn an_interrupted_search_keeps_the_episodes_that_finished() {
         .iter()
         .all(|e| e.episode.reward.is_finite()));
 }
+
+/// Seed 002's transfer (Table II): the shipped firmness table's policy for a level cuts
+/// through a food of that level it was not learned on, with no further learning. Measured
+/// (2026-12-25): tofu 0.068 J on bread's θ, beef 0.210 J on cheese's, zucchini 0.533 J on
+/// cucumber's, lemon 0.668 J on pear's, potato 0.765 J on old carrot's, frozen lemon 0.517 J on
+/// carrot's (docs/learning.md has the whole level-by-level table, misses included).
+#[test]
+fn the_tables_policy_for_a_level_cuts_another_food_of_that_level_through() {
+    use sous_sim::food::catalogue;
+    use sous_skills::firmness::{level_of, PolicyTable};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let path = root.join("trees/materials/firmness.yaml");
+    let text = std::fs::read_to_string(&path).expect("the shipped table");
+    let table = PolicyTable::from_yaml(&text, "firmness.yaml").expect("parses");
+    let mut scene = Scene::load(&root.join("trees/scenes/arm_knife.yaml")).expect("knife scene");
+    scene.seed = 1;
+    for (food, ceiling_j) in [
+        ("tofu", 0.1),
+        ("beef_steak", 0.3),
+        ("zucchini", 0.7),
+        ("lemon", 0.9),
+        ("potato", 1.0),
+        ("frozen_lemon", 0.7),
+    ] {
+        let level = level_of(catalogue::lookup(food).expect(food).material.hardness_w());
+        let entry = table
+            .levels
+            .get(&level)
+            .unwrap_or_else(|| panic!("{food}: level {level} learned"));
+        assert_ne!(
+            entry.food, food,
+            "{food} is the food its level was learned on"
+        );
+        let setup = EpisodeSetup {
+            scene: scene.clone(),
+            food: food.into(),
+        };
+        let e = run_episode(&setup, entry.theta).expect("episode");
+        eprintln!(
+            "{food} (level {level}) on {}'s θ: {:.3} J, {}",
+            entry.food, e.energy_j, e.end
+        );
+        assert!(e.through, "{food} on {}'s θ: {e:?}", entry.food);
+        assert!(e.energy_j < ceiling_j, "{food}: {} J", e.energy_j);
+    }
+}

@@ -219,8 +219,10 @@ impl Learner {
 struct Learned<'a> {
     skill: &'static str,
     food: &'a str,
-    /// The learned θ (the search's final mean).
+    /// The learned θ: the search's final mean, or its best episode's where that cut better.
     theta: &'a [f64],
+    /// Which of the two `theta` is.
+    from: String,
     /// What it stands for, for the saw.
     #[serde(skip_serializing_if = "Option::is_none")]
     parameters: Option<SawParameters>,
@@ -253,6 +255,8 @@ struct Report<'a> {
 struct Outcomes {
     first: Episode,
     last: Episode,
+    /// `last` is the best episode, not the search's final mean.
+    from_best: bool,
     learning: Option<Learning>,
     level: u8,
 }
@@ -352,22 +356,37 @@ fn learn_and_write(
             }
         }
     };
-    // Interrupted: no more episodes; the best one stands for what was learned.
-    let last = match &learning {
+    // Interrupted: no more episodes; the best one stands for what was learned. Otherwise the
+    // search's final mean (what seed 002 keeps), unless it does not cut through or does worse
+    // than the initial θ: then the best episode (every episode runs the same cell, so its θ
+    // replays exactly). Lemon warm-started at 0.67 J ended its search on a 1.64 J mean. The
+    // best episode is not preferred otherwise: it is often a slow press just inside the 30 s
+    // budget (cucumber's, 27.5 s against the mean's 10.3 s), which another cell may not cut
+    // in time.
+    let (last, from_best) = match &learning {
         Some(l) if l.interrupted => {
             eprintln!(
                 "interrupted after {} episodes: writing what was learned so far",
                 l.episodes.len()
             );
-            l.best.episode.clone()
+            (l.best.episode.clone(), true)
         }
-        Some(l) => learner.episode(&setup, &l.learned)?,
-        None => learner.episode(&setup, &initial)?,
+        Some(l) => {
+            let mean = learner.episode(&setup, &l.learned)?;
+            let fell_short = !mean.through || mean.reward < first.reward;
+            if fell_short && l.best.episode.reward > mean.reward {
+                (l.best.episode.clone(), true)
+            } else {
+                (mean, false)
+            }
+        }
+        None => (learner.episode(&setup, &initial)?, false),
     };
     let wall = started.elapsed().as_secs_f64();
     let done = Outcomes {
         first,
         last,
+        from_best,
         learning,
         level,
     };
@@ -380,10 +399,15 @@ fn learn_and_write(
     );
     if let Some(l) = &done.learning {
         println!(
-            "learned {} after {} episodes ({} generations): reward {:.3}{}",
+            "learned {} after {} episodes ({} generations{}): reward {:.3}{}",
             learner.describe(&done.last.theta),
             l.episodes.len(),
             l.generations,
+            if done.from_best {
+                format!(", episode {}", l.best.index + 1)
+            } else {
+                String::new()
+            },
             done.last.reward,
             outcome(&done.last)
         );
@@ -503,6 +527,22 @@ fn outcome(e: &Episode) -> String {
     }
 }
 
+/// What the learned θ is, in words.
+fn learned_from(done: &Outcomes) -> String {
+    match &done.learning {
+        None => "the initial θ (no episodes)".into(),
+        Some(l) if l.interrupted => format!(
+            "episode {}, the best before the search was interrupted",
+            l.best.index + 1
+        ),
+        Some(l) if done.from_best => format!(
+            "episode {}: the search's final mean did not cut through or did worse than the initial θ",
+            l.best.index + 1
+        ),
+        Some(_) => "the search's final mean".into(),
+    }
+}
+
 fn write_outputs(
     out: &Path,
     common: &CommonArgs,
@@ -522,6 +562,7 @@ fn write_outputs(
         skill: learner.name(),
         food: &common.food,
         theta: &last.theta,
+        from: learned_from(done),
         parameters: learner.parameters(&last.theta),
         reward: last.reward,
         energy_j: last.energy_j,
@@ -619,12 +660,7 @@ fn summary(
                 .as_ref()
                 .map_or(String::new(), |r| format!(" CMA-ES stopped early: {r}."))
         );
-        if l.interrupted {
-            let _ = writeln!(
-                s,
-                "Interrupted: the learned row is the best episode, not the search's mean."
-            );
-        }
+        let _ = writeln!(s, "The learned row is {}.", learned_from(done));
         let cuts = l.episodes.iter().filter(|e| e.episode.through).count();
         let _ = writeln!(s, "{cuts} of {} episodes cut through.", l.episodes.len());
         let _ = writeln!(s, "\n![learning curve](learning_curve.png)");

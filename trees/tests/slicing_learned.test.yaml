@@ -25,7 +25,7 @@ cases:
       ticked: { policy: 1, above_cut: 2, touch: 2, press_through: 4, last_draw: 3, cut_done: 2, recover_stop: 0, park_last: 1 }
       blackboard:
         firmness: 7
-        theta: [-0.003426496612837053, 0.8022059995743405, 0.15063517582643215, 0.4518826390046241]
+        theta: [0.061036507457940176, 0.7158926594979138, 0.09982254378047789, 0.2705547610380587]
         cuts: []
       trace: ["press_through: success", "last_draw: success", "cut_done: success", "press_through: success", "park_last: success"]
 
