@@ -255,8 +255,8 @@ struct Report<'a> {
 struct Outcomes {
     first: Episode,
     last: Episode,
-    /// `last` is the best episode, not the search's final mean.
-    from_best: bool,
+    /// The search's final mean when `last` is the best episode instead.
+    passed_over: Option<Episode>,
     learning: Option<Learning>,
     level: u8,
 }
@@ -363,30 +363,30 @@ fn learn_and_write(
     // best episode is not preferred otherwise: it is often a slow press just inside the 30 s
     // budget (cucumber's, 27.5 s against the mean's 10.3 s), which another cell may not cut
     // in time.
-    let (last, from_best) = match &learning {
+    let (last, passed_over) = match &learning {
         Some(l) if l.interrupted => {
             eprintln!(
                 "interrupted after {} episodes: writing what was learned so far",
                 l.episodes.len()
             );
-            (l.best.episode.clone(), true)
+            (l.best.episode.clone(), None)
         }
         Some(l) => {
             let mean = learner.episode(&setup, &l.learned)?;
             let fell_short = !mean.through || mean.reward < first.reward;
             if fell_short && l.best.episode.reward > mean.reward {
-                (l.best.episode.clone(), true)
+                (l.best.episode.clone(), Some(mean))
             } else {
-                (mean, false)
+                (mean, None)
             }
         }
-        None => (learner.episode(&setup, &initial)?, false),
+        None => (learner.episode(&setup, &initial)?, None),
     };
     let wall = started.elapsed().as_secs_f64();
     let done = Outcomes {
         first,
         last,
-        from_best,
+        passed_over,
         learning,
         level,
     };
@@ -403,7 +403,7 @@ fn learn_and_write(
             learner.describe(&done.last.theta),
             l.episodes.len(),
             l.generations,
-            if done.from_best {
+            if l.interrupted || done.passed_over.is_some() {
                 format!(", episode {}", l.best.index + 1)
             } else {
                 String::new()
@@ -535,11 +535,19 @@ fn learned_from(done: &Outcomes) -> String {
             "episode {}, the best before the search was interrupted",
             l.best.index + 1
         ),
-        Some(l) if done.from_best => format!(
-            "episode {}: the search's final mean did not cut through or did worse than the initial θ",
-            l.best.index + 1
-        ),
-        Some(_) => "the search's final mean".into(),
+        Some(l) => match &done.passed_over {
+            Some(mean) => format!(
+                "episode {}: the search's final mean {} ({:.3})",
+                l.best.index + 1,
+                if mean.through {
+                    "cut worse than the initial θ"
+                } else {
+                    "did not cut through"
+                },
+                mean.reward
+            ),
+            None => "the search's final mean".into(),
+        },
     }
 }
 
