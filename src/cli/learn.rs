@@ -42,7 +42,7 @@ pub struct CommonArgs {
     /// Episodes to run (whole generations of CMA-ES: the last may overshoot).
     #[arg(long, default_value_t = 130)]
     pub episodes: usize,
-    /// Seed of CMA-ES and of the cell.
+    /// Seed of CMA-ES and of the knife cell's sensor noise (which only the saw's episodes read).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Worker threads [default: all cores].
@@ -73,7 +73,7 @@ pub struct CommonArgs {
 #[derive(clap::Args)]
 #[command(
     after_help = "An episode saws one catalogue item on the knife scene's board (same \
-                        placement and sensor noise every episode, from --seed): down to \
+                        placement every episode, the sensor noise from --seed): down to \
                         contact, then `slice` actions until the item is cut through, a safety \
                         stop, or 8 actions. θ = 0 is the food's row of seed 001's Table 6.1 \
                         and the skill's 1500 N/m; a unit of θ is 5 cm of amplitude, 1 cm of \
@@ -96,7 +96,8 @@ pub struct SliceArgs {
 #[derive(clap::Args)]
 #[command(
     after_help = "An episode cuts one catalogue item on the knife scene's board (same \
-                        placement and sensor noise every episode, from --seed) and ends when \
+                        placement every episode; the policy reads the arm's own state, so no \
+                        sensor noise reaches it and --seed only seeds CMA-ES) and ends when \
                         the item is cut through, the knife reaches the board, rises 20 cm or \
                         30 s pass. Reward: −∫F_z v_z dt (J) when the item is cut through; \
                         −100 when the knife never touched it; −100…−50 by the depth reached \

@@ -30,7 +30,8 @@ const TOUCH: f64 = 0.5;
 /// What an episode cuts, and where.
 #[derive(Clone, Debug)]
 pub struct EpisodeSetup {
-    /// The knife scene, its seed fixed (the placement and the sensor noise of every episode).
+    /// The knife scene, its seed fixed (the sensor noise of every episode; the force policy's
+    /// episodes do not read the sensor, the saw's do).
     pub scene: Scene,
     /// Catalogue name of the item cut.
     pub food: String,
