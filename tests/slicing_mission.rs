@@ -197,6 +197,38 @@ fn an_item_against_the_marker_is_located() {
     );
 }
 
+/// An item spanning the board from edge to edge is found and sliced: within the board's
+/// outline its pixels are the item's, though they touch the table at both ends (a 24 cm
+/// cucumber on the 25 cm board was refused as `no_item` before).
+#[test]
+fn an_item_as_long_as_the_board_is_wide_is_located_and_sliced() {
+    let out = OutDir::new("slicing-long-item");
+    fs::create_dir_all(&*out).expect("out dir");
+    let scene = out.join("long.yaml");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/slicing_cucumber.yaml");
+    fs::write(
+        &scene,
+        format!(
+            "extends: {}\nitems:\n  - {{ food: cucumber, position: [-0.05, 0.0], yaw: 1.5708, size: {{ length: 0.24 }} }}\n",
+            base.display()
+        ),
+    )
+    .expect("scene");
+    let run = run_slicing(&out, scene.to_str().expect("utf-8 path"), "2");
+    let r = report(&out);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}\n{}",
+        String::from_utf8_lossy(&run.stderr),
+        serde_json::to_string_pretty(&r).unwrap_or_default()
+    );
+    let item = first_write(&out, "item");
+    let length = item["length"].as_f64().expect("length");
+    assert!((length - 0.24).abs() < 0.015, "{item}");
+    assert_five_slices_within_tolerance(&r);
+}
+
 /// The first value the run's trace shows written to `key`.
 fn first_write(out: &Path, key: &str) -> serde_json::Value {
     let trace = fs::read_to_string(out.join("trace.jsonl")).expect("trace");

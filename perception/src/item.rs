@@ -1,6 +1,6 @@
 //! Locating a food item on the cutting board in one camera frame: the pixels near the board
-//! marker that differ from the board's own colour, the largest blob of them that lies wholly
-//! on the board, its minimum-area rectangle, back-projected onto a horizontal plane.
+//! marker that differ from the board's own colour and lie within the board's outline, the
+//! largest blob of them, its minimum-area rectangle, back-projected onto a horizontal plane.
 
 use nalgebra::{Isometry3, Point3, Vector3};
 use opencv::core::{self, Mat, Point, Point2f, Scalar, Vector, CV_32S, CV_8UC1};
@@ -107,6 +107,66 @@ fn board_colour(
         colour[c] = s[s.len() / 2] as f64;
     }
     Ok(colour)
+}
+
+/// The board's outline in the image: the convex hull of every board-coloured patch of at
+/// least `min_px` pixels in `region` (`foreign` is 255 where a pixel is unlike the board).
+/// An item may span the board from edge to edge, splitting the board's colour in two, or hang
+/// over its edge: within the hull its pixels are the item's, not the table's (a 24 cm cucumber
+/// on a 25 cm board touched the table on both ends and was refused as `no_item`). `None` when
+/// no patch is that large.
+fn board_hull(foreign: &Mat, region: &Mat, min_px: i32) -> Result<Option<Mat>, VisionError> {
+    let mut boardlike = Mat::default();
+    core::bitwise_not(foreign, &mut boardlike, &core::no_array())?;
+    let mut inside = Mat::default();
+    core::bitwise_and(&boardlike, region, &mut inside, &core::no_array())?;
+    let mut labels = Mat::default();
+    let mut stats = Mat::default();
+    let mut centroids = Mat::default();
+    let n = imgproc::connected_components_with_stats(
+        &inside,
+        &mut labels,
+        &mut stats,
+        &mut centroids,
+        8,
+        CV_32S,
+    )?;
+    let mut points: Vector<Point> = Vector::new();
+    for l in 1..n {
+        if *stats.at_2d::<i32>(l, imgproc::CC_STAT_AREA)? < min_px {
+            continue;
+        }
+        let mut patch = Mat::default();
+        core::compare(&labels, &Scalar::all(l as f64), &mut patch, core::CMP_EQ)?;
+        let mut contours: Vector<Vector<Point>> = Vector::new();
+        imgproc::find_contours(
+            &patch,
+            &mut contours,
+            imgproc::RETR_EXTERNAL,
+            imgproc::CHAIN_APPROX_SIMPLE,
+            Point::new(0, 0),
+        )?;
+        for c in contours.iter() {
+            points.extend(c.iter());
+        }
+    }
+    if points.len() < 3 {
+        return Ok(None);
+    }
+    let mut hull: Vector<Point> = Vector::new();
+    imgproc::convex_hull(&points, &mut hull, false, true)?;
+    let mut mask = Mat::zeros(foreign.rows(), foreign.cols(), CV_8UC1)?.to_mat()?;
+    let mut polys: Vector<Vector<Point>> = Vector::new();
+    polys.push(hull);
+    imgproc::fill_poly(
+        &mut mask,
+        &polys,
+        Scalar::all(255.0),
+        imgproc::LINE_8,
+        0,
+        Point::new(0, 0),
+    )?;
+    Ok(Some(mask))
 }
 
 /// Finds the item on the board whose marker is at `marker` (world pose, z out of the board)
@@ -219,8 +279,18 @@ pub fn locate_item(
     )?;
     let mut foreign8 = Mat::default();
     foreign.convert_to(&mut foreign8, core::CV_8U, 1.0, 0.0)?;
+    // Pixels per m² of board at the marker's distance.
+    let depth = (camera * Point3::from(marker.translation.vector))
+        .z
+        .max(1e-6);
+    let min_px = (search.min_area * k.fx * k.fy / (depth * depth)) as i32;
+    let mut on_board = Mat::default();
+    core::bitwise_and(&foreign8, &region, &mut on_board, &core::no_array())?;
     let mut mask = Mat::default();
-    core::bitwise_and(&foreign8, &region, &mut mask, &core::no_array())?;
+    match board_hull(&foreign8, &region, min_px)? {
+        Some(hull) => core::bitwise_and(&on_board, &hull, &mut mask, &core::no_array())?,
+        None => mask = on_board,
+    }
     let mut opened = Mat::default();
     imgproc::morphology_ex(
         &mask,
@@ -253,11 +323,6 @@ pub fn locate_item(
             }
         }
     }
-    // Pixel area of min_area at the marker's distance.
-    let depth = (camera * Point3::from(marker.translation.vector))
-        .z
-        .max(1e-6);
-    let min_px = (search.min_area * k.fx * k.fy / (depth * depth)) as i32;
     let best = (1..n)
         .filter(|&l| !touches[l as usize])
         .filter_map(|l| {

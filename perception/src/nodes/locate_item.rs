@@ -38,7 +38,8 @@ impl LocateItem {
             "locate_item",
             Category::Action,
             "Finds the food item on the cutting board from one camera frame: the largest blob \
-             unlike the board near the board's marker. Writes `item` = { centre: [x, y, z], \
+             unlike the board within the board's outline, near its marker (an item hanging \
+             over the board's edge is seen up to the edge). Writes `item` = { centre: [x, y, z], \
              axis: [x, y, 0] (unit, along its length), length, width } (world, m); fails with \
              no_item when the board holds none, markers_not_found when the board cannot be seen.",
         )
