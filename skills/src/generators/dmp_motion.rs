@@ -124,7 +124,21 @@ pub struct DmpMotionConfig {
     /// depth a stroke reaches is then what the food gave, and a stroke the bound held above
     /// its goal ends at τ where it is (with its x/y within `tolerance`). `None`: unbounded.
     pub max_push: Option<f64>,
+    /// Past τ, a tool that has stood still for [`STALL_TIME`] ends the motion where it is when
+    /// its height and its offset across the blade (horizontal, normal to the TCP's x axis,
+    /// the edge) are within `tolerance` of the goal, however far along the blade it is: a
+    /// saw stroke held in a deep kerf by the flanks' static friction (13 N against the arm's
+    /// 1500 N/m spring, 9 mm short along a 10 cm apple's kerf) stops short of its end along
+    /// the blade, which costs the cut nothing (the next stroke starts where the knife is),
+    /// and it timed out. Off: only the goal ends the motion.
+    pub end_when_held_along_blade: bool,
 }
+
+/// How long the tool must stand still (under [`STILL_SPEED`]) for a motion held along its
+/// blade to end, s: several of the sawing stroke's stick–slip periods.
+pub const STALL_TIME: f64 = 0.5;
+/// Speed under which the tool counts as standing still, m/s.
+const STILL_SPEED: f64 = 1.0e-3;
 
 impl Default for DmpMotionConfig {
     fn default() -> Self {
@@ -143,6 +157,7 @@ impl Default for DmpMotionConfig {
             phase_stopping: None,
             hold_goal: false,
             max_push: None,
+            end_when_held_along_blade: false,
         }
     }
 }
@@ -163,6 +178,8 @@ pub struct DmpMotion {
     cut_start_z: f64,
     since_check: f64,
     elapsed: f64,
+    /// How long the tool has stood still past τ, s.
+    still_for: f64,
     status: MotionStatus,
     last: Setpoint,
     /// The last virtual force f̂_v, N (telemetry).
@@ -182,6 +199,19 @@ const ON_THE_BOARD: f64 = 1.0e-3;
 
 const X: usize = 0;
 const FX: usize = 3;
+
+/// Whether an error `e` (measured − goal, world, m) is within `tolerance` in height and
+/// across the blade held at `tcp` (its x axis the edge), whatever it is along the blade.
+fn held_along_blade(tcp: &Isometry3<f64>, e: &Vector3<f64>, tolerance: f64) -> bool {
+    let edge = tcp.rotation * Vector3::x();
+    let across = Vector3::new(-edge.y, edge.x, 0.0);
+    let across = if across.norm() > 1e-9 {
+        across.normalize()
+    } else {
+        return false;
+    };
+    e.z.abs() < tolerance && e.dot(&across).abs() < tolerance
+}
 
 impl DmpMotion {
     /// A motion of `skill` from `start` (usually the measured pose) to `goal` (TCP position,
@@ -231,6 +261,7 @@ impl DmpMotion {
             cut_start_z: 0.0,
             since_check: 0.0,
             elapsed: 0.0,
+            still_for: 0.0,
             status: MotionStatus::Running { progress: 0.0 },
             last: Setpoint::hold(*start, config.gains),
             compensation_force: Vector3::zeros(),
@@ -509,12 +540,24 @@ impl MotionGenerator for DmpMotion {
             let miss = (measured - target).norm();
             // A cut through to the board ends on the board: anywhere within the tolerance
             // above it, the edge can stop on the last ligament of a firm item.
+            if state.tcp_twist.fixed_rows::<3>(0).norm() < STILL_SPEED {
+                self.still_for += dt;
+            } else {
+                self.still_for = 0.0;
+            }
             let reached = if self.config.keep_goal_depth {
                 (measured - target).xy().norm() < self.config.tolerance
                     && measured.z - target.z < ON_THE_BOARD
             } else {
                 miss < self.config.tolerance
                     || (held_up && (measured - target).xy().norm() < self.config.tolerance)
+                    || (self.config.end_when_held_along_blade
+                        && self.still_for >= STALL_TIME
+                        && held_along_blade(
+                            &state.tcp,
+                            &(measured - target),
+                            self.config.tolerance,
+                        ))
             };
             if reached {
                 self.status = MotionStatus::Succeeded;
@@ -544,5 +587,42 @@ impl MotionGenerator for DmpMotion {
 
     fn name(&self) -> &str {
         &self.name
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_tool_held_along_its_blade_is_told_by_its_height_and_its_offset_across_the_blade() {
+        // Edge along world x (the TCP's x axis), then turned 90° about z: along world y.
+        let along_x = Isometry3::identity();
+        let along_y = Isometry3::from_parts(
+            Translation3::identity(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::FRAC_PI_2),
+        );
+        let tol = 0.01;
+        // 12 mm short along the blade, 1 mm high, 0.5 mm off the cut plane: held, not lost.
+        let short = Vector3::new(0.012, 0.0005, 0.001);
+        assert!(held_along_blade(&along_x, &short, tol));
+        // The same error with the blade along y is 12 mm across the blade: not held.
+        assert!(!held_along_blade(&along_y, &short, tol));
+        assert!(held_along_blade(
+            &along_y,
+            &Vector3::new(0.0005, 0.05, 0.0),
+            tol
+        ));
+        // Too high, or too far off the cut plane.
+        assert!(!held_along_blade(
+            &along_x,
+            &Vector3::new(0.0, 0.0, 0.012),
+            tol
+        ));
+        assert!(!held_along_blade(
+            &along_x,
+            &Vector3::new(0.0, -0.011, 0.0),
+            tol
+        ));
     }
 }

@@ -118,6 +118,7 @@ impl<W: Robot> Action<W> for Slice {
                 },
                 tolerance: 0.01,
                 max_push: Some(max_push),
+                end_when_held_along_blade: true,
                 ..self.skills.base
             };
             let scale = if skill.x_amplitude > 0.0 {
