@@ -33,7 +33,7 @@ pub fn slicing_parameters(material: &str) -> Result<(f64, f64), String> {
 /// What `slice` is to the registry: name, category, ports (with units and defaults)
 /// and the robot it needs.
 pub fn spec() -> NodeSpec {
-    NodeSpec::new("slice", Category::Action, "One slicing action (seed 001): the learned sawing stroke with `amplitude` along x and `height` down, or the values of `material` from seed 001's Table 6.1.")
+    NodeSpec::new("slice", Category::Action, "One slicing action (seed 001): the learned sawing stroke with `amplitude` along x and `height` down, or the values of `material` from seed 001's Table 6.1. A stroke the kerf holds short along the blade (the knife still for 0.5 s past the stroke's time, its height and cut plane within 1 cm) ends where it stands.")
         .port(PortDecl::input("amplitude", ValueType::Float, "sawing stroke length along x, m (default: the demonstration's)").optional())
         .port(PortDecl::input("height", ValueType::Float, "downward displacement of one action, m").default(0.015).at_least(0.0))
         .port(PortDecl::input("material", ValueType::String, "take amplitude and height from the slicing table (seed 001 Table 6.1: `apple`, `cucumber`, …)").optional())
