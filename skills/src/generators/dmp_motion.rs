@@ -124,9 +124,9 @@ pub struct DmpMotionConfig {
     /// depth a stroke reaches is then what the food gave, and a stroke the bound held above
     /// its goal ends at τ where it is (with its x/y within `tolerance`). `None`: unbounded.
     pub max_push: Option<f64>,
-    /// Past τ, a tool that has stood still for [`STALL_TIME`] ends the motion where it is when
-    /// its height and its offset across the blade (horizontal, normal to the TCP's x axis,
-    /// the edge) are within `tolerance` of the goal, however far along the blade it is: a
+    /// Past τ, a tool that has stood still (under 1 mm/s) for 0.5 s ends the motion where it
+    /// is when its height and its offset across the blade (horizontal, normal to the TCP's x
+    /// axis, the edge) are within `tolerance` of the goal, however far along the blade it is: a
     /// saw stroke held in a deep kerf by the flanks' static friction (13 N against the arm's
     /// 1500 N/m spring, 9 mm short along a 10 cm apple's kerf) stops short of its end along
     /// the blade, which costs the cut nothing (the next stroke starts where the knife is),
@@ -136,7 +136,7 @@ pub struct DmpMotionConfig {
 
 /// How long the tool must stand still (under [`STILL_SPEED`]) for a motion held along its
 /// blade to end, s: several of the sawing stroke's stick–slip periods.
-pub const STALL_TIME: f64 = 0.5;
+const STALL_TIME: f64 = 0.5;
 /// Speed under which the tool counts as standing still, m/s.
 const STILL_SPEED: f64 = 1.0e-3;
 
