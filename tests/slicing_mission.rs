@@ -174,18 +174,11 @@ fn a_potato_gets_its_own_slice_parameters_and_is_cut_within_tolerance_under_the_
 #[test]
 fn an_item_against_the_marker_is_located() {
     let out = OutDir::new("slicing-beside-marker");
-    fs::create_dir_all(&*out).expect("out dir");
-    let scene = out.join("squash.yaml");
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/slicing_cucumber.yaml");
-    fs::write(
-        &scene,
-        format!(
-            "extends: {}\nitems:\n  - {{ food: spaghetti_squash, position: [-0.045, 0.0], yaw: 0.0 }}\n",
-            base.display()
-        ),
-    )
-    .expect("scene");
-    run_slicing(&out, scene.to_str().expect("utf-8 path"), "1");
+    let scene = item_scene(
+        &out,
+        "{ food: spaghetti_squash, position: [-0.045, 0.0], yaw: 0.0 }",
+    );
+    run_slicing(&out, &scene, "1");
     let item = first_write(&out, "item");
     // The squash is 20 cm long and 12 cm wide; its outline, back-projected at 2 cm above the
     // board while it is widest at 6 cm, reads about 1.5 cm larger.
@@ -203,18 +196,11 @@ fn an_item_against_the_marker_is_located() {
 #[test]
 fn an_item_as_long_as_the_board_is_wide_is_located_and_sliced() {
     let out = OutDir::new("slicing-long-item");
-    fs::create_dir_all(&*out).expect("out dir");
-    let scene = out.join("long.yaml");
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/slicing_cucumber.yaml");
-    fs::write(
-        &scene,
-        format!(
-            "extends: {}\nitems:\n  - {{ food: cucumber, position: [-0.05, 0.0], yaw: 1.5708, size: {{ length: 0.24 }} }}\n",
-            base.display()
-        ),
-    )
-    .expect("scene");
-    let run = run_slicing(&out, scene.to_str().expect("utf-8 path"), "2");
+    let scene = item_scene(
+        &out,
+        "{ food: cucumber, position: [-0.05, 0.0], yaw: 1.5708, size: { length: 0.24 } }",
+    );
+    let run = run_slicing(&out, &scene, "2");
     let r = report(&out);
     assert_eq!(
         run.status.code(),
@@ -227,6 +213,20 @@ fn an_item_as_long_as_the_board_is_wide_is_located_and_sliced() {
     let length = item["length"].as_f64().expect("length");
     assert!((length - 0.24).abs() < 0.015, "{item}");
     assert_five_slices_within_tolerance(&r);
+}
+
+/// A scene in `out` that is the shipped cucumber scene with `item` (a YAML flow map) on the
+/// board instead; its path.
+fn item_scene(out: &Path, item: &str) -> String {
+    fs::create_dir_all(out).expect("out dir");
+    let scene = out.join("scene.yaml");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("trees/scenes/slicing_cucumber.yaml");
+    fs::write(
+        &scene,
+        format!("extends: {}\nitems:\n  - {item}\n", base.display()),
+    )
+    .expect("scene");
+    scene.to_str().expect("utf-8 path").to_string()
 }
 
 /// The first value the run's trace shows written to `key`.

@@ -220,7 +220,8 @@ impl Learner {
 struct Learned<'a> {
     skill: &'static str,
     food: &'a str,
-    /// The learned θ: the search's final mean, or its best episode's where that cut better.
+    /// The learned θ: the search's final mean, or its best episode's where the mean did not cut
+    /// through or did worse than the initial θ (or the search was interrupted).
     theta: &'a [f64],
     /// Which of the two `theta` is.
     from: String,

@@ -48,7 +48,8 @@ pub struct Learning {
     /// θ, so that thread timing does not reorder them).
     pub episodes: Vec<LoggedEpisode>,
     /// The search distribution's mean at the end: the learned policy (seed 002 takes the
-    /// mean of the last episodes' parameters).
+    /// mean of the last episodes' parameters; `sous learn` takes `best` instead where this
+    /// mean does not cut through or does worse than the initial θ).
     pub learned: Vec<f64>,
     /// The best episode seen.
     pub best: LoggedEpisode,
