@@ -352,6 +352,7 @@ fn mission(args: &Options) -> CliResult {
     let run_args = super::run::Args {
         file: args.tree.clone(),
         scene: None,
+        set: Vec::new(),
         seed: None,
         out: Some(out.clone()),
         frames: super::run::Frames::default(),

@@ -45,6 +45,11 @@ pub struct Args {
     /// Seed of the world's random numbers, instead of the scene's (same seed, same trace).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Set a blackboard entry the tree declares, for this run only (repeatable): `--set
+    /// target_diameter=0.26`. The value is YAML of the entry's type; an undeclared key is an
+    /// error.
+    #[arg(long, value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Where to write the run's files (default: out/<tree name>); an earlier run there is
     /// replaced.
     #[arg(long, short)]
@@ -210,10 +215,23 @@ pub fn execute(args: &Args) -> Result<Option<Finished>, Box<dyn std::error::Erro
     // Before anything slow: a signal during the loading stops the run at its first tick.
     interrupt::install()?;
     let registry = registry()?;
-    let (mut tree, loaded) = match yaml::load_tree(&args.file, &registry) {
-        Ok(t) => t,
+    let mut loaded = match yaml::load_file(&args.file, &registry) {
+        Ok(loaded) => loaded,
         Err(failure) => {
             check::report(&args.file, &failure);
+            return Ok(None);
+        }
+    };
+    for assignment in &args.set {
+        if let Err(e) = yaml::set::set_entry(&mut loaded.tree, assignment) {
+            eprintln!("error: {}: {e}", args.file.display());
+            return Ok(None);
+        }
+    }
+    let mut tree = match Tree::build(&loaded.tree, &registry) {
+        Ok(tree) => tree,
+        Err(errors) => {
+            check::report(&args.file, &yaml::build_failure(errors, loaded));
             return Ok(None);
         }
     };

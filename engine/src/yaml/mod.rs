@@ -9,6 +9,7 @@ pub mod loader;
 pub mod render;
 pub mod report;
 pub mod schema;
+pub mod set;
 pub mod spanned;
 pub mod test_schema;
 
