@@ -203,31 +203,17 @@ fn the_default_ball_is_rolled_into_the_target_circle() {
 }
 
 /// A 28 cm target with the default ball (1.36e-4 m³ makes it 2.2 mm thick): once the sheet
-/// covers 60 % of it, the volume probe fails the mission saying what to change, well before the
-/// hour a blind loop would roll, with the report written and the arm parked.
+/// covers 60 % of it, the volume probe fails the mission saying what to change, before the
+/// hour a blind loop would roll, with the report written and the arm parked. The target is
+/// set for the run (`--set`), the tree file left as it is.
 #[test]
 fn a_target_the_dough_cannot_make_fails_once_probed_saying_what_to_change() {
     let out = OutDir::new("mission-infeasible");
-    let tree = fs::read_to_string(repo("trees/dough_rolling.yaml")).expect("tree");
-    // The copy names its scene by its full path: it lives in the scratch directory.
-    let scene = repo("trees/scenes/pizza_ball.yaml");
-    let wider = tree
-        .replacen("  target_diameter: 0.24\n", "  target_diameter: 0.28\n", 1)
-        .replacen(
-            "scene: scenes/pizza_ball.yaml\n",
-            &format!("scene: {}\n", scene.display()),
-            1,
-        );
-    assert!(
-        wider.contains("target_diameter: 0.28") && !wider.contains("scene: scenes/"),
-        "the tree's target_diameter or scene line moved"
-    );
-    let file = out.join("wide_target.yaml");
-    fs::create_dir_all(&*out).expect("out dir");
-    fs::write(&file, wider).expect("write tree");
     let run = sous(&[
         "run",
-        file.to_str().expect("utf-8 path"),
+        "trees/dough_rolling.yaml",
+        "--set",
+        "target_diameter=0.28",
         "--quiet",
         "--frames",
         "none",
@@ -250,63 +236,18 @@ fn a_target_the_dough_cannot_make_fails_once_probed_saying_what_to_change() {
         .and_then(|s| s.parse().ok())
         .expect("an advised target_diameter");
     assert!((0.225..=0.25).contains(&advised), "advised {advised} m");
-    assert!(r["sim_time_s"].as_f64().expect("time") < 2500.0);
+    // Measured 2504 s (46 strokes): strokes that close 15 % of a deficit reach the probe's
+    // 60 % coverage later than strokes of 30 % did (under 2500 s), still inside the hour.
+    assert!(r["sim_time_s"].as_f64().expect("time") < 3000.0);
     let z = last_tcp_z(&out.join("run"));
     assert!((z - 0.30).abs() < 0.01, "TCP z at the end {z} m");
 }
 
-/// The other starts: the mission succeeds (the camera says within 4 %) and the truth agrees
-/// within seed 003's 5 % bound (measured 3.2–4.4 %), the spread within 0.3 mm (0.06–0.11):
-/// an ellipse, a long one (aspect 2.5), a ball 2 cm and one 4 cm off the workspace centre
-/// (steered back inside the markers), a blob, and a stiffer dough.
-#[test]
-fn ellipses_off_centre_balls_a_blob_and_a_stiffer_dough_are_rolled_round_too() {
-    for (scene, name) in [
-        ("trees/scenes/pizza_ellipse.yaml", "mission-ellipse"),
-        (
-            "trees/scenes/pizza_ellipse_long.yaml",
-            "mission-ellipse-long",
-        ),
-        ("trees/scenes/pizza_offcentre.yaml", "mission-offcentre"),
-        (
-            "trees/scenes/pizza_offcentre_far.yaml",
-            "mission-offcentre-far",
-        ),
-        ("trees/scenes/pizza_blob.yaml", "mission-blob"),
-        ("trees/scenes/pizza_stiff.yaml", "mission-stiff"),
-    ] {
-        let r = mission(scene, name);
-        assert_eq!(r["status"], "success", "{scene}");
-        let shape = metric(&r, "shape_error");
-        assert!(shape <= 0.05, "{scene}: shape error {shape}");
-        assert!(metric(&r, "thickness_std_m") <= 0.0003, "{scene}");
-        assert!(metric(&r, "strokes") > 10.0, "{scene}");
-    }
-}
-
-/// The default ball under other camera noise: the seed draws the camera's noise and the
-/// worktop's texture, not the dough. Not met: 14 of seeds 1–20 succeed (truth 3.28–4.87 %);
-/// on seeds 8, 9, 11, 14, 15 and 20 the planner runs out of strokes with a lobe at 5.0–6.5 %
-/// (seed 14: the camera said 3.8 % where the truth had 5.0 %). The planner never makes a lobe
-/// the worst axis, but the strokes on the notch beside it grow it up to the notch's deviation,
-/// and a stricter limit on lobes blocked every stroke early (see `StrokePlanner::keeps_shape`).
-/// Run with `cargo test --release --test dough_mission -- --ignored`.
-#[test]
-#[ignore = "the mission fails on 6 of 20 camera-noise seeds (a lobe past 5 %)"]
-fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
-    let failed: Vec<_> = (1..=20)
-        .filter_map(|seed| {
-            let seed = seed.to_string();
-            off_bound(&format!("mission-ball-seed-{seed}"), &["--seed", &seed])
-                .map(|miss| (seed, miss))
-        })
-        .collect();
-    assert!(failed.is_empty(), "seed, (status, shape error): {failed:?}");
-}
-
 /// Runs the dough tree with `args` into the scratch directory `name`; `None` when it succeeded
-/// within seed 003's 5 % bound, else its status and truth shape error.
-fn off_bound(name: &str, args: &[&str]) -> Option<(serde_json::Value, f64)> {
+/// within seed 003's bounds by the truth (shape error ≤ 5 %, mean thickness 3.3 ± 0.2 mm,
+/// spread ≤ 0.3 mm), else its status, shape error, mean thickness and spread. A success the
+/// truth does not bear out counts as a miss: the camera must never say done outside the bound.
+fn off_bound(name: &str, args: &[&str]) -> Option<(serde_json::Value, [f64; 3])> {
     let out = OutDir::new(name);
     let mut all = vec![
         "run",
@@ -320,26 +261,109 @@ fn off_bound(name: &str, args: &[&str]) -> Option<(serde_json::Value, f64)> {
     sous(&all);
     let r = report(&out);
     let shape = metric(&r, "shape_error");
-    (r["status"] != "success" || shape > 0.05).then(|| (r["status"].clone(), shape))
+    let mean = metric(&r, "thickness_mean_m");
+    let spread = metric(&r, "thickness_std_m");
+    let within = shape <= 0.05 && (mean - 0.0033).abs() <= 0.0002 && spread <= 0.0003;
+    (r["status"] != "success" || !within).then(|| (r["status"].clone(), [shape, mean, spread]))
 }
 
-/// Every other shipped start succeeds within seed 003's bounds. Not met at the default seed:
-/// the rounder ellipse succeeds (3.8 %), but the disc ends at 5.06 % and the softer dough at
-/// 5.09 % (each accepted by the camera within the bound when no stroke is left), more dough
-/// (1.45e-4 m³) at 6.0 % and the rough blob (roughness 0.35) at 8.3 % (lobes no stroke can
-/// take back). Run with `cargo test --release --test dough_mission -- --ignored`.
-#[test]
-#[ignore = "4 of these 5 starts end past seed 003's 5 % bound"]
-fn a_disc_a_rough_blob_softer_dough_and_more_dough_are_rolled_round() {
-    let failed: Vec<_> = ["disc", "blob_rough", "soft", "heavy", "ellipse_round"]
-        .into_iter()
-        .filter_map(|scene| {
+/// Each shipped start in `scenes` (`trees/scenes/pizza_<name>.yaml`, with the run's extra
+/// arguments) rolled within seed 003's bounds; the misses listed.
+fn rolled_round(scenes: &[(&str, &[&str])]) {
+    let failed: Vec<_> = scenes
+        .iter()
+        .filter_map(|(scene, args)| {
             let file = format!("trees/scenes/pizza_{scene}.yaml");
-            off_bound(&format!("mission-{scene}"), &["--scene", &file]).map(|miss| (scene, miss))
+            let mut all = vec!["--scene", file.as_str()];
+            all.extend_from_slice(args);
+            off_bound(&format!("mission-{scene}"), &all).map(|miss| (scene, miss))
         })
         .collect();
     assert!(
         failed.is_empty(),
-        "scene, (status, shape error): {failed:?}"
+        "scene, (status, [shape error, thickness mean m, spread m]): {failed:?}"
+    );
+}
+
+/// Ellipses of aspect 1.25, 1.8 and 2.5 at three yaws.
+#[test]
+fn ellipses_of_several_aspects_and_yaws_are_rolled_round() {
+    rolled_round(&[
+        ("ellipse", &[]),
+        ("ellipse_long", &[]),
+        ("ellipse_round", &[]),
+    ]);
+}
+
+/// Balls 2.8 cm and 4 cm off the workspace centre: steered back inside the markers.
+#[test]
+fn balls_off_the_workspace_centre_are_rolled_round() {
+    rolled_round(&[("offcentre", &[]), ("offcentre_far", &[])]);
+}
+
+/// A flat disc and blobs of roughness 0.25 and 0.35.
+#[test]
+fn a_disc_and_rough_blobs_are_rolled_round() {
+    rolled_round(&[("disc", &[]), ("blob", &[]), ("blob_rough", &[])]);
+}
+
+/// Dough laws with a 40 % lower and a 60 % higher yield stress than the default.
+#[test]
+fn softer_and_stiffer_dough_are_rolled_round() {
+    rolled_round(&[("soft", &[]), ("stiff", &[])]);
+}
+
+/// 1.2e-4 and 1.6e-4 m³ of dough, each to the circle its volume makes 3 mm thick on average
+/// (3.3 mm inside the rim, where the report measures), set for the run; and 1.45e-4 m³ to the
+/// default 24 cm, with the planner told the sheet it makes (`plan_thickness`).
+#[test]
+fn less_and_more_dough_are_rolled_round_to_the_circle_their_volume_makes() {
+    rolled_round(&[
+        ("light", &["--set", "target_diameter=0.226"]),
+        ("large", &["--set", "target_diameter=0.26"]),
+        ("heavy", &["--set", "plan_thickness=0.0032"]),
+    ]);
+}
+
+/// Not met: 7 % more dough than the planner's model of the sheet assumes (1.45e-4 m³ where
+/// the 24 cm target × 3 mm holds 1.36e-4). Every gap is then 7 % too low for the dough under
+/// it, each stroke grows its axis by ≈ 7 % of its length more than planned (14 mm on a 20 cm
+/// axis), and lobes reach 6 % by the 15th stroke. Told the volume (`plan_thickness`), the same
+/// dough succeeds (above). Run with `cargo test --release --test dough_mission -- --ignored`.
+#[test]
+#[ignore = "the planner assumes the target's volume: 7 % more dough ends at 6.2 %"]
+fn more_dough_than_the_planner_assumes_is_rolled_round() {
+    rolled_round(&[("heavy", &[])]);
+}
+
+/// The default ball under other camera noise: the seed draws the camera's noise and the
+/// worktop's texture, not the dough. Seeds 8, 9, 15 and 20, where a stroke closing 30 % of a
+/// deficit failed (lobes at 5.1–6.5 %); all of 1–20 in the ignored test below.
+#[test]
+fn the_default_ball_is_rolled_round_on_the_hardest_camera_seeds() {
+    camera_seeds(&[8, 9, 15, 20]);
+}
+
+/// Seeds 1–20, 20 missions (≈ 20 min in a debug build, so not in CI's run; measured on a
+/// release build: all within the bounds, truth 3.55–4.44 %, median 3.75 %). Run with
+/// `cargo test --release --test dough_mission -- --ignored`.
+#[test]
+#[ignore = "20 missions: run on a release build"]
+fn the_default_ball_is_rolled_round_whatever_the_camera_noise() {
+    camera_seeds(&(1..=20).collect::<Vec<_>>());
+}
+
+fn camera_seeds(seeds: &[u64]) {
+    let failed: Vec<_> = seeds
+        .iter()
+        .filter_map(|seed| {
+            let seed = seed.to_string();
+            off_bound(&format!("mission-ball-seed-{seed}"), &["--seed", &seed])
+                .map(|miss| (seed, miss))
+        })
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "seed, (status, [shape error, thickness mean m, spread m]): {failed:?}"
     );
 }

@@ -66,6 +66,12 @@ pub struct Stroke {
 pub struct StrokePlanner {
     /// Fraction of the chosen axis's shortfall one stroke aims to close (0–1); halved or
     /// quartered when the full growth would carry a neighbouring axis past the worst one.
+    /// Measured on the default ball at camera seeds 1–20 and eleven other starts at seed 7:
+    /// 0.3 left 10 of 31 past seed 003's 5 % bound (the axes beside each stroke grow with
+    /// it, and late in the run a stroke's growth scatters 1.4–6.9 mm about a 3.5 mm median,
+    /// so lobes crept out); 0.3 down to 0.15 as the shape error falls from 10 % to 5 %, 8;
+    /// 0.15 throughout, 1 (the dough with 7 % more volume), in 24–55 strokes (with the cap on the
+    /// mean from strokes that did not spread the dough, below: 1, in 24–40).
     pub closing: f64,
     /// How far past the current edges the stroke starts and ends (m), so the dough carried
     /// ahead of the pin is laid down beyond the old rim instead of piling up inside it.
@@ -89,7 +95,7 @@ pub struct StrokePlanner {
 impl Default for StrokePlanner {
     fn default() -> Self {
         StrokePlanner {
-            closing: 0.3,
+            closing: 0.15,
             overrun: 0.01,
             min_gap: 0.8,
             max_reduction: 0.15,
@@ -268,7 +274,21 @@ impl StrokePlanner {
                 .find(|&g| self.keeps_shape(m, target, now, |b| full_growth(b, a.angle, g)))
                 .filter(|&g| g >= SMALLEST_GROWTH)
         };
-        let mean = target.mean_thickness(m.area);
+        // A stroke that did not spread the dough (its area grew by less than STALLED_GROWTH)
+        // rolled above it: the sheet was no thicker than its gap, and it only thins, so the
+        // lowest such gap caps the mean from then on. Without the cap, a target wider than
+        // the dough can cover (the mean from the area runs high) got strokes that stalled in
+        // each new direction: 68 strokes on a 28 cm target, stuck at 21 cm and 4.2 mm.
+        let stalled_after =
+            |before: &Stroke, area: f64| area < before.area_seen * (1.0 + STALLED_GROWTH);
+        let stalled = earlier.last().is_some_and(|e| stalled_after(e, m.area));
+        let ceiling = earlier
+            .windows(2)
+            .filter(|w| stalled_after(&w[0], w[1].area_seen))
+            .map(|w| w[0].gap)
+            .chain(earlier.last().filter(|_| stalled).map(|e| e.gap))
+            .fold(f64::INFINITY, f64::min);
+        let mean = target.mean_thickness(m.area).min(ceiling);
         let thickness_along = |direction: f64| {
             let rolled_before = earlier
                 .iter()
@@ -280,15 +300,12 @@ impl StrokePlanner {
                 .fold(f64::INFINITY, f64::min);
             mean.min(rolled_before)
         };
-        // A step below the mean thickness; but when the last stroke did not spread the dough
-        // (its area grew by less than STALLED_GROWTH), the mean is an overestimate (the dough
-        // holds less than the target area × thickness: a wider target) and the step is taken
-        // from the gap the stroke starts from, so each repeat goes lower until one bites.
-        // Measured: 68 strokes at 11.2 mm on a 28 cm target, none touching, without it;
-        // always stepping from the start gap made 6 of 20 default seeds fail instead of 4.
-        let stalled = earlier
-            .last()
-            .is_some_and(|e| m.area < e.area_seen * (1.0 + STALLED_GROWTH));
+        // A step below the mean thickness; but when the last stroke did not spread the dough,
+        // the mean is an overestimate (the dough holds less than the target area × thickness:
+        // a wider target) and the step is taken from the gap the stroke starts from, so each
+        // repeat goes lower until one bites. Measured: 68 strokes at 11.2 mm on a 28 cm
+        // target, none touching, without it; always stepping from the start gap made 6 of 20
+        // default seeds fail instead of 4.
         let lowest_gap = |t: f64| {
             let from = if stalled { t } else { mean };
             (from * (1.0 - self.max_reduction)).max(self.min_gap * target.thickness)
@@ -429,25 +446,27 @@ mod tests {
         assert!((s.length - 0.21).abs() < 1e-12, "{}", s.length);
         assert!((s.direction + FRAC_PI_2).abs() < 1e-12);
         // Mean thickness 3 mm · (π 0.12²)/0.03 = 4.52 mm; the balance over the whole 0.19 m
-        // axis growing by 30 % of its 0.05 m shortfall: 4.52 · 0.19/0.205 = 4.19 mm.
+        // axis growing by 15 % of its 0.05 m shortfall: 4.52 · 0.19/0.1975 = 4.35 mm.
         let t = 0.003 * std::f64::consts::PI * 0.12 * 0.12 / 0.03;
-        assert!((s.gap - t * 0.19 / 0.205).abs() < 1e-12, "{}", s.gap);
+        assert!((s.gap - t * 0.19 / 0.1975).abs() < 1e-12, "{}", s.gap);
         assert!((s.start[1] - (0.1 + 0.12)).abs() < 1e-12 && (s.start[0] - 0.5).abs() < 1e-12);
         assert_eq!(s.start[2], 0.02 + s.gap);
         assert!((s.end[1] - (0.1 - 0.09)).abs() < 1e-12 && (s.end[0] - 0.5).abs() < 1e-12);
         assert_eq!(s.end[2], s.start[2]);
         // The same side again starts from the gap it was rolled to, not the mean thickness;
-        // the other side does not.
+        // the other side does not, after a stroke that spread the dough (one that did not
+        // caps the mean: see below).
         let again = StrokePlanner::default()
             .plan(&m, &TARGET, 0.02, &[s])
             .unwrap();
         assert!(
-            (again.gap - s.gap * 0.19 / 0.205).abs() < 1e-12,
+            (again.gap - s.gap * 0.19 / 0.1975).abs() < 1e-12,
             "{}",
             again.gap
         );
         let opposite = Stroke {
             direction: FRAC_PI_2,
+            area_seen: 0.029,
             ..s
         };
         let other = StrokePlanner::default()
@@ -511,7 +530,7 @@ mod tests {
 
     #[test]
     fn the_gap_comes_down_in_steps_and_stops_below_the_target_thickness() {
-        // A small thick lump: the balance asks for more than a 30 % step down.
+        // A small thick lump: the balance asks for more than a 15 % step down.
         let lump = lump();
         let s = StrokePlanner::default()
             .plan(&lump, &TARGET, 0.0, &[])
@@ -533,9 +552,9 @@ mod tests {
 
     #[test]
     fn a_stroke_never_carries_a_lobe_beside_it_further_out_than_the_worst_notch() {
-        // A notch on x 6 % short, a lobe 30° beside it 5.5 % long: the full stroke (30 % of
-        // the notch's 14.4 mm) would carry the lobe to 6.5 %, half of it to 6.008 %; a
-        // quarter keeps it at 5.75 %.
+        // A notch on x 6 % short, a lobe 30° beside it 5.5 % long: the full stroke (15 % of
+        // the notch's 14.4 mm) would carry the lobe to 6.006 %; half of it keeps it at
+        // 5.75 %.
         let axes = |lobe: f64| {
             dough(vec![
                 AxisExtent {
@@ -560,7 +579,7 @@ mod tests {
             .plan(&m, &TARGET, 0.0, &[])
             .unwrap();
         let t = TARGET.mean_thickness(m.area);
-        let growth = 0.25 * 0.3 * (0.24 - 0.2256);
+        let growth = 0.5 * 0.15 * (0.24 - 0.2256);
         assert!(
             (s.gap - t * 0.2256 / (0.2256 + growth)).abs() < 1e-12,
             "{}",
@@ -620,10 +639,10 @@ mod tests {
         assert!((s.start[0] - (0.5 + 0.0828)).abs() < 1e-12, "{:?}", s.start);
         assert!((s.end[0] - (0.5 + 0.1228)).abs() < 1e-12, "{:?}", s.end);
         assert!((s.length - 0.04).abs() < 1e-12);
-        // The 1-D balance over the 3 cm strip growing by 30 % of the 14.4 mm shortfall.
+        // The 1-D balance over the 3 cm strip growing by 15 % of the 14.4 mm shortfall.
         let t = TARGET.mean_thickness(m.area);
         assert!(
-            (s.gap - t * 0.03 / (0.03 + 0.3 * 0.0144)).abs() < 1e-12,
+            (s.gap - t * 0.03 / (0.03 + 0.15 * 0.0144)).abs() < 1e-12,
             "{}",
             s.gap
         );
@@ -648,5 +667,40 @@ mod tests {
             StrokePlanner::default().plan(&round, &flat, 0.0, &[]),
             Err(VisionError::InvalidInput(_))
         ));
+    }
+
+    #[test]
+    fn a_stroke_that_rolled_above_the_dough_caps_its_thickness_in_every_direction() {
+        // A stroke across y at half the mean estimate left the area as it was: the lump is no
+        // thicker than that gap, so a stroke along x steps down from it, not from the mean,
+        // and so does every stroke after, once the dough spreads again.
+        let lump = lump();
+        let planner = StrokePlanner::default();
+        let mean = TARGET.mean_thickness(lump.area);
+        let across = Stroke {
+            start: [0.5, 0.15, 0.0],
+            end: [0.5, 0.05, 0.0],
+            direction: -std::f64::consts::FRAC_PI_2,
+            length: 0.1,
+            deficit: 0.08,
+            gap: 0.5 * mean,
+            area_seen: lump.area,
+        };
+        let next = planner.plan(&lump, &TARGET, 0.0, &[across]).unwrap();
+        assert!(
+            next.direction.abs() < 1e-12
+                || (next.direction.abs() - std::f64::consts::PI).abs() < 1e-12
+        );
+        assert!((next.gap - 0.85 * across.gap).abs() < 1e-12, "{}", next.gap);
+        let mut spread = lump.clone();
+        spread.area = 0.006;
+        let later = planner
+            .plan(&spread, &TARGET, 0.0, &[across, next])
+            .unwrap();
+        assert!(
+            (later.gap - 0.85 * across.gap).abs() < 1e-12,
+            "{}",
+            later.gap
+        );
     }
 }
