@@ -72,34 +72,26 @@ fn run_refuses_viewer_flags_without_view() {
 
 #[test]
 fn run_sets_only_entries_the_tree_declares_and_says_which_it_does() {
-    let out = sous(&[
-        "run",
-        "trees/dough_rolling.yaml",
-        "--set",
-        "target_diametre=0.26",
-        "--out",
-        scratch("set-typo").to_str().expect("utf-8 path"),
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    let err = text(&out.stderr);
+    // The dough tree with one `--set`: it must be refused before anything runs (exit 1).
+    let refused = |assignment: &str| {
+        let out = sous(&[
+            "run",
+            "trees/dough_rolling.yaml",
+            "--set",
+            assignment,
+            "--out",
+            scratch("set-refused").to_str().expect("utf-8 path"),
+        ]);
+        assert_eq!(out.status.code(), Some(1), "{assignment}");
+        text(&out.stderr)
+    };
+    let err = refused("target_diametre=0.26");
     assert!(
         err.contains("declares no `target_diametre`") && err.contains("target_diameter"),
         "{err}"
     );
-    let out = sous(&[
-        "run",
-        "trees/dough_rolling.yaml",
-        "--set",
-        "target_diameter=wide",
-        "--out",
-        scratch("set-type").to_str().expect("utf-8 path"),
-    ]);
-    assert_eq!(out.status.code(), Some(1));
-    assert!(
-        text(&out.stderr).contains("a float"),
-        "{}",
-        text(&out.stderr)
-    );
+    let err = refused("target_diameter=wide");
+    assert!(err.contains("a float"), "{err}");
 }
 
 #[test]
