@@ -12,7 +12,10 @@ blackboard:
   # Largest relative axis deviation accepted: seed 003's bound is 5 %; the camera stops at 4 %
   # so that its own error (≈ 0.5 % on an axis) cannot carry the sheet past the bound.
   tolerance: 0.04
-  bound: 0.05              # seed 003's bound: accepted when no stroke can do better
+  # When no stroke is left, the camera's last look is accepted within this: half a percent
+  # inside seed 003's 5 % bound, for the camera's own error (≈ 0.3 % on most runs; 1.4 % below
+  # the truth on one, where a thin rim spread beyond what the camera sees).
+  accept: 0.045
   target_thickness: 0.0033 # m: seed 003's robot reached 3.3 ± 0.2 mm
   thickness_tolerance: 0.0002
   # The planner's model of the finished sheet (volume = target area × this) sets how hard a
@@ -117,13 +120,13 @@ tree:
                           # No stroke to plan: every axis already reaches the target, or every
                           # stroke left would carry a lobe further out, and a dough cannot be rolled
                           # smaller. Another attempt would measure the same thing: leave the loop.
-                          # Within seed 003's bound that is the result; outside it `can_be_rolled`
+                          # Within `accept` that is the result; outside it `can_be_rolled`
                           # fails the mission with the planner's reason (a false check adds none).
                           - fallback:
                               - dough_within_tolerance:
                                   name: good_enough
                                   target_diameter: $target_diameter
-                                  tolerance: $bound
+                                  tolerance: $accept
                                   deviation: $deviation
                               - set_blackboard: { name: give_up, key: out_of_strokes, value: true }
       - check: { name: can_be_rolled, expr: "out_of_strokes == false" }

@@ -114,7 +114,7 @@ cases:
       trace: [ "done: failure", "plan: failure", "give_up: success", "rolling: success",
                "can_be_rolled: failure" ]
 
-  - name: a dough no stroke can improve, within seed 003's bound, is the result and is probed
+  - name: a dough no stroke can improve, within the accepted bound, is the result and is probed
     mocks:
       approach: success
       retract: success
