@@ -15,6 +15,7 @@ use sous_sim::food::catalogue::CATALOGUE;
 use sous_sim::scene::RandomPlacement;
 use sous_sim::{Cell, Scene};
 use sous_skills::generators::Method;
+use sous_skills::materials::{Slicing, SlicingTable};
 
 const KNIFE_SCENE: &str = "trees/scenes/arm_knife.yaml";
 
@@ -103,30 +104,13 @@ fn run_cuts(foods: &[&str]) -> Vec<(String, String, Outcome)> {
         .collect()
 }
 
-/// Not met yet (measured 2026-12-25, the kerf's friction stick–slip): 6 of 128 runs stop at
-/// the 30 N predictive force limit. Four are on the two foods seed 001's Table 6.1 could not
-/// cut, which the slicing mission's press refuses before any skill runs (`not_sliceable`):
-/// spaghetti squash with cut_off, cut_in and shear (the knife meets its hard rind at the
-/// path's 2–4 cm/s, about v·√(k·m) of impact) and corn cut_off; the others are potato and
-/// broccoli cut_off, whose saw sticks in the kerf (15–18 N of flank friction along the edge
-/// at 15 mm deep on potato) and lurches along and into the flesh when it breaks loose. With
-/// the speed-regularised friction it was also 6 (squash with all four skills, corn and
-/// potato cut_off). Was 8 while cut_in and shear were sent to the board instead
-/// of the goal the ablation and a tree give them (watermelon shear and corn cut_in came
-/// down at up to 15 cm/s); 10 before the uncracked press lost its slice force; 21 before
-/// the slice force was limited to an advancing edge, 49 with the kinematic cell's
-/// demonstrations. Tried and left out: capping the knife's descent in food at 1–1.5 cm/s
-/// (under the push bound) left 3 stops but cut cut_off's ablation successes from 94 % to
-/// 57–71 %; capping it at 1.5–3× the path's own speed changed nothing. Run with
-/// `--ignored --nocapture` for the table.
-#[test]
-#[ignore = "not met: 6 of 128 skill/food runs reach the 30 N stop, 4 on not-sliceable foods"]
-fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
+/// Every shipped skill on each of `foods`: the runs at the force limit, with the table of
+/// peak forces on stderr.
+fn runs_at_the_force_limit(foods: &[&str]) -> Vec<String> {
     let mut registry = Registry::new();
     sous_skills::register(&mut registry).expect("skills");
     let limit = knife_scene().limits.contact_force;
-    let foods: Vec<&str> = CATALOGUE.iter().map(|e| e.material.name).collect();
-    let mut results = run_cuts(&foods);
+    let mut results = run_cuts(foods);
     // Two workers: the slices are independent runs, and CI has two cores.
     let (first, second) = foods.split_at(foods.len() / 2);
     let slices: Vec<(String, String, Outcome)> = std::thread::scope(|s| {
@@ -156,5 +140,51 @@ fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
             over.push(format!("{food}/{skill}: {:.1} N {:?}", o.max_force, o.stop));
         }
     }
+    over
+}
+
+/// What a mission cuts: every catalogue food but those seed 001's Table 6.1 (the shipped
+/// materials table) marks not sliceable, which the slicing mission's press refuses before
+/// any skill runs (`not_sliceable`).
+#[test]
+fn no_shipped_skill_reaches_the_force_limit_on_a_food_the_mission_slices() {
+    let table = SlicingTable::embedded();
+    let foods: Vec<&str> = CATALOGUE
+        .iter()
+        .map(|e| e.material.name)
+        .filter(|f| {
+            !table
+                .get(f)
+                .is_some_and(|m| matches!(m.slicing, Slicing::NotSliceable { .. }))
+        })
+        .collect();
+    assert!(foods.len() >= 30, "{} foods", foods.len());
+    let over = runs_at_the_force_limit(&foods);
+    assert!(over.is_empty(), "at the force limit: {over:?}");
+}
+
+/// Not met yet (measured 2026-12-25, the cut skills giving way from 14 N and meeting the
+/// item's top at 1 cm/s at most): 2 of 128 runs stop at the 30 N predictive force limit,
+/// both on spaghetti squash, which Table 6.1 marks not sliceable: cut_off and shear saw on
+/// its 3 mm rind before any crack forms, the edge rides off the ellipsoid's curved top as it
+/// slides and falls back onto it under the 10 N push bound (0.4 N to 21.5 N in 20 ms at
+/// 4.5 cm/s down), which the safety layer's 10 ms look-ahead reads as 30 N. Was 6 (squash
+/// with all three cut skills, corn, potato and broccoli cut_off) before the cut skills gave
+/// way: the saw stuck in the kerf (15–18 N of flank friction along the edge at 15 mm deep
+/// on potato) and lurched along and into the flesh when it broke loose, and the DMP's path,
+/// stretched to a 12 cm item's deeper goal, met the squash at 6–10 cm/s. Was 6 with the
+/// speed-regularised friction too; 8 while cut_in and shear were sent to the board instead
+/// of the goal the ablation and a tree give them; 10 before the uncracked press lost its
+/// slice force; 21 before the slice force was limited to an advancing edge, 49 with the
+/// kinematic cell's demonstrations. Tried and left out: capping the knife's descent in food
+/// at 1–1.5 cm/s (under the push bound) left 3 stops but cut cut_off's ablation successes
+/// from 94 % to 57–71 %; capping it at 1.5–3× the path's own speed changed nothing; slowing
+/// the path to 1 cm/s everywhere below the item's top, not only until the first touch, left
+/// both squash stops. Run with `--ignored --nocapture` for the table.
+#[test]
+#[ignore = "not met: 2 of 128 skill/food runs reach the 30 N stop, both on the not-sliceable squash"]
+fn no_shipped_skill_reaches_the_force_limit_on_any_catalogue_food() {
+    let foods: Vec<&str> = CATALOGUE.iter().map(|e| e.material.name).collect();
+    let over = runs_at_the_force_limit(&foods);
     assert!(over.is_empty(), "at the force limit: {over:?}");
 }

@@ -11,7 +11,9 @@ use sous_engine::World;
 use sous_skills::control::admittance::Admittance;
 use sous_skills::demo::{record, script::DemoScene, Demonstration, SkillDemo};
 use sous_skills::dmp::FitOptions;
-use sous_skills::generators::{DmpMotion, DmpMotionConfig, FittedSkill, Method, TargetHandle};
+use sous_skills::generators::{
+    DmpMotion, DmpMotionConfig, FittedSkill, GiveWay, Method, TargetHandle, Touch,
+};
 use sous_skills::{MotionStatus, Robot};
 
 fn record_cut_off() -> (Demonstration, Arc<FittedSkill>) {
@@ -249,4 +251,86 @@ fn force_compensation_tracks_the_path_and_the_force_shape_better_on_other_materi
             "{name}: f-DMP tracks no better than p-DMP"
         );
     }
+}
+
+#[test]
+fn a_knife_that_gives_way_levels_off_below_its_full_force_and_fails_held_back() {
+    let (demo, skill) = record_cut_off();
+    let stone = Item {
+        cut_force: 1.0e4,
+        ..lemon()
+    };
+    let give_way = GiveWay::from_force(10.0);
+    let config = DmpMotionConfig {
+        give_way: Some(give_way),
+        ..cut_config(Method::Position)
+    };
+    let (cell, status) = cut(
+        &skill,
+        &demo,
+        Some(stone),
+        Method::Position,
+        Some(config),
+        None,
+    );
+    let peak = cell.log.iter().map(|l| l.2.abs()).fold(0.0, f64::max);
+    assert!(peak > give_way.onset, "it pushed: {peak:.2} N");
+    assert!(peak < give_way.full + 0.1, "peak {peak:.2} N");
+    match status {
+        MotionStatus::Failed(r) => assert!(r.starts_with("held_back"), "{r}"),
+        s => panic!("expected held_back, got {s:?}"),
+    }
+    // The same press without giving way runs into the motion's force limit.
+    let config = DmpMotionConfig {
+        max_force: 20.0,
+        ..cut_config(Method::Position)
+    };
+    let (_, status) = cut(
+        &skill,
+        &demo,
+        Some(stone),
+        Method::Position,
+        Some(config),
+        None,
+    );
+    match status {
+        MotionStatus::Failed(r) => assert!(r.starts_with("force_limit"), "{r}"),
+        s => panic!("expected force_limit, got {s:?}"),
+    }
+}
+
+#[test]
+fn an_item_taller_than_the_demonstrated_one_is_met_at_the_touch_speed() {
+    let (demo, skill) = record_cut_off();
+    // 8 mm taller than the lemon the demonstration touched: met during the fast descent.
+    let tall = Item {
+        top: lemon().top + 0.008,
+        ..lemon()
+    };
+    let touch_speed = |touch: Option<Touch>| {
+        let config = DmpMotionConfig {
+            touch,
+            ..cut_config(Method::Position)
+        };
+        let (cell, _) = cut(
+            &skill,
+            &demo,
+            Some(tall),
+            Method::Position,
+            Some(config),
+            None,
+        );
+        let k = cell
+            .log
+            .iter()
+            .position(|l| l.2.abs() > 0.5)
+            .expect("touched");
+        let (a, b) = (cell.log[k - 1], cell.log[k]);
+        (a.1 - b.1) / (b.0 - a.0)
+    };
+    let touch = Touch::default();
+    let slowed = touch_speed(Some(touch));
+    let unslowed = touch_speed(None);
+    assert!(slowed <= touch.speed * 1.05, "touched at {slowed:.4} m/s");
+    assert!(unslowed > 2.0 * touch.speed, "without: {unslowed:.4} m/s");
 }

@@ -7,7 +7,9 @@ use std::sync::{Arc, Mutex};
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3, Vector6};
 
+use super::give_way::GiveWay;
 use super::library::FittedSkill;
+use super::touch::Touch;
 use crate::control::admittance::{Admittance, AdmittanceState};
 use crate::dmp::{
     CompensationParams, ContactPhase, DmpError, DmpState, ForceCompensation, GoalRefresh,
@@ -132,6 +134,12 @@ pub struct DmpMotionConfig {
     /// the blade, which costs the cut nothing (the next stroke starts where the knife is),
     /// and it timed out. Off: only the goal ends the motion.
     pub end_when_held_along_blade: bool,
+    /// Gives way to a contact force approaching the cell's limit (see [`GiveWay`]); `None`:
+    /// pushes on until `max_force` or the safety layer stops it.
+    pub give_way: Option<GiveWay>,
+    /// Slows the descent near the demonstrated contact until the first touch (see
+    /// [`Touch`]); `None`: the path meets the item at whatever speed it has there.
+    pub touch: Option<Touch>,
 }
 
 /// How long the tool must stand still (under [`STILL_SPEED`]) for a motion held along its
@@ -158,6 +166,8 @@ impl Default for DmpMotionConfig {
             hold_goal: false,
             max_push: None,
             end_when_held_along_blade: false,
+            give_way: None,
+            touch: None,
         }
     }
 }
@@ -180,6 +190,13 @@ pub struct DmpMotion {
     elapsed: f64,
     /// How long the tool has stood still past τ, s.
     still_for: f64,
+    /// Path time lost to giving way, s.
+    given_way: f64,
+    /// TCP height at which the item is expected to be touched, m (`None`: no touch to slow
+    /// for).
+    contact_z: Option<f64>,
+    /// The tool has touched something since the motion began.
+    touched: bool,
     status: MotionStatus,
     last: Setpoint,
     /// The last virtual force f̂_v, N (telemetry).
@@ -251,6 +268,9 @@ impl DmpMotion {
         };
         dmp.set_orientation_goal(q_goal);
         let contact_time = skill.contact_time.map(|t| t * config.tau);
+        // The start is placed above the item as the demonstration's was above its own, so the
+        // top lies the demonstrated drop below it; the path itself is stretched to the goal.
+        let contact_z = config.touch.and(skill.contact_drop).map(|drop| p0.z - drop);
         Ok(DmpMotion {
             name: format!("dmp:{}:{}", skill.name, config.method.as_str()),
             compensation: ForceCompensation::new(config.compensation),
@@ -262,6 +282,9 @@ impl DmpMotion {
             since_check: 0.0,
             elapsed: 0.0,
             still_for: 0.0,
+            given_way: 0.0,
+            contact_z,
+            touched: false,
             status: MotionStatus::Running { progress: 0.0 },
             last: Setpoint::hold(*start, config.gains),
             compensation_force: Vector3::zeros(),
@@ -441,6 +464,22 @@ impl MotionGenerator for DmpMotion {
                 format!("force_limit: {force:.1} N > {:.1} N", self.config.max_force),
             );
         }
+        self.touched |= force > self.config.replan.contact_threshold;
+        let share = self.config.give_way.map_or(1.0, |g| g.share(force));
+        if let Some(g) = self.config.give_way {
+            self.given_way += (1.0 - share) * dt;
+            if self.given_way > g.patience {
+                return self.fail(
+                    state,
+                    format!(
+                        "held_back: the item pushed back with {force:.1} N, past the {:.1} N \
+                         the skill gives way from, for {:.1} s of its path: it needs more force \
+                         than the skill may apply",
+                        g.onset, g.patience
+                    ),
+                );
+            }
+        }
         let method = self.config.method;
         if method.replans() {
             // CONDITION 1, checked at the DMP re-activation period 2T.
@@ -465,13 +504,21 @@ impl MotionGenerator for DmpMotion {
         } else {
             true
         };
-        if advance {
+        let touch_share = match (self.config.touch, self.contact_z, self.touched) {
+            (Some(touch), Some(z), false) => {
+                let (p, v) = self.planned();
+                touch.share(p.z - z, -v.z)
+            }
+            _ => 1.0,
+        };
+        if advance && share > 0.0 {
             let (planned, _) = self.planned();
             let slowdown = self.config.phase_stopping.map_or(1.0, |p| {
                 p.slowdown((planned + self.shift() - measured).norm())
             });
+            // Giving way and the touch slow the path in time, not only its phase: it waits.
             self.dmp.step(
-                dt,
+                dt * share.min(touch_share),
                 &StepInput {
                     slowdown,
                     ..StepInput::default()
@@ -480,6 +527,7 @@ impl MotionGenerator for DmpMotion {
         }
         let (mut p_y, mut v_y) = self.planned();
         p_y += self.shift();
+        v_y *= touch_share;
         if let ContactPhase::Probing { .. } = self.contact {
             v_y = Vector3::new(0.0, 0.0, -self.config.replan.probe_speed);
         }
@@ -512,6 +560,10 @@ impl MotionGenerator for DmpMotion {
                 v_ref.z = state.tcp_twist[2];
                 held_up = true;
             }
+        }
+        if share < 1.0 {
+            p_ref = measured + (p_ref - measured) * share;
+            v_ref *= share;
         }
         let w = self.dmp.angular_velocity();
         let mut sp = Setpoint::hold(
@@ -561,7 +613,9 @@ impl MotionGenerator for DmpMotion {
             };
             if reached {
                 self.status = MotionStatus::Succeeded;
-            } else if self.elapsed > tau + self.config.settle_time + probing_allowance {
+            } else if self.elapsed
+                > tau + self.config.settle_time + probing_allowance + self.given_way
+            {
                 return self.fail(
                     state,
                     format!(

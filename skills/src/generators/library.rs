@@ -42,6 +42,9 @@ pub struct FittedSkill {
     pub model: Arc<DmpModel>,
     /// Demonstrated time of first contact t_s (force norm above `contact_threshold`), s.
     pub contact_time: Option<f64>,
+    /// How far the demonstration descended from its start to that contact, m: where an
+    /// item's top lies below a start placed as the demonstration's was above its item.
+    pub contact_drop: Option<f64>,
     /// Range of the demonstrated x motion, m (the slicing stroke amplitude of seed 001).
     pub x_amplitude: f64,
     /// Demonstrated peak force norm, N.
@@ -79,6 +82,12 @@ impl FittedSkill {
             .iter()
             .position(|p| force_norm(p) > CONTACT_THRESHOLD)
             .map(|k| nominal.time[k]);
+        let contact_drop = nominal
+            .positions
+            .iter()
+            .find(|p| force_norm(p) > CONTACT_THRESHOLD)
+            .zip(nominal.positions.first())
+            .map(|(c, s)| s[2] - c[2]);
         let peak_force = nominal.positions.iter().map(force_norm).fold(0.0, f64::max);
         let zs: Vec<f64> = nominal.positions.iter().map(|p| p[2]).collect();
         let z_descent = (zs.first().unwrap_or(&0.0) - zs.last().unwrap_or(&0.0)).max(0.0);
@@ -93,6 +102,7 @@ impl FittedSkill {
             name: name.to_string(),
             model,
             contact_time,
+            contact_drop,
             x_amplitude,
             peak_force,
             z_descent,

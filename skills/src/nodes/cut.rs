@@ -9,7 +9,7 @@ use super::{
     invalid, measured, or_fail, poll_motion, read_tau, start_motion, tau_port, vector, SkillContext,
 };
 use crate::control::admittance::Admittance;
-use crate::generators::{DmpMotion, DmpMotionConfig, Method, TargetHandle};
+use crate::generators::{DmpMotion, DmpMotionConfig, GiveWay, Method, TargetHandle, Touch};
 use crate::motion::Gains;
 use crate::robot::Robot;
 
@@ -56,6 +56,10 @@ pub fn in_food(base: &DmpMotionConfig, method: Method) -> DmpMotionConfig {
 /// 67 and 66 of 70, the rest within a run); seed 000's lemon demonstrations push 9 N at most.
 pub const MAX_PUSH: f64 = 10.0;
 
+/// Default force at which a knife has given way fully, N: below the knife scene's 30 N limit
+/// by what a stick–slip lurch adds in the safety layer's 10 ms look-ahead.
+pub const GIVE_WAY: f64 = 20.0;
+
 /// What `cut` is to the registry: name, category, ports (with units and defaults)
 /// and the robot it needs.
 pub fn spec() -> NodeSpec {
@@ -65,6 +69,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("target", ValueType::Vector3, "where the knife edge ends (m, world frame): for cut_off, the board under the cut line; read every tick"))
         .port(PortDecl::input("max_force", ValueType::Float, "fail with `force_limit` above this force, N").default(40.0))
         .port(PortDecl::input("max_push", ValueType::Float, "most the arm presses the blade down, N: a crack's force grows with the push, so this bounds the cut's force on any food; an item that gives less than the skill's path asks holds the blade back (cut_off then fails, cut_in and shear end where they are)").default(MAX_PUSH).above(0.0))
+        .port(PortDecl::input("give_way", ValueType::Float, "contact force at which the knife has given way fully, N: from 70 % of it the arm's push shrinks and the path slows, to none at it, so the force levels off below the cell's limit; a knife held back for 2 s of its path fails with `held_back`").default(GIVE_WAY).above(0.0))
         .port(tau_port())
         .needs(Capability::Robot)
 }
@@ -102,6 +107,7 @@ impl<W: Robot> Action<W> for Cut {
             let target = vector(ctx.input("target").map_err(invalid)?);
             let max_force: f64 = ctx.input("max_force").map_err(invalid)?;
             let max_push: f64 = ctx.input("max_push").map_err(invalid)?;
+            let give_way: f64 = ctx.input("give_way").map_err(invalid)?;
             let tau = read_tau(ctx)?;
             let state = measured(ctx)?;
             let skill = self
@@ -114,6 +120,8 @@ impl<W: Robot> Action<W> for Cut {
                 max_force,
                 keep_goal_depth: skill_name == "cut_off",
                 max_push: Some(max_push),
+                give_way: Some(GiveWay::from_force(give_way)),
+                touch: Some(Touch::default()),
                 ..in_food(&self.skills.base, method)
             };
             self.target = TargetHandle::default();
