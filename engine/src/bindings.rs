@@ -2,6 +2,8 @@
 //! blackboard, observers, ids, port bindings) and how a port bound to a literal or an entry
 //! is read and written. Leaves reach it through [`NodePorts`]; built-ins through `NodeCx`.
 
+use std::borrow::Cow;
+
 use crate::blackboard::{Blackboard, EntryId, TypeMismatch};
 use crate::observer::{BlackboardWrite, Observer};
 use crate::ports::{PortDecl, PortDirection, PortError};
@@ -118,6 +120,16 @@ impl PortTable {
     pub(crate) fn read_port(&self, ports: Run, port: &str) -> Result<Option<Value>, PortError> {
         read_port(ports.of(&self.ports), &self.blackboard, port)
     }
+
+    /// Reads field `field` of the map port `port` of the node whose bindings are `ports`.
+    pub(crate) fn read_port_field(
+        &self,
+        ports: Run,
+        port: &str,
+        field: &str,
+    ) -> Result<Option<Value>, PortError> {
+        read_port_field(ports.of(&self.ports), &self.blackboard, port, field)
+    }
 }
 
 /// Writes an entry at `time` and tells the observers, if any.
@@ -161,27 +173,11 @@ fn read_port(
     port: &str,
 ) -> Result<Option<Value>, PortError> {
     let bound = find_port(ports, port)?;
-    let value = match &bound.binding {
-        Binding::Unset => return Ok(None),
-        Binding::Literal(v) => v.clone(),
-        Binding::Entry { id, fields } => {
-            let missing = || PortError::Missing {
-                port: port.to_string(),
-                key: blackboard.describe(*id).1.to_string(),
-            };
-            let whole = blackboard.value(*id).ok_or_else(missing)?;
-            let mut value = whole.clone();
-            for field in fields.iter() {
-                value = value.field(field).ok_or_else(|| PortError::Missing {
-                    port: port.to_string(),
-                    key: format!("{}.{}", blackboard.describe(*id).1, fields.join(".")),
-                })?;
-            }
-            value
-        }
+    let Some(value) = bound_value(bound, blackboard, port, None)? else {
+        return Ok(None);
     };
     if value.value_type() == bound.decl.ty {
-        return Ok(Some(value));
+        return Ok(Some(value.into_owned()));
     }
     match value.coerce(bound.decl.ty) {
         Some(v) => Ok(Some(v)),
@@ -191,6 +187,62 @@ fn read_port(
             found: value.to_string(),
         }),
     }
+}
+
+/// Field `field` of the map bound to `port`, copied alone (the reader checks its type).
+fn read_port_field(
+    ports: &[PortBinding],
+    blackboard: &Blackboard,
+    port: &str,
+    field: &str,
+) -> Result<Option<Value>, PortError> {
+    let bound = find_port(ports, port)?;
+    Ok(bound_value(bound, blackboard, port, Some(field))?.map(Cow::into_owned))
+}
+
+/// What `bound` reads, followed down its binding's fields and then `extra`, borrowed from the
+/// literal or the blackboard as far as maps go: a node reading one number of a large map
+/// entry every tick does not copy the map.
+fn bound_value<'b>(
+    bound: &'b PortBinding,
+    blackboard: &'b Blackboard,
+    port: &str,
+    extra: Option<&str>,
+) -> Result<Option<Cow<'b, Value>>, PortError> {
+    let (mut value, fields, key): (Cow<'b, Value>, &[String], Option<&str>) = match &bound.binding {
+        Binding::Unset => return Ok(None),
+        Binding::Literal(v) => (Cow::Borrowed(v), &[], None),
+        Binding::Entry { id, fields } => {
+            let key = blackboard.describe(*id).1;
+            let whole = blackboard.value(*id).ok_or_else(|| PortError::Missing {
+                port: port.to_string(),
+                key: key.to_string(),
+            })?;
+            (Cow::Borrowed(whole), fields, Some(key))
+        }
+    };
+    for (i, field) in fields.iter().map(String::as_str).chain(extra).enumerate() {
+        let next = match value {
+            Cow::Borrowed(Value::Map(m)) => m.get(field).map(Cow::Borrowed),
+            other => other.field(field).map(Cow::Owned),
+        };
+        value = next.ok_or_else(|| {
+            let path: Vec<&str> = fields
+                .iter()
+                .map(String::as_str)
+                .chain(extra)
+                .take(i + 1)
+                .collect();
+            PortError::Missing {
+                port: port.to_string(),
+                key: match key {
+                    Some(key) => format!("{key}.{}", path.join(".")),
+                    None => format!("{port}.{}", path.join(".")),
+                },
+            }
+        })?;
+    }
+    Ok(Some(value))
 }
 
 fn write_port(
@@ -255,6 +307,10 @@ impl<'a> NodePorts<'a> {
 
     pub(crate) fn read(&self, port: &str) -> Result<Option<Value>, PortError> {
         self.table.read_port(self.place.ports, port)
+    }
+
+    pub(crate) fn read_field(&self, port: &str, field: &str) -> Result<Option<Value>, PortError> {
+        self.table.read_port_field(self.place.ports, port, field)
     }
 
     pub(crate) fn write(&mut self, port: &str, value: Value) -> Result<(), PortError> {
@@ -355,6 +411,54 @@ mod tests {
             table.read_port(place.ports, "target"),
             Ok(Some(Value::Float(0.25)))
         );
+    }
+
+    #[test]
+    fn a_field_of_a_map_port_is_read_alone_and_a_missing_one_names_its_path() {
+        let mut blackboard = Blackboard::new();
+        let m = blackboard.entry_id(0, "m");
+        let map = |pairs: &[(&str, Value)]| {
+            Value::Map(
+                pairs
+                    .iter()
+                    .map(|(k, v)| (k.to_string(), v.clone()))
+                    .collect(),
+            )
+        };
+        let ports = vec![
+            PortBinding {
+                decl: PortDecl::input("dev", ValueType::Map, ""),
+                binding: Binding::Entry {
+                    id: m,
+                    fields: Box::new([]),
+                },
+            },
+            PortBinding {
+                decl: PortDecl::input("shape", ValueType::Map, ""),
+                binding: Binding::Entry {
+                    id: m,
+                    fields: Box::new(["shape".to_string()]),
+                },
+            },
+        ];
+        let whole = map(&[
+            ("area", Value::Float(0.05)),
+            ("shape", map(&[("error", Value::Float(0.03))])),
+        ]);
+        blackboard.write(m, whole.clone()).unwrap();
+        assert_eq!(
+            read_port_field(&ports, &blackboard, "dev", "area"),
+            Ok(Some(Value::Float(0.05)))
+        );
+        assert_eq!(
+            read_port_field(&ports, &blackboard, "shape", "error"),
+            Ok(Some(Value::Float(0.03)))
+        );
+        assert!(matches!(
+            read_port_field(&ports, &blackboard, "shape", "nope"),
+            Err(PortError::Missing { key, .. }) if key == "m.shape.nope"
+        ));
+        assert_eq!(read_port(&ports, &blackboard, "dev"), Ok(Some(whole)));
     }
 
     #[test]

@@ -13,6 +13,18 @@ pub trait PortIo {
     /// when an optional port is unset.
     fn read(&self, port: &str) -> Result<Option<Value>, PortError>;
 
+    /// Field `field` of the map bound to `port` (`None` when the port is unset). The default
+    /// reads the whole value; a tree's bindings copy the field alone.
+    fn read_field(&self, port: &str, field: &str) -> Result<Option<Value>, PortError> {
+        match self.read(port)? {
+            None => Ok(None),
+            Some(v) => v.field(field).map(Some).ok_or_else(|| PortError::Missing {
+                port: port.to_string(),
+                key: format!("{port}.{field}"),
+            }),
+        }
+    }
+
     /// Writes `value` to the blackboard entry `port` is bound to. Writing an unbound optional
     /// output is a no-op.
     fn write(&mut self, port: &str, value: Value) -> Result<(), PortError>;
@@ -118,6 +130,19 @@ impl<'a, W> TickContext<'a, W> {
             NodeIo::Given(given) => given.ports.read(port)?,
         };
         typed(port, value)
+    }
+
+    /// Reads field `field` of the map-valued input port `port` as `T`, copying only that field:
+    /// for a node that reads one number of a large map every tick.
+    pub fn input_field<T: FromValue>(&self, port: &str, field: &str) -> Result<T, PortError> {
+        let value = match &self.node {
+            NodeIo::Tree(node) => node.read_field(port, field)?,
+            NodeIo::Given(given) => given.ports.read_field(port, field)?,
+        };
+        typed(port, value)?.ok_or_else(|| PortError::Missing {
+            port: port.to_string(),
+            key: port.to_string(),
+        })
     }
 
     /// Writes an output port.

@@ -296,9 +296,9 @@ pub(crate) fn typed<T: FromValue>(
 ) -> Result<Option<T>, PortError> {
     match value {
         None => Ok(None),
-        Some(v) => T::from_value(&v)
+        Some(v) => T::from_owned(v)
             .map(Some)
-            .ok_or_else(|| PortError::WrongType {
+            .map_err(|v| PortError::WrongType {
                 port: port.to_string(),
                 expected: T::TYPE,
                 found: v.to_string(),

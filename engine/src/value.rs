@@ -236,6 +236,12 @@ pub trait FromValue: Sized {
     /// `v` converted as [`Value::coerce`] to [`FromValue::TYPE`] allows; `None` when it does not
     /// convert.
     fn from_value(v: &Value) -> Option<Self>;
+
+    /// [`FromValue::from_value`] of a value the caller gives away; `Err` hands it back when it
+    /// does not convert. A `Value` is taken as it is, not copied.
+    fn from_owned(v: Value) -> Result<Self, Value> {
+        Self::from_value(&v).ok_or(v)
+    }
 }
 
 macro_rules! from_value {
@@ -265,6 +271,9 @@ impl FromValue for Value {
     const TYPE: ValueType = ValueType::Any;
     fn from_value(v: &Value) -> Option<Self> {
         Some(v.clone())
+    }
+    fn from_owned(v: Value) -> Result<Self, Value> {
+        Ok(v)
     }
 }
 

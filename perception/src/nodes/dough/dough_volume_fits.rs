@@ -4,7 +4,9 @@
 
 use std::f64::consts::PI;
 
-use sous_engine::{Action, Category, NodeSpec, PortDecl, Status, TickContext, ValueType};
+use sous_engine::{
+    Action, Category, NodeSpec, PortDecl, PortError, Status, TickContext, ValueType,
+};
 
 /// Condition `dough_volume_fits`; stateless, and it writes nothing: a reactive parent ticks
 /// it every tick.
@@ -75,12 +77,13 @@ impl<W> Action<W> for DoughVolumeFits {
                 return Ok(None);
             }
             let thickness: f64 = ctx.input("thickness").map_err(|e| e.to_string())?;
-            let deviation: sous_engine::Value =
-                ctx.input("deviation").map_err(|e| e.to_string())?;
-            let area = deviation
-                .field("area")
-                .and_then(|a| a.as_f64())
-                .ok_or("invalid_input: `deviation` has no number `area`")?;
+            // The field alone: this runs every tick, and the map holds the whole outline.
+            let area: f64 = ctx.input_field("deviation", "area").map_err(|e| match e {
+                PortError::WrongType { .. } => {
+                    "invalid_input: `deviation` has no number `area`".to_string()
+                }
+                e => e.to_string(),
+            })?;
             let diameter: f64 = ctx.input("target_diameter").map_err(|e| e.to_string())?;
             let target: f64 = ctx.input("target_thickness").map_err(|e| e.to_string())?;
             let tolerance: f64 = ctx.input("tolerance").map_err(|e| e.to_string())?;
