@@ -88,6 +88,14 @@ fn rmse(a: &[f64], b: &[f64]) -> f64 {
         .sqrt()
 }
 
+/// Panics unless `status` is a failure whose reason starts with `code`.
+fn assert_fails_with(status: MotionStatus, code: &str) {
+    match status {
+        MotionStatus::Failed(r) => assert!(r.starts_with(code), "{r}"),
+        s => panic!("expected {code}, got {s:?}"),
+    }
+}
+
 #[test]
 fn the_recorded_demo_has_a_contact_and_a_cutting_force() {
     let (demo, skill) = record_cut_off();
@@ -194,10 +202,7 @@ fn no_contact_and_force_limit_fail_with_their_codes() {
     )
     .unwrap();
     cell.execute(Box::new(motion)).unwrap();
-    match run(&mut cell, 30.0) {
-        MotionStatus::Failed(r) => assert!(r.starts_with("no_contact"), "{r}"),
-        s => panic!("expected no_contact, got {s:?}"),
-    }
+    assert_fails_with(run(&mut cell, 30.0), "no_contact");
     let config = DmpMotionConfig {
         max_force: 3.0,
         ..cut_config(Method::Position)
@@ -210,10 +215,7 @@ fn no_contact_and_force_limit_fail_with_their_codes() {
         Some(config),
         None,
     );
-    match status {
-        MotionStatus::Failed(r) => assert!(r.starts_with("force_limit"), "{r}"),
-        s => panic!("expected force_limit, got {s:?}"),
-    }
+    assert_fails_with(status, "force_limit");
 }
 
 #[test]
@@ -261,42 +263,30 @@ fn a_knife_that_gives_way_levels_off_below_its_full_force_and_fails_held_back() 
         ..lemon()
     };
     let give_way = GiveWay::from_force(10.0);
-    let config = DmpMotionConfig {
+    let press = |config| {
+        cut(
+            &skill,
+            &demo,
+            Some(stone),
+            Method::Position,
+            Some(config),
+            None,
+        )
+    };
+    let (cell, status) = press(DmpMotionConfig {
         give_way: Some(give_way),
         ..cut_config(Method::Position)
-    };
-    let (cell, status) = cut(
-        &skill,
-        &demo,
-        Some(stone),
-        Method::Position,
-        Some(config),
-        None,
-    );
+    });
     let peak = cell.log.iter().map(|l| l.2.abs()).fold(0.0, f64::max);
     assert!(peak > give_way.onset, "it pushed: {peak:.2} N");
     assert!(peak < give_way.full + 0.1, "peak {peak:.2} N");
-    match status {
-        MotionStatus::Failed(r) => assert!(r.starts_with("held_back"), "{r}"),
-        s => panic!("expected held_back, got {s:?}"),
-    }
+    assert_fails_with(status, "held_back");
     // The same press without giving way runs into the motion's force limit.
-    let config = DmpMotionConfig {
+    let (_, status) = press(DmpMotionConfig {
         max_force: 20.0,
         ..cut_config(Method::Position)
-    };
-    let (_, status) = cut(
-        &skill,
-        &demo,
-        Some(stone),
-        Method::Position,
-        Some(config),
-        None,
-    );
-    match status {
-        MotionStatus::Failed(r) => assert!(r.starts_with("force_limit"), "{r}"),
-        s => panic!("expected force_limit, got {s:?}"),
-    }
+    });
+    assert_fails_with(status, "force_limit");
 }
 
 #[test]
