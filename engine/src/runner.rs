@@ -158,9 +158,11 @@ impl Runner {
             ticks += 1;
             after_tick(tree, world);
             if status != Status::Running {
-                let reason = match (status, tree.failure()) {
-                    (Status::Failure, Some(f)) => Some(format!("{}: {}", f.node, f.reason)),
-                    (Status::Failure, None) => Some("the root failed".to_string()),
+                let reason = match status {
+                    Status::Failure => Some(
+                        tree.failure_reason()
+                            .unwrap_or_else(|| "the root failed".into()),
+                    ),
                     _ => None,
                 };
                 return RunOutcome {

@@ -381,12 +381,18 @@ fn report_transition<W>(
     for observer in table.observers.iter_mut() {
         observer.on_transition(&transition);
     }
-    if let (Status::Failure, Some(reason)) = (me.status, reason) {
-        table.failure = Some(crate::bindings::Failure {
-            node: node.to_string(),
-            reason,
-        });
-        table.failures += 1;
+    match (me.status, reason) {
+        (Status::Failure, Some(reason)) => {
+            table.failure = Some(crate::bindings::Failure {
+                node: node.to_string(),
+                reason,
+            });
+            table.failures += 1;
+        }
+        (Status::Failure, None) if me.meta.len == 1 => {
+            table.unexplained = Some((me.place.index, table.failures));
+        }
+        _ => {}
     }
 }
 

@@ -66,7 +66,7 @@ fn check_reads_fields_and_fails_on_false_or_unwritten_entries() {
     let r = run(&t, &reg, 5);
     assert_eq!(
         (r.outcome.status, r.outcome.reason.as_deref()),
-        (F, Some("the root failed"))
+        (F, Some("tree/check: false"))
     );
     let r = run(&tree(node("check").param("expr", "missing > 1")), &reg, 5);
     assert_eq!(r.outcome.status, F);
@@ -369,4 +369,32 @@ fn a_running_condition_and_an_idle_answer_fail_the_node_with_a_reason() {
             assert!(t.nodes().all(|n| n.status == Status::Idle || n.index == 0));
         }
     }
+}
+
+#[test]
+fn a_run_ends_with_the_reason_of_its_latest_leaf_failure_even_one_without_a_reason() {
+    let (reg, _) = registry();
+    // A handled failure with a reason, then a condition that comes out false: the run says
+    // the condition, not the older reason.
+    let t = tree(node("sequence").children([
+        node("fallback").children([
+            node("check").param("expr", "missing > 1"),
+            node("always_success"),
+        ]),
+        node("check").name("in_band").param("expr", "x < 1"),
+    ]))
+    .entry("x", 2.0);
+    let r = run(&t, &reg, 5);
+    assert_eq!(r.outcome.reason.as_deref(), Some("in_band: false"));
+    // A false condition, then a failure with a reason: the reason.
+    let t = tree(node("fallback").children([
+        node("check").name("first").param("expr", "x < 1"),
+        node("check").name("second").param("expr", "missing > 1"),
+    ]))
+    .entry("x", 2.0);
+    let reason = run(&t, &reg, 5).outcome.reason.unwrap();
+    assert!(
+        reason.starts_with("second: ") && reason.contains("`missing` was never written"),
+        "{reason}"
+    );
 }

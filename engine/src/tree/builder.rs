@@ -99,6 +99,7 @@ pub(crate) fn build<W: 'static>(
             observers: Vec::new(),
             failure: None,
             failures: 0,
+            unexplained: None,
             ids: builder.ids,
             ports: builder.ports,
         },

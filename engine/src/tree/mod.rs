@@ -97,6 +97,7 @@ impl<W> Tree<W> {
     pub fn tick(&mut self, world: &mut W, time: f64) -> Status {
         if self.nodes.first().map(|n| n.status) != Some(Status::Running) {
             self.table.failure = None;
+            self.table.unexplained = None;
         }
         self.table.time = time;
         let mut env = Env {
@@ -126,6 +127,21 @@ impl<W> Tree<W> {
     /// The leaf failure (node id and reason) of the current or latest root activation.
     pub fn failure(&self) -> Option<&Failure> {
         self.table.failure.as_ref()
+    }
+
+    /// Why the current or latest root activation failed, as `node: reason`: the latest leaf
+    /// failure, which is the leaf failure with a reason ([`Tree::failure`]) unless a leaf
+    /// failed without one after it (a condition that came out false: `node: false`).
+    /// `None` when no leaf failed.
+    pub fn failure_reason(&self) -> Option<String> {
+        let table = &self.table;
+        match (table.unexplained, &table.failure) {
+            (Some((index, seen)), _) if seen == table.failures => {
+                Some(format!("{}: false", table.ids[index as usize]))
+            }
+            (_, Some(f)) => Some(format!("{}: {}", f.node, f.reason)),
+            (_, None) => None,
+        }
     }
 
     /// Adds an observer; it sees every later transition and blackboard write.
