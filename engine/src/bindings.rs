@@ -82,8 +82,8 @@ pub(crate) struct PortTable {
     /// Failures with a reason recorded so far: a node that ticks a child compares it before
     /// and after to tell whether the child's failure gave the reason in `failure`.
     pub(crate) failures: u64,
-    /// The latest leaf that failed without a reason (a condition that came out false), by
-    /// pre-order position, with `failures` as it stood then: when no failure with a reason
+    /// The latest condition that failed without a reason (came out false), by pre-order
+    /// position, with `failures` as it stood then: when no failure with a reason
     /// came after it, it is what ended the activation, not the older `failure`.
     pub(crate) unexplained: Option<(u32, u64)>,
     /// Each node's name, or its path when unnamed, by pre-order position.

@@ -95,6 +95,8 @@ pub(crate) struct NodeMeta {
     pub(crate) len: u32,
     /// Times the node was halted while Running.
     pub(crate) halts: u64,
+    /// The node is a condition: its failure is an answer (false), not a fault.
+    pub(crate) condition: bool,
 }
 
 /// Everything a tick needs besides the arena.

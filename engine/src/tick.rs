@@ -389,7 +389,8 @@ fn report_transition<W>(
             });
             table.failures += 1;
         }
-        (Status::Failure, None) if me.meta.len == 1 => {
+        // Not any leaf: `always_failure` after a fallback re-raises the failure it caught.
+        (Status::Failure, None) if me.meta.condition => {
             table.unexplained = Some((me.place.index, table.failures));
         }
         _ => {}

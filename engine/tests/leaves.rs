@@ -386,6 +386,16 @@ fn a_run_ends_with_the_reason_of_its_latest_leaf_failure_even_one_without_a_reas
     .entry("x", 2.0);
     let r = run(&t, &reg, 5);
     assert_eq!(r.outcome.reason.as_deref(), Some("in_band: false"));
+    // A caught failure re-raised by `always_failure` (an action, not a condition): its reason.
+    let t = tree(node("sequence").children([
+        node("fallback").children([
+            node("check").name("probe").param("expr", "missing > 1"),
+            node("always_success"),
+        ]),
+        node("always_failure"),
+    ]));
+    let reason = run(&t, &reg, 5).outcome.reason.unwrap();
+    assert!(reason.starts_with("probe: "), "{reason}");
     // A false condition, then a failure with a reason: the reason.
     let t = tree(node("fallback").children([
         node("check").name("first").param("expr", "x < 1"),

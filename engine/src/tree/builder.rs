@@ -260,6 +260,7 @@ impl<'a, W: 'static> Builder<'a, '_, W> {
                 mocked,
                 len: 1,
                 halts: 0,
+                condition: spec.category == Category::Condition,
             }),
         });
         self.ids.push(id.as_str().into());

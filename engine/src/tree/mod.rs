@@ -130,8 +130,8 @@ impl<W> Tree<W> {
     }
 
     /// Why the current or latest root activation failed, as `node: reason`: the latest leaf
-    /// failure, which is the leaf failure with a reason ([`Tree::failure`]) unless a leaf
-    /// failed without one after it (a condition that came out false: `node: false`).
+    /// failure, which is the leaf failure with a reason ([`Tree::failure`]) unless a
+    /// condition came out false after it (`node: false`).
     /// `None` when no leaf failed.
     pub fn failure_reason(&self) -> Option<String> {
         let table = &self.table;
