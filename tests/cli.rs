@@ -229,7 +229,8 @@ fn a_reader_that_goes_away_stops_sous_quietly_with_141() {
 }
 
 /// `sous materials calibrate --size` presses an item of that size: a 2.5 cm cucumber's row,
-/// marked with its size, reads apart from the shipped 2 cm one; a size out of range is refused.
+/// marked with its size, reads apart from the shipped 2 cm one and is seen in the same colour;
+/// a size out of range is refused.
 #[test]
 fn calibrate_presses_an_item_of_the_size_asked() {
     let out = sous(&[
@@ -259,6 +260,23 @@ fn calibrate_presses_an_item_of_the_size_asked() {
     // per metre of width the larger one reads lower).
     let k = number("stiffness_per_m: ");
     assert!(k > 6.0e4 && k < 7.6e4, "{row}");
+    // The colour the camera sees the item in: the shipped row's (the same food, another
+    // size), as `locate_item` measures it in the mission.
+    let shipped = sous_skills::probe_reference::ProbeReferences::from_yaml(
+        sous_skills::probe_reference::SHIPPED,
+        "probe_reference.yaml",
+    )
+    .expect("shipped table");
+    let [r, g, b] = shipped
+        .materials
+        .iter()
+        .find(|m| m.material == "cucumber")
+        .and_then(|m| m.colour)
+        .expect("the shipped cucumber row has a colour");
+    assert!(
+        row.contains(&format!("colour: [{r:.0}, {g:.0}, {b:.0}]")),
+        "{row}"
+    );
     let bad = sous(&[
         "materials",
         "calibrate",

@@ -215,6 +215,30 @@ fn an_item_as_long_as_the_board_is_wide_is_located_and_sliced() {
     assert_five_slices_within_tolerance(&r);
 }
 
+/// A zucchini 1.4× as wide as the one its reference press was made on presses much like a
+/// corn of that width (which cannot be sliced); the camera sees it green, the colour of the
+/// zucchini's reference, and the probe names it zucchini: five slices within ±1.5 mm.
+#[test]
+fn a_zucchini_wider_than_its_reference_is_named_by_its_colour_and_sliced() {
+    let out = OutDir::new("slicing-wide-zucchini");
+    let scene = item_scene(
+        &out,
+        "{ food: zucchini, position: [-0.05, 0.0], yaw: 1.5708, size: { radius: 0.028 } }",
+    );
+    let run = run_slicing(&out, &scene, "4");
+    let r = report(&out);
+    assert_eq!(first_write(&out, "material"), "zucchini");
+    let colour = first_write(&out, "item")["colour"].clone();
+    assert_eq!(colour, serde_json::json!([45.0, 110.0, 40.0]), "{colour}");
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        serde_json::to_string_pretty(&r).unwrap_or_default()
+    );
+    assert_five_slices_within_tolerance(&r);
+}
+
 /// A scene in `out` that is the shipped cucumber scene with `item` (a YAML flow map) on the
 /// board instead; its path.
 fn item_scene(out: &Path, item: &str) -> String {

@@ -9,7 +9,9 @@ use opencv::prelude::*;
 
 use crate::camera::Intrinsics;
 use crate::error::VisionError;
-use crate::pose::back_project;
+use crate::layout::WorkspaceLayout;
+use crate::markers::DetectedMarker;
+use crate::pose::{back_project, camera_from_world, marker_in_world};
 
 /// How an item is told from the board around it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -53,6 +55,9 @@ pub struct LocatedItem {
     pub width: f64,
     /// The outline's corners on the plane, in order.
     pub corners: [Vector3<f64>; 4],
+    /// The item's colour as the camera sees it: the per-channel median over the blob shrunk
+    /// by 2 px (so no board-blended edge pixel counts), RGB grey levels 0–255.
+    pub colour: [f64; 3],
 }
 
 /// World point → pixel through a pinhole camera (`camera` maps world to camera coordinates;
@@ -379,13 +384,81 @@ pub fn locate_item(
         axis = -axis;
     }
     let centre = corners.iter().sum::<Vector3<f64>>() / 4.0;
+    let colour = blob_colour(image, &blob, &kernel)?;
     Ok(LocatedItem {
         centre,
         axis,
         length: long.norm(),
         width: short.norm(),
         corners,
+        colour,
     })
+}
+
+/// The per-channel median colour (RGB) of `image` under `blob` eroded by `kernel`, or under
+/// the whole blob when the erosion leaves nothing (a sliver).
+fn blob_colour(image: &Mat, blob: &Mat, kernel: &Mat) -> Result<[f64; 3], VisionError> {
+    let mut core_px = Mat::default();
+    imgproc::erode(
+        blob,
+        &mut core_px,
+        kernel,
+        Point::new(-1, -1),
+        1,
+        core::BORDER_CONSTANT,
+        imgproc::morphology_default_border_value()?,
+    )?;
+    let mask = if core::count_non_zero(&core_px)? > 0 {
+        &core_px
+    } else {
+        blob
+    };
+    let mut histogram = [[0u32; 256]; 3];
+    let mut count = 0u32;
+    for v in 0..image.rows() {
+        let (px, inside) = (image.at_row::<core::Vec3b>(v)?, mask.at_row::<u8>(v)?);
+        for (p, m) in px.iter().zip(inside) {
+            if *m != 0 {
+                count += 1;
+                for c in 0..3 {
+                    histogram[c][p[c] as usize] += 1;
+                }
+            }
+        }
+    }
+    let median = |h: &[u32; 256]| {
+        let mut seen = 0;
+        h.iter()
+            .position(|n| {
+                seen += n;
+                2 * seen > count
+            })
+            .unwrap_or(0) as f64
+    };
+    // The frame is BGR.
+    Ok([
+        median(&histogram[2]),
+        median(&histogram[1]),
+        median(&histogram[0]),
+    ])
+}
+
+/// [`locate_item`] on a frame whose markers are `markers`: the camera placed by the workspace
+/// markers of `layout`, the board by its marker `id` (side `side`, m). Also returns the
+/// outline's corners in pixels, for annotating the frame.
+pub fn locate_item_in_frame(
+    image: &Mat,
+    markers: &[DetectedMarker],
+    layout: &WorkspaceLayout,
+    k: &Intrinsics,
+    (id, side): (i32, f64),
+    search: &ItemSearch,
+) -> Result<(LocatedItem, Vec<[f64; 2]>), VisionError> {
+    let camera = camera_from_world(markers, layout, k)?;
+    let marker = marker_in_world(markers, id, side, layout, k)?;
+    let item = locate_item(image, &camera, k, &marker, side, search)?;
+    let outline = outline_pixels(&item, &camera, k);
+    Ok((item, outline))
 }
 
 /// The outline's corners in the image, for annotating a frame.

@@ -103,6 +103,8 @@ pub fn reference_press(
                 .map(|e| e.material.hardness_w()),
             width: Some(width),
             section: Some(section),
+            // The camera's part: the sim knows no vision (`sous materials calibrate` adds it).
+            colour: None,
         }),
         _ => Err(format!("{food}: the press read no indentation ({r:?})")),
     }

@@ -413,6 +413,15 @@ impl Cell {
         }
     }
 
+    /// Every cutting board among the cell's contact models: the scene's food, and a board a
+    /// caller laid with its own items (a knife skill's demonstration cell). What the camera
+    /// sees on the table.
+    pub(crate) fn cutting_boards(&self) -> impl Iterator<Item = &CuttingBoard> {
+        self.models
+            .iter()
+            .filter_map(|m| m.as_any().downcast_ref::<CuttingBoard>())
+    }
+
     /// The contact model behind `handle`.
     pub fn contact_model<M: ContactModel + Any>(&self, handle: ModelHandle<M>) -> Option<&M> {
         self.models.get(handle.index)?.as_any().downcast_ref()

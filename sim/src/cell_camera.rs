@@ -97,7 +97,8 @@ impl Cell {
         }
     }
 
-    /// What the camera would see now: markers, board, dough and tool as the cell holds them.
+    /// What the camera would see now: markers, board, food, dough and tool as the cell holds
+    /// them.
     pub fn table_scene(&self) -> TableScene {
         let layout = self
             .camera()
@@ -114,8 +115,8 @@ impl Cell {
             drawn.thickness = board.size.z;
             scene = scene.with_board(drawn);
         }
-        if let Some(food) = self.food() {
-            let table_z = self.table().top_z;
+        let table_z = self.table().top_z;
+        for food in self.cutting_boards() {
             for (i, item) in food.items().iter().enumerate() {
                 if let Some(pose) = food.item_pose(i) {
                     scene = scene.with_item(item_footprint(item, &pose, table_z));

@@ -30,6 +30,11 @@ pub struct ProbeReference {
     /// Shape of that item's section under the edge.
     #[serde(default)]
     pub section: Option<Section>,
+    /// The colour the camera saw that item in, RGB grey levels 0–255 (`locate_item`'s
+    /// `item.colour`): a press on an item of another colour is less likely this material.
+    /// Without it the row is judged by the press alone.
+    #[serde(default)]
+    pub colour: Option<[f64; 3]>,
 }
 
 /// The shape of an item's section where the knife presses it.
@@ -135,6 +140,12 @@ impl ProbeReferences {
                     m.material
                 ));
             }
+            if m.colour.is_some_and(|c| chromaticity(c).is_none()) {
+                return Err(format!(
+                    "{file}: materials[{i}] ({}): colour must be three grey levels in [0, 255], not all 0",
+                    m.material
+                ));
+            }
             if m.width.is_some() != m.section.is_some() {
                 return Err(format!(
                     "{file}: materials[{i}] ({}): give `width` and `section` together (the item the row was pressed on), or neither",
@@ -155,19 +166,22 @@ impl ProbeReferences {
     }
 
     /// The reference nearest to a press of `stiffness` (N/m) and `hardness` (N) over `width`
-    /// (m) of edge, among those `candidate` accepts, and its distance (in standard
-    /// deviations, see [`press_distance`]) from what that reference would read there
-    /// ([`ProbeReference::expected_press`]).
+    /// (m) of edge on an item the camera saw in `colour` (RGB, 0–255; `None`: not seen),
+    /// among those `candidate` accepts, and its distance (in standard deviations, see
+    /// [`press_distance`]) from what that reference would read there
+    /// ([`ProbeReference::expected_press`]), its size and its colour.
     pub fn classify(
         &self,
         stiffness: f64,
         hardness: f64,
         width: f64,
+        colour: Option<[f64; 3]>,
         candidate: impl Fn(&str) -> bool,
     ) -> Option<(&ProbeReference, f64)> {
         if !(stiffness > 0.0 && hardness > 0.0 && width > 0.0 && width.is_finite()) {
             return None;
         }
+        let seen = colour.and_then(chromaticity);
         self.materials
             .iter()
             .filter(|m| candidate(&m.material))
@@ -175,7 +189,11 @@ impl ProbeReferences {
                 let (k, h) = m.expected_press(width, self.threshold);
                 let press = press_distance((stiffness / k).ln(), (hardness / h).ln());
                 let size = m.width.map_or(0.0, |w0| (width / w0).ln() / SIZE_SPREAD);
-                (m, press.hypot(size))
+                let hue = match (seen, m.colour.and_then(chromaticity)) {
+                    (Some(a), Some(b)) => (a - b).norm() / COLOUR_SPREAD,
+                    _ => 0.0,
+                };
+                (m, press.hypot(size).hypot(hue))
             })
             .min_by(|a, b| a.1.total_cmp(&b.1))
     }
@@ -206,6 +224,26 @@ const SCALE_SPREAD: f64 = 0.05;
 /// the prediction alone 58 of the 75 named their food, with this term 71, and 11 of the 12 of
 /// other sizes (per metre of width: 71 and 7).
 const SIZE_SPREAD: f64 = 0.25;
+
+/// Spread of an item's chromaticity (its RGB over their sum) about its food's reference, as
+/// the camera sees it. The chromaticity leaves out the light's brightness (the scene's
+/// exposure scales all three channels). In the slicing cell the median is its food's colour
+/// exactly (99 items of 25 foods at 0.7–1.5× their size), so the spread stands for a real
+/// camera's. The catalogue's foods come in nine colours, the nearest two (a potato's skin and
+/// cheese) 0.07 apart: 0.02 keeps them 3.5 spreads apart, and leaves the press the only judge
+/// between foods of one colour (a cucumber and a zucchini). Measured on those 99 presses (the
+/// slicing mission's, seed 3): 87 of the 90 that reached the press named their food, 73
+/// without the colour; a zucchini 1.3–1.5× the reference's width was taken for corn, which
+/// cannot be sliced. A real camera's white balance drifts more: re-measure the
+/// references with it (`sous materials calibrate` on its frames), or leave `colour` out.
+const COLOUR_SPREAD: f64 = 0.02;
+
+/// `colour` (RGB) over the sum of its channels; `None` for black or a value outside 0–255.
+fn chromaticity(colour: [f64; 3]) -> Option<nalgebra::Vector3<f64>> {
+    let sum: f64 = colour.iter().sum();
+    (colour.iter().all(|c| (0.0..=255.0).contains(c)) && sum > 0.0)
+        .then(|| nalgebra::Vector3::from(colour) / sum)
+}
 
 /// How far apart, in standard deviations, a press and a reference lie whose log stiffness and
 /// log hardness per metre of edge differ by `ds` and `dh`: the difference is split into the
@@ -246,7 +284,7 @@ mod tests {
         for m in refs.materials.iter().filter(|m| known(&m.material)) {
             let (k, h, w0) = own_press(&refs, m);
             for seen in [0.95, 1.05] {
-                let (found, _) = refs.classify(k, h, w0 * seen, known).unwrap();
+                let (found, _) = refs.classify(k, h, w0 * seen, None, known).unwrap();
                 assert_eq!(found.material, m.material, "seen {seen} of the width");
             }
             checked += 1;
@@ -264,7 +302,7 @@ mod tests {
             .find(|m| m.material == "corn")
             .unwrap();
         let (k, h, w0) = own_press(&refs, corn);
-        let (found, d) = refs.classify(k, h, w0 * 1.05, |_| true).unwrap();
+        let (found, d) = refs.classify(k, h, w0 * 1.05, None, |_| true).unwrap();
         assert_eq!(found.material, "corn");
         assert!(d < 1.0, "{d}");
     }
@@ -281,6 +319,7 @@ mod tests {
             reference_hardness_w: None,
             width: Some(0.05),
             section,
+            colour: None,
         };
         let (fc, h0, k0) = (0.5, 2.0, 2000.0);
         let (k, h) = row(Some(Section::Flat)).expected_press(0.1, fc);
@@ -314,13 +353,60 @@ mod tests {
             - { material: zucchini, stiffness_per_m: 6.5e4, hardness_per_m: 64.0, width: 0.036, section: round }\n";
         let refs = ProbeReferences::from_yaml(text, "sizes.yaml").unwrap();
         let (found, d) = refs
-            .classify(7.0e4 * 0.05, 65.0 * 0.05, 0.05, |_| true)
+            .classify(7.0e4 * 0.05, 65.0 * 0.05, 0.05, None, |_| true)
             .unwrap();
         assert_eq!((found.material.as_str(), d), ("cucumber", 0.0));
         let zucchini = &refs.materials[2];
         let (k, h) = zucchini.expected_press(0.043, refs.threshold);
-        let (found, _) = refs.classify(k, h, 0.043, |_| true).unwrap();
+        let (found, _) = refs.classify(k, h, 0.043, None, |_| true).unwrap();
         assert_eq!(found.material, "zucchini");
+    }
+
+    /// A zucchini 1.5× as wide as its reference presses like a corn of that width more than
+    /// like a zucchini so far from its reference's size (corn cannot be sliced); seen green,
+    /// it is a zucchini. Every shipped row says the colour its item was seen in.
+    #[test]
+    fn a_wide_zucchini_is_named_by_its_colour_where_its_press_says_corn() {
+        let refs = shipped();
+        assert!(refs.materials.iter().all(|m| m.colour.is_some()));
+        let zucchini = refs
+            .materials
+            .iter()
+            .find(|m| m.material == "zucchini")
+            .unwrap();
+        let width = 1.5 * zucchini.width.unwrap();
+        let (k, h) = zucchini.expected_press(width, refs.threshold);
+        let by_press = refs.classify(k, h, width, None, |_| true).unwrap().0;
+        assert_eq!(by_press.material, "corn");
+        let green = zucchini.colour;
+        let (found, d) = refs.classify(k, h, width, green, |_| true).unwrap();
+        assert_eq!(found.material, "zucchini");
+        // Only the size term is left: ln 1.5 / 0.25.
+        assert!((d - 1.5f64.ln() / SIZE_SPREAD).abs() < 1e-9, "{d}");
+        // The light's brightness does not change the colour: half the exposure, same verdict.
+        let dim = green.map(|c| c.map(|v| v / 2.0));
+        assert_eq!(
+            refs.classify(k, h, width, dim, |_| true)
+                .unwrap()
+                .0
+                .material,
+            "zucchini"
+        );
+    }
+
+    #[test]
+    fn a_colour_out_of_range_is_refused_with_its_row() {
+        for colour in ["[0, 0, 0]", "[300, 10, 10]", "[-1, 10, 10]"] {
+            let text = format!(
+                "depth: 0.0008\nspeed: 0.005\nmaterials:\n  \
+                 - {{ material: cucumber, stiffness_per_m: 8.0e4, hardness_per_m: 76.0, colour: {colour} }}\n"
+            );
+            let e = ProbeReferences::from_yaml(&text, "t.yaml").unwrap_err();
+            assert!(
+                e.contains("materials[0] (cucumber)") && e.contains("colour"),
+                "{e}"
+            );
+        }
     }
 
     #[test]
@@ -341,9 +427,9 @@ mod tests {
     #[test]
     fn no_width_or_force_classifies_nothing() {
         let refs = shipped();
-        assert!(refs.classify(1e3, 1.0, 0.0, |_| true).is_none());
-        assert!(refs.classify(-1e3, 1.0, 0.05, |_| true).is_none());
-        assert!(refs.classify(1e3, 1.0, f64::NAN, |_| true).is_none());
-        assert!(refs.classify(1e3, 1.0, 0.05, |_| false).is_none());
+        assert!(refs.classify(1e3, 1.0, 0.0, None, |_| true).is_none());
+        assert!(refs.classify(-1e3, 1.0, 0.05, None, |_| true).is_none());
+        assert!(refs.classify(1e3, 1.0, f64::NAN, None, |_| true).is_none());
+        assert!(refs.classify(1e3, 1.0, 0.05, None, |_| false).is_none());
     }
 }

@@ -4,7 +4,11 @@
 
 use std::path::PathBuf;
 
+use sous_perception::camera::Camera;
+use sous_perception::item::{locate_item_in_frame, ItemSearch};
+use sous_perception::pipeline::VisionPipeline;
 use sous_sim::calibrate::{reference_press, Press};
+use sous_sim::demo::BoardCell;
 use sous_sim::food::{catalogue, SizeOverride};
 use sous_sim::Scene;
 
@@ -75,6 +79,7 @@ pub fn run(args: &Args) -> CliResult {
          # from which a press on an item of another width is predicted.\n\
          # reference_hardness_w: seed 000's w of the catalogue food (N), whose firmness level\n\
          # `lookup_policy` reads.\n\
+         # colour: the item as `locate_item` sees it in the scene's camera (RGB, 0-255).\n\
          depth: {depth}\nspeed: {speed}\nthreshold: {}\nmaterials:\n",
         depth * 1e3,
         press.threshold,
@@ -82,11 +87,14 @@ pub fn run(args: &Args) -> CliResult {
         scene.display(),
         press.threshold
     );
+    let pipeline = VisionPipeline::new()?;
     let mut failed = 0;
     for (i, food) in foods.iter().enumerate() {
         eprintln!("[{}/{}] {food}", i + 1, foods.len());
-        match reference_press(base.clone(), food, *size, press) {
-            Ok(r) => {
+        match reference_press(base.clone(), food, *size, press).and_then(|r| {
+            seen_colour(base.clone(), food, *size, &pipeline).map(|colour| (r, colour))
+        }) {
+            Ok((r, colour)) => {
                 text.push_str(&format!(
                     "  - {{ material: {}, stiffness_per_m: {:.4e}, hardness_per_m: {:.4e}",
                     r.material, r.stiffness_per_m, r.hardness_per_m
@@ -97,6 +105,8 @@ pub fn run(args: &Args) -> CliResult {
                 if let (Some(w), Some(section)) = (r.width, r.section) {
                     text.push_str(&format!(", width: {w:.4e}, section: {}", section.as_str()));
                 }
+                let [r, g, b] = colour;
+                text.push_str(&format!(", colour: [{r:.0}, {g:.0}, {b:.0}]"));
                 text.push_str(" }");
                 if let Some(s) = size {
                     text.push_str(&format!("  # size {}", size_text(s)));
@@ -118,6 +128,39 @@ pub fn run(args: &Args) -> CliResult {
     } else {
         Outcome::Failed
     })
+}
+
+/// Where the item lies on the board for its colour to be seen (board frame, m): where the
+/// slicing scenes lay theirs, clear of the board's marker at board x = +0.10, which the
+/// press's place would cover with a long item.
+const SEEN_AT: [f64; 2] = [-0.05, 0.0];
+
+/// The colour `locate_item` sees the item in: one frame of the scene's camera over the
+/// press's cell, the item moved clear of the board's marker, before the arm moves.
+fn seen_colour(
+    scene: Scene,
+    food: &str,
+    size: Option<SizeOverride>,
+    pipeline: &VisionPipeline,
+) -> Result<[f64; 3], String> {
+    let mut cell = BoardCell::sized(scene, food, SEEN_AT, size)?.cell;
+    let frame = cell.capture().map_err(|e| e.to_string())?;
+    let layout = cell.workspace();
+    let id = layout.board_marker_id;
+    let side = layout
+        .marker_side_of(id)
+        .ok_or("the scene's workspace layout has no board marker")?;
+    let markers = pipeline.detect(&frame.image).map_err(|e| e.to_string())?;
+    let (item, _) = locate_item_in_frame(
+        &frame.image,
+        &markers,
+        &layout,
+        &frame.intrinsics,
+        (id, side),
+        &ItemSearch::default(),
+    )
+    .map_err(|e| format!("the camera does not see the {food}: {e}"))?;
+    Ok(item.colour)
 }
 
 /// `--size`: a YAML map of `SizeOverride`'s fields.

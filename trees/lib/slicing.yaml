@@ -38,7 +38,7 @@ subtrees:
             - sequence:
                 - to_world: { name: probe_point, pose: $at, frame: $board, world: $probe_world }
                 - approach: { name: above_probe, to: $probe_world, height: $clearance, tau: 2.0 }
-                - probe_material: { name: press, depth: 0.0008, speed: 0.005, width: $item.width, stiffness: $stiffness, hardness: $hardness, material: $material, amplitude: $amplitude, height: $height, reference_hardness: $reference_hardness }
+                - probe_material: { name: press, depth: 0.0008, speed: 0.005, width: $item.width, colour: $item.colour, stiffness: $stiffness, hardness: $hardness, material: $material, amplitude: $amplitude, height: $height, reference_hardness: $reference_hardness }
                 - retract: { name: probe_lift, height: $clearance }
             - sequence:
                 - recover: { name: recover_probe }

@@ -12,11 +12,11 @@ use super::{capture, pipeline, record};
 use crate::annotate::Annotation;
 use crate::camera::Camera;
 use crate::error::VisionError;
-use crate::item::{locate_item, outline_pixels, ItemSearch};
+use crate::item::{locate_item_in_frame, ItemSearch};
 use crate::pipeline::VisionPipeline;
-use crate::pose::{camera_from_world, marker_in_world};
 
-/// Action: writes `item` = { centre, axis, length, width } (world frame, m).
+/// Action: writes `item` = { centre, axis, length, width } (world frame, m) and its
+/// `colour` (RGB grey levels).
 pub struct LocateItem {
     pipeline: VisionPipeline,
 }
@@ -40,7 +40,8 @@ impl LocateItem {
             "Finds the food item on the cutting board from one camera frame: the largest blob \
              unlike the board within the board's outline, near its marker (an item hanging \
              over the board's edge is seen up to the edge). Writes `item` = { centre: [x, y, z], \
-             axis: [x, y, 0] (unit, along its length), length, width } (world, m); fails with \
+             axis: [x, y, 0] (unit, along its length), length, width } (world, m) and its \
+             colour: [r, g, b] (median grey levels 0–255 inside its outline); fails with \
              no_item when the board holds none, markers_not_found when the board cannot be seen.",
         )
         .port(
@@ -82,24 +83,23 @@ impl LocateItem {
             .detect(&frame.image)
             .map_err(|e| e.to_string())?;
         let k = frame.intrinsics;
-        let found = camera_from_world(&markers, &layout, &k).and_then(|camera| {
-            let marker = marker_in_world(&markers, id, side, &layout, &k)?;
-            let search = ItemSearch {
-                radius,
-                outline_height: height,
-                ..ItemSearch::default()
-            };
-            let item = locate_item(&frame.image, &camera, &k, &marker, side, &search)?;
-            Ok((item, outline_pixels(&item, &camera, &k)))
-        });
+        let search = ItemSearch {
+            radius,
+            outline_height: height,
+            ..ItemSearch::default()
+        };
+        let found = locate_item_in_frame(&frame.image, &markers, &layout, &k, (id, side), &search);
         let line = match &found {
             Ok((item, _)) => format!(
-                "item at [{:.4}, {:.4}] m, {:.1} x {:.1} cm, axis {:.1} deg",
+                "item at [{:.4}, {:.4}] m, {:.1} x {:.1} cm, axis {:.1} deg, RGB {:.0} {:.0} {:.0}",
                 item.centre.x,
                 item.centre.y,
                 item.length * 100.0,
                 item.width * 100.0,
-                item.axis.y.atan2(item.axis.x).to_degrees()
+                item.axis.y.atan2(item.axis.x).to_degrees(),
+                item.colour[0],
+                item.colour[1],
+                item.colour[2]
             ),
             Err(e) => e.to_string(),
         };
@@ -122,6 +122,7 @@ impl LocateItem {
             ("axis".to_string(), v3(item.axis)),
             ("length".to_string(), Value::Float(item.length)),
             ("width".to_string(), Value::Float(item.width)),
+            ("colour".to_string(), Value::Vector3(item.colour)),
         ])))
     }
 }

@@ -25,6 +25,7 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::output("stiffness", ValueType::Float, "force/indentation slope, N/m"))
         .port(PortDecl::output("hardness", ValueType::Float, "force at `depth`, N"))
         .port(PortDecl::input("width", ValueType::Float, "length of edge in contact, m (the item's width under a knife): needed to classify").optional())
+        .port(PortDecl::input("colour", ValueType::Vector3, "the item's colour as the camera saw it, RGB grey levels 0–255 (`locate_item`'s item.colour): with the references' colours, a press names a material of that colour likelier").optional())
         .port(PortDecl::input("references", ValueType::String, "YAML file of reference presses (default: the shipped trees/materials/probe_reference.yaml)").optional())
         .port(PortDecl::output("material", ValueType::String, "the material the press feels most like").optional())
         .port(PortDecl::output("amplitude", ValueType::Float, "that material's slicing amplitude, m (seed 001 Table 6.1)").optional())
@@ -84,9 +85,17 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
     }
     // Only a material the slicing table knows can give slicing parameters: the references
     // may hold more (they are measured for every catalogue food).
+    let colour = ctx.input_opt::<[f64; 3]>("colour").map_err(invalid)?;
+    if let Some(c) = colour.filter(|c| !c.iter().all(|v| (0.0..=255.0).contains(v))) {
+        return Err(format!(
+            "invalid_input: colour {c:?} must be three grey levels in [0, 255]"
+        ));
+    }
     let table = SlicingTable::embedded();
     let (found, _) = refs
-        .classify(stiffness, hardness, width, |m| table.get(m).is_some())
+        .classify(stiffness, hardness, width, colour, |m| {
+            table.get(m).is_some()
+        })
         .ok_or_else(|| {
             "invalid_input: none of the references is a material of the slicing table".to_string()
         })?;
