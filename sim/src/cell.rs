@@ -895,6 +895,11 @@ impl Robot for Cell {
         Some(self.tool.shape)
     }
 
+    fn joint_limits(&self) -> Option<(JointVector, JointVector)> {
+        let model = &self.kinematics.model;
+        Some((model.q_min, model.q_max))
+    }
+
     fn withdraw(&mut self) {
         if self.generator.take().is_some() {
             self.hold = Setpoint::hold(self.state.tcp, self.setpoint.gains);

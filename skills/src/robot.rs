@@ -69,6 +69,13 @@ pub trait Robot {
         None
     }
 
+    /// The joints' lower and upper limits, rad, when the robot knows them: a motion that
+    /// fails short of its goal with a joint at its limit says so. `None` (the default): not
+    /// known.
+    fn joint_limits(&self) -> Option<(JointVector, JointVector)> {
+        None
+    }
+
     /// Clears a safety stop once its cause has gone, as libfranka's automatic error recovery
     /// does; the arm keeps holding its pose. `Ok` when the arm was not stopped. A robot that
     /// cannot recover says so.

@@ -55,8 +55,43 @@ fn poll_motion<W: Robot>(ctx: &mut TickContext<'_, W>) -> Status {
     match ctx.world().motion_status() {
         MotionStatus::Running { .. } => Status::Running,
         MotionStatus::Succeeded => Status::Success,
-        MotionStatus::Failed(reason) => ctx.fail(reason),
+        MotionStatus::Failed(reason) => {
+            let hint = reason
+                .starts_with("timeout")
+                .then(|| joint_at_limit(ctx.world()))
+                .flatten();
+            match hint {
+                Some(hint) => ctx.fail(format!("{reason}; {hint}")),
+                None => ctx.fail(reason),
+            }
+        }
     }
+}
+
+/// How close to its limit a joint counts as held there, rad (the sim stops a joint at its
+/// limit exactly; a real arm's controller stops it a little short).
+const AT_LIMIT: f64 = 0.02;
+
+/// Which joint holds the arm short of its goal, if one is at its limit: a goal out of reach
+/// with the tool held so, which waiting longer will not change.
+fn joint_at_limit<W: Robot>(robot: &W) -> Option<String> {
+    let (lower, upper) = robot.joint_limits()?;
+    let q = robot.robot_state().ok()?.q;
+    (0..q.len()).find_map(|i| {
+        let limit = if q[i] - lower[i] < AT_LIMIT {
+            lower[i]
+        } else if upper[i] - q[i] < AT_LIMIT {
+            upper[i]
+        } else {
+            return None;
+        };
+        Some(format!(
+            "joint {} is at its limit ({limit:.2} rad): the goal is out of the arm's reach \
+             with the tool held so (move the item or the board nearer the middle of the \
+             workspace)",
+            i + 1
+        ))
+    })
 }
 
 /// A port-read error as a failure reason.
@@ -187,5 +222,56 @@ impl SkillContext {
     ) -> Result<Self, crate::materials::MaterialsError> {
         self.materials = std::sync::Arc::new(crate::materials::SlicingTable::load(path)?);
         Ok(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::JointVector;
+
+    /// An arm that stands at `q` and knows the Panda's limits.
+    struct Standing {
+        q: JointVector,
+    }
+
+    impl Robot for Standing {
+        fn robot_state(&self) -> Result<RobotState, RobotError> {
+            Ok(RobotState {
+                time: 0.0,
+                q: self.q,
+                dq: JointVector::zeros(),
+                tcp: Isometry3::identity(),
+                tcp_twist: Default::default(),
+                wrench: Default::default(),
+            })
+        }
+        fn execute(&mut self, _: Box<dyn MotionGenerator>) -> Result<(), RobotError> {
+            Ok(())
+        }
+        fn withdraw(&mut self) {}
+        fn motion_status(&self) -> MotionStatus {
+            MotionStatus::Succeeded
+        }
+        fn joint_limits(&self) -> Option<(JointVector, JointVector)> {
+            // Panda (REFERENCE.md): joint 4 from −3.0718 to −0.0698 rad.
+            let mut lower = JointVector::repeat(-2.8973);
+            let mut upper = JointVector::repeat(2.8973);
+            (lower[3], upper[3]) = (-3.0718, -0.0698);
+            Some((lower, upper))
+        }
+    }
+
+    #[test]
+    fn a_joint_at_its_limit_is_named_and_one_clear_of_it_is_not() {
+        let mut q = JointVector::zeros();
+        q[3] = -3.0650;
+        let hint = joint_at_limit(&Standing { q }).expect("joint 4 is 7 mrad from its limit");
+        assert!(
+            hint.starts_with("joint 4 is at its limit (-3.07 rad)"),
+            "{hint}"
+        );
+        q[3] = -2.3;
+        assert_eq!(joint_at_limit(&Standing { q }), None);
     }
 }
