@@ -159,6 +159,9 @@ fn item_footprint(item: &FoodItem, pose: &Isometry3<f64>, table_z: f64) -> ItemF
 
 /// How a food looks from above (BGR), by name; foods not listed are a neutral green-grey.
 fn food_colour(name: &str) -> [u8; 3] {
+    // BGR. Each food's outside as it typically looks from above (assumptions of that order,
+    // not measured), each at least 60 grey levels from the beech board's [80, 140, 190] so that
+    // `locate_item` tells it from the wood; an aged food keeps its fresh colour.
     match name {
         "cucumber" | "zucchini" | "old_cucumber" => [40, 110, 45],
         "apple" | "tomato" | "old_tomato" => [40, 45, 200],
@@ -170,6 +173,23 @@ fn food_colour(name: &str) -> [u8; 3] {
         // the wood's ≈ 70; assumption of that order).
         "bread" => [45, 95, 150],
         "cheese" | "old_cheese" => [90, 200, 240],
+        "pear" => [80, 200, 190],
+        // The fuzzy brown skin.
+        "kiwi" => [50, 90, 120],
+        "salmon" => [100, 130, 250],
+        // A block of red flesh.
+        "watermelon" | "old_watermelon" => [70, 60, 220],
+        "chicken_breast" => [175, 190, 235],
+        "beef_steak" => [55, 40, 130],
+        // A green pepper: a red one is a tomato's colour.
+        "bell_pepper" => [30, 140, 50],
+        "broccoli" => [50, 110, 60],
+        "old_celery" => [110, 190, 150],
+        // A red onion's skin: a brown one is the board's colour.
+        "onion" => [110, 60, 150],
+        // The cap.
+        "portobello_mushroom" => [70, 85, 110],
+        "spaghetti_squash" => [40, 195, 250],
         _ => [90, 140, 110],
     }
 }

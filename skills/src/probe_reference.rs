@@ -181,7 +181,6 @@ impl ProbeReferences {
         if !(stiffness > 0.0 && hardness > 0.0 && width > 0.0 && width.is_finite()) {
             return None;
         }
-        let seen = colour.and_then(chromaticity);
         self.materials
             .iter()
             .filter(|m| candidate(&m.material))
@@ -189,8 +188,8 @@ impl ProbeReferences {
                 let (k, h) = m.expected_press(width, self.threshold);
                 let press = press_distance((stiffness / k).ln(), (hardness / h).ln());
                 let size = m.width.map_or(0.0, |w0| (width / w0).ln() / SIZE_SPREAD);
-                let hue = match (seen, m.colour.and_then(chromaticity)) {
-                    (Some(a), Some(b)) => (a - b).norm() / COLOUR_SPREAD,
+                let hue = match (colour, m.colour) {
+                    (Some(a), Some(b)) => colour_distance(a, b).unwrap_or(0.0),
                     _ => 0.0,
                 };
                 (m, press.hypot(size).hypot(hue))
@@ -229,20 +228,36 @@ const SIZE_SPREAD: f64 = 0.25;
 /// the camera sees it. The chromaticity leaves out the light's brightness (the scene's
 /// exposure scales all three channels). In the slicing cell the median is its food's colour
 /// exactly (99 items of 25 foods at 0.7–1.5× their size), so the spread stands for a real
-/// camera's. The catalogue's foods come in nine colours, the nearest two (a potato's skin and
-/// cheese) 0.07 apart: 0.02 keeps them 3.5 spreads apart, and leaves the press the only judge
-/// between foods of one colour (a cucumber and a zucchini). Measured on those 99 presses (the
-/// slicing mission's, seed 3): 87 of the 90 that reached the press named their food, 73
-/// without the colour; a zucchini 1.3–1.5× the reference's width was taken for corn, which
-/// cannot be sliced. A real camera's white balance drifts more: re-measure the
+/// camera's. The catalogue's foods come in twenty colours (`sim/src/cell_camera.rs`), those
+/// of one chromaticity 0.036–0.07 apart and of other brightness; between foods of one colour
+/// (a cucumber and a zucchini) the press alone decides. Measured on the slicing mission's press
+/// of one item of each of the 25 foods of Table 6.1 at 0.7, 1, 1.3 and 1.5× its width: of
+/// the 90 presses made at seed 3, 88 named their food (a small bread read as tofu, a frozen
+/// lemon, whose skin cracks under the press, as kiwi), 73 without the colour (a zucchini
+/// 1.3–1.5× the reference's width was taken for corn, which cannot be sliced); at seed 5, 90
+/// of 90. A real camera's white balance drifts more: re-measure the
 /// references with it (`sous materials calibrate` on its frames), or leave `colour` out.
 const COLOUR_SPREAD: f64 = 0.02;
+
+/// Spread of an item's brightness (the mean of its channels) about its food's reference, in
+/// natural-log units: the light and the camera's exposure move it (±30 % is 0.26), so it
+/// weighs less than the chromaticity, but it tells a dark brown mushroom cap from pale chicken
+/// of nearly one chromaticity (0.036 apart).
+const BRIGHTNESS_SPREAD: f64 = 0.3;
 
 /// `colour` (RGB) over the sum of its channels; `None` for black or a value outside 0–255.
 fn chromaticity(colour: [f64; 3]) -> Option<nalgebra::Vector3<f64>> {
     let sum: f64 = colour.iter().sum();
     (colour.iter().all(|c| (0.0..=255.0).contains(c)) && sum > 0.0)
         .then(|| nalgebra::Vector3::from(colour) / sum)
+}
+
+/// How far apart two colours (RGB) lie, in spreads: their chromaticities over
+/// [`COLOUR_SPREAD`] and their brightness ratio's log over [`BRIGHTNESS_SPREAD`].
+fn colour_distance(a: [f64; 3], b: [f64; 3]) -> Option<f64> {
+    let (ca, cb) = (chromaticity(a)?, chromaticity(b)?);
+    let brightness = (a.iter().sum::<f64>() / b.iter().sum::<f64>()).ln();
+    Some(((ca - cb).norm() / COLOUR_SPREAD).hypot(brightness / BRIGHTNESS_SPREAD))
 }
 
 /// How far apart, in standard deviations, a press and a reference lie whose log stiffness and
@@ -383,7 +398,7 @@ mod tests {
         assert_eq!(found.material, "zucchini");
         // Only the size term is left: ln 1.5 / 0.25.
         assert!((d - 1.5f64.ln() / SIZE_SPREAD).abs() < 1e-9, "{d}");
-        // The light's brightness does not change the colour: half the exposure, same verdict.
+        // Half the exposure moves the brightness 2.3 spreads, not the chromaticity: the same verdict.
         let dim = green.map(|c| c.map(|v| v / 2.0));
         assert_eq!(
             refs.classify(k, h, width, dim, |_| true)
