@@ -239,6 +239,31 @@ fn a_zucchini_wider_than_its_reference_is_named_by_its_colour_and_sliced() {
     assert_five_slices_within_tolerance(&r);
 }
 
+/// A food seed 001's Table 6.1 lacks (a fresh carrot; the table has an old one) is named by
+/// its own reference press and cut with the parameters of the nearest food the table can
+/// slice. Nearest among the table's foods alone, its press and its orange came out as a
+/// spaghetti squash, and the run was refused as not sliceable.
+#[test]
+fn a_food_the_table_lacks_is_cut_as_the_nearest_food_it_can_slice() {
+    let out = OutDir::new("slicing-carrot");
+    let scene = item_scene(
+        &out,
+        "{ food: carrot, position: [-0.05, 0.0], yaw: 1.5708 }",
+    );
+    let run = run_slicing(&out, &scene, "7");
+    let r = report(&out);
+    assert_eq!(first_write(&out, "material"), "carrot");
+    // Table 6.1's old carrot: 3.3 cm amplitude.
+    assert_eq!(first_write(&out, "amplitude"), 0.033);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        serde_json::to_string_pretty(&r).unwrap_or_default()
+    );
+    assert_five_slices_within_tolerance(&r);
+}
+
 /// A scene in `out` that is the shipped cucumber scene with `item` (a YAML flow map) on the
 /// board instead; its path.
 fn item_scene(out: &Path, item: &str) -> String {

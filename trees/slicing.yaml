@@ -103,7 +103,7 @@ subtrees:
                                           sequence:
                                             - slice: { name: stroke, amplitude: $amplitude, height: $height, max_force: $max_force, plane: $cut_world }
                                             - inverter: { child: { cut_event: { name: slipping, is: slipping, event: $event } } }
-                                    - always_failure: { name: not_through }
+                                    - always_failure: { name: not_through, reason: "ten slicing actions and the knife is not through to the board" }
                           # One more stroke along the board, pressing 3 mm into it: a blade
                           # that came down on one end of its edge (it leans a few tenths of a
                           # degree in the compliant wrist) is pressed level, and the skin

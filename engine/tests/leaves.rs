@@ -37,6 +37,34 @@ fn always_nodes_return_their_status_at_once() {
 }
 
 #[test]
+fn always_failure_given_a_reason_fails_with_it_over_an_older_one() {
+    let (reg, _) = registry();
+    // The strokes are spent: the run says so, not the last check a loop made on its way
+    // (in the slicing mission, an inverted `slipping` check's "not_yet").
+    let t = tree(
+        node("sequence").children([
+            node("fallback").children([
+                node("check").name("slipping").param("expr", "missing > 1"),
+                node("always_success"),
+            ]),
+            node("always_failure")
+                .name("not_through")
+                .param("reason", "ten strokes and not through"),
+        ]),
+    );
+    let r = run(&t, &reg, 5);
+    assert_eq!(r.outcome.status, F);
+    assert_eq!(
+        r.outcome.reason.as_deref(),
+        Some("not_through: ten strokes and not through")
+    );
+    // The reason may come from the blackboard.
+    let t = tree(node("always_failure").reference("reason", "why")).entry("why", "full: no room");
+    let reason = run(&t, &reg, 5).outcome.reason.unwrap();
+    assert!(reason.ends_with(": full: no room"), "{reason}");
+}
+
+#[test]
 fn set_blackboard_and_check_share_entries() {
     let (reg, _) = registry();
     let t = tree(

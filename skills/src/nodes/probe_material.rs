@@ -10,7 +10,7 @@ use sous_engine::{
 use super::reach_until_contact::{guarded_config, start_guarded};
 use super::{invalid, or_fail, poll_motion};
 use crate::generators::{GuardedMoveConfig, ProbeReading};
-use crate::materials::SlicingTable;
+use crate::materials::{Slicing, SlicingTable};
 use crate::probe_reference::{ProbeReferences, SHIPPED};
 use crate::robot::Robot;
 
@@ -27,9 +27,9 @@ pub fn spec() -> NodeSpec {
         .port(PortDecl::input("width", ValueType::Float, "length of edge in contact, m (the item's width under a knife): needed to classify").optional())
         .port(PortDecl::input("colour", ValueType::Vector3, "the item's colour as the camera saw it, RGB grey levels 0–255 (`locate_item`'s item.colour): with the references' colours, a press names a material of that colour likelier").optional())
         .port(PortDecl::input("references", ValueType::String, "YAML file of reference presses (default: the shipped trees/materials/probe_reference.yaml)").optional())
-        .port(PortDecl::output("material", ValueType::String, "the material the press feels most like").optional())
-        .port(PortDecl::output("amplitude", ValueType::Float, "that material's slicing amplitude, m (seed 001 Table 6.1)").optional())
-        .port(PortDecl::output("height", ValueType::Float, "that material's slicing height, m (seed 001 Table 6.1)").optional())
+        .port(PortDecl::output("material", ValueType::String, "the material (a reference's food) the press feels most like").optional())
+        .port(PortDecl::output("amplitude", ValueType::Float, "that material's slicing amplitude, m (seed 001 Table 6.1; for a food the table lacks, the nearest food it can slice)").optional())
+        .port(PortDecl::output("height", ValueType::Float, "that material's slicing height, m (as `amplitude`)").optional())
         .port(PortDecl::output("reference_hardness", ValueType::Float, "that material's reference hardness w, N (seed 000: a 1 cm disc pressed 5 mm), from the references: the firmness `lookup_policy` reads").optional())
         .needs(Capability::Robot)
 }
@@ -83,23 +83,39 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
             width * 1e3
         ));
     }
-    // Only a material the slicing table knows can give slicing parameters: the references
-    // may hold more (they are measured for every catalogue food).
     let colour = ctx.input_opt::<[f64; 3]>("colour").map_err(invalid)?;
     if let Some(c) = colour.filter(|c| !c.iter().all(|v| (0.0..=255.0).contains(v))) {
         return Err(format!(
             "invalid_input: colour {c:?} must be three grey levels in [0, 255]"
         ));
     }
+    // The material is the nearest reference of any food (they are measured for every
+    // catalogue food); the table gives its slicing parameters, or says it cannot be sliced.
+    // A food the table lacks (seed 001 had no fresh carrot, no pear) is cut as the nearest
+    // food the table can slice: nearest among the table's foods alone, a carrot came out as
+    // a spaghetti squash and was refused.
     let table = SlicingTable::embedded();
     let (found, _) = refs
-        .classify(stiffness, hardness, width, colour, |m| {
-            table.get(m).is_some()
-        })
-        .ok_or_else(|| {
-            "invalid_input: none of the references is a material of the slicing table".to_string()
-        })?;
+        .classify(stiffness, hardness, width, colour, |_| true)
+        .ok_or_else(|| "invalid_input: the references hold no material".to_string())?;
     let material = found.material.clone();
+    let sliced_as = if table.get(&material).is_some() {
+        material.clone()
+    } else {
+        let sliceable = |m: &str| {
+            table
+                .get(m)
+                .is_some_and(|e| matches!(e.slicing, Slicing::Parameters { .. }))
+        };
+        refs.classify(stiffness, hardness, width, colour, sliceable)
+            .ok_or_else(|| {
+                "invalid_input: none of the references is a material the slicing table can slice"
+                    .to_string()
+            })?
+            .0
+            .material
+            .clone()
+    };
     let reference_w = found.reference_hardness_w;
     ctx.set_output("material", material.clone())
         .map_err(invalid)?;
@@ -107,7 +123,7 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
     if let Some(w) = reference_w {
         ctx.set_output("reference_hardness", w).map_err(invalid)?;
     }
-    let (amplitude, height) = table.parameters(&material).map_err(|e| e.to_string())?;
+    let (amplitude, height) = table.parameters(&sliced_as).map_err(|e| e.to_string())?;
     ctx.set_output("amplitude", amplitude).map_err(invalid)?;
     ctx.set_output("height", height).map_err(invalid)?;
     Ok(())
