@@ -195,24 +195,14 @@ fn an_item_against_the_marker_is_located() {
 /// cucumber on the 25 cm board was refused as `no_item` before).
 #[test]
 fn an_item_as_long_as_the_board_is_wide_is_located_and_sliced() {
-    let out = OutDir::new("slicing-long-item");
-    let scene = item_scene(
-        &out,
+    let out = sliced(
+        "slicing-long-item",
         "{ food: cucumber, position: [-0.05, 0.0], yaw: 1.5708, size: { length: 0.24 } }",
-    );
-    let run = run_slicing(&out, &scene, "2");
-    let r = report(&out);
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}\n{}",
-        String::from_utf8_lossy(&run.stderr),
-        serde_json::to_string_pretty(&r).unwrap_or_default()
+        "2",
     );
     let item = first_write(&out, "item");
     let length = item["length"].as_f64().expect("length");
     assert!((length - 0.24).abs() < 0.015, "{item}");
-    assert_five_slices_within_tolerance(&r);
 }
 
 /// A zucchini 1.4× as wide as the one its reference press was made on presses much like a
@@ -220,23 +210,14 @@ fn an_item_as_long_as_the_board_is_wide_is_located_and_sliced() {
 /// zucchini's reference, and the probe names it zucchini: five slices within ±1.5 mm.
 #[test]
 fn a_zucchini_wider_than_its_reference_is_named_by_its_colour_and_sliced() {
-    let out = OutDir::new("slicing-wide-zucchini");
-    let scene = item_scene(
-        &out,
+    let out = sliced(
+        "slicing-wide-zucchini",
         "{ food: zucchini, position: [-0.05, 0.0], yaw: 1.5708, size: { radius: 0.028 } }",
+        "4",
     );
-    let run = run_slicing(&out, &scene, "4");
-    let r = report(&out);
     assert_eq!(first_write(&out, "material"), "zucchini");
     let colour = first_write(&out, "item")["colour"].clone();
     assert_eq!(colour, serde_json::json!([45.0, 110.0, 40.0]), "{colour}");
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "{}",
-        serde_json::to_string_pretty(&r).unwrap_or_default()
-    );
-    assert_five_slices_within_tolerance(&r);
 }
 
 /// A food seed 001's Table 6.1 lacks (a fresh carrot; the table has an old one) is named by
@@ -245,23 +226,32 @@ fn a_zucchini_wider_than_its_reference_is_named_by_its_colour_and_sliced() {
 /// spaghetti squash, and the run was refused as not sliceable.
 #[test]
 fn a_food_the_table_lacks_is_cut_as_the_nearest_food_it_can_slice() {
-    let out = OutDir::new("slicing-carrot");
-    let scene = item_scene(
-        &out,
+    let out = sliced(
+        "slicing-carrot",
         "{ food: carrot, position: [-0.05, 0.0], yaw: 1.5708 }",
+        "7",
     );
-    let run = run_slicing(&out, &scene, "7");
-    let r = report(&out);
     assert_eq!(first_write(&out, "material"), "carrot");
     // Table 6.1's old carrot: 3.3 cm amplitude.
     assert_eq!(first_write(&out, "amplitude"), 0.033);
+}
+
+/// The shipped mission on the cucumber scene with `item` (a YAML flow map) instead, at
+/// `seed`, in `out/NAME`: it succeeds with five slices within ±1.5 mm.
+fn sliced(name: &str, item: &str, seed: &str) -> OutDir {
+    let out = OutDir::new(name);
+    let scene = item_scene(&out, item);
+    let run = run_slicing(&out, &scene, seed);
+    let r = report(&out);
     assert_eq!(
         run.status.code(),
         Some(0),
-        "{}",
+        "{}\n{}",
+        String::from_utf8_lossy(&run.stderr),
         serde_json::to_string_pretty(&r).unwrap_or_default()
     );
     assert_five_slices_within_tolerance(&r);
+    out
 }
 
 /// A scene in `out` that is the shipped cucumber scene with `item` (a YAML flow map) on the
