@@ -160,8 +160,9 @@ fn item_footprint(item: &FoodItem, pose: &Isometry3<f64>, table_z: f64) -> ItemF
 /// How a food looks from above (BGR), by name; foods not listed are a neutral green-grey.
 fn food_colour(name: &str) -> [u8; 3] {
     // BGR. Each food's outside as it typically looks from above (assumptions of that order,
-    // not measured), each at least 60 grey levels from the beech board's [80, 140, 190] so that
-    // `locate_item` tells it from the wood; an aged food keeps its fresh colour.
+    // not measured), far enough from the beech board's [80, 140, 190] for `locate_item` to
+    // tell it from the wood (30 grey levels; the potato's skin, at 45, is the nearest); an
+    // aged food keeps its fresh colour.
     match name {
         "cucumber" | "zucchini" | "old_cucumber" => [40, 110, 45],
         "apple" | "tomato" | "old_tomato" => [40, 45, 200],

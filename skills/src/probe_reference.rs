@@ -245,11 +245,15 @@ const COLOUR_SPREAD: f64 = 0.02;
 /// of nearly one chromaticity (0.036 apart).
 const BRIGHTNESS_SPREAD: f64 = 0.3;
 
+/// Whether `colour` is three grey levels in [0, 255], as a camera reads them.
+pub fn is_grey_levels(colour: [f64; 3]) -> bool {
+    colour.iter().all(|c| (0.0..=255.0).contains(c))
+}
+
 /// `colour` (RGB) over the sum of its channels; `None` for black or a value outside 0–255.
 fn chromaticity(colour: [f64; 3]) -> Option<nalgebra::Vector3<f64>> {
     let sum: f64 = colour.iter().sum();
-    (colour.iter().all(|c| (0.0..=255.0).contains(c)) && sum > 0.0)
-        .then(|| nalgebra::Vector3::from(colour) / sum)
+    (is_grey_levels(colour) && sum > 0.0).then(|| nalgebra::Vector3::from(colour) / sum)
 }
 
 /// How far apart two colours (RGB) lie, in spreads: their chromaticities over

@@ -11,7 +11,7 @@ use super::reach_until_contact::{guarded_config, start_guarded};
 use super::{invalid, or_fail, poll_motion};
 use crate::generators::{GuardedMoveConfig, ProbeReading};
 use crate::materials::{Slicing, SlicingTable};
-use crate::probe_reference::{ProbeReferences, SHIPPED};
+use crate::probe_reference::{is_grey_levels, ProbeReferences, SHIPPED};
 use crate::robot::Robot;
 
 /// What `probe_material` is to the registry: name, category, ports (with units and defaults)
@@ -84,7 +84,7 @@ fn classify<W>(ctx: &mut TickContext<'_, W>, stiffness: f64, hardness: f64) -> R
         ));
     }
     let colour = ctx.input_opt::<[f64; 3]>("colour").map_err(invalid)?;
-    if let Some(c) = colour.filter(|c| !c.iter().all(|v| (0.0..=255.0).contains(v))) {
+    if let Some(c) = colour.filter(|&c| !is_grey_levels(c)) {
         return Err(format!(
             "invalid_input: colour {c:?} must be three grey levels in [0, 255]"
         ));
